@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs everything dzbrief needs on Debian 12. Safe to run again.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libompl-dev libeigen3-dev libcgal-dev libgdal-dev gdal-bin
+  libcairo2-dev libpango1.0-dev fonts-dejavu-core
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all packages already installed"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,73 @@
+#include "canopy/canopy_model.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/units.h"
+
+namespace dzbrief {
+
+CanopyModel::CanopyModel(CanopyParams params) : params_(std::move(params)) {
+  if (!(std::isfinite(params_.airspeed_ms) && params_.airspeed_ms > 0.0))
+    throw std::invalid_argument("canopy airspeed must be a positive number of m/s");
+  if (!(std::isfinite(params_.glide_ratio) && params_.glide_ratio > 0.0))
+    throw std::invalid_argument("canopy glide ratio must be positive");
+  if (!(std::isfinite(params_.max_bank_rad) && params_.max_bank_rad > 0.0 &&
+        params_.max_bank_rad < degToRad(90.0)))
+    throw std::invalid_argument("maximum bank must be between 0 and 90 degrees");
+}
+
+double CanopyModel::glideAngle(double bank) const {
+  return std::atan(-1.0 / (std::cos(bank) * params_.glide_ratio));
+}
+
+double CanopyModel::sinkRate(double bank) const {
+  return -params_.airspeed_ms * std::sin(glideAngle(bank));
+}
+
+double CanopyModel::horizontalAirspeed(double bank) const {
+  return params_.airspeed_ms * std::cos(glideAngle(bank));
+}
+
+double CanopyModel::turnRate(double bank) const {
+  return kGravity / params_.airspeed_ms * std::tan(bank);
+}
+
+double CanopyModel::turnRadius(double bank) const {
+  double w = std::abs(turnRate(bank));
+  return w == 0.0 ? std::numeric_limits<double>::infinity() : horizontalAirspeed(bank) / w;
+}
+
+FlightRates CanopyModel::rates(const FlightState& s, double bank, const WindProfile& wind) const {
+  double vh = horizontalAirspeed(bank);
+  WindVector w = wind.at(s.h);
+  return {vh * std::cos(s.heading) + w.north, vh * std::sin(s.heading) + w.east, -sinkRate(bank),
+          turnRate(bank), bank * bank};
+}
+
+FlightState CanopyModel::flyConstantBank(const FlightState& s, double bank, double dt,
+                                         const WindProfile& wind) const {
+  double vh = horizontalAirspeed(bank);
+  double omega = turnRate(bank);
+  FlightState out = s;
+  double turn = omega * dt;
+  if (std::abs(turn) < 1e-9) {
+    // Straight flight, with the second-order term of the arc kept.
+    out.north += vh * dt * (std::cos(s.heading) - 0.5 * turn * std::sin(s.heading));
+    out.east += vh * dt * (std::sin(s.heading) + 0.5 * turn * std::cos(s.heading));
+  } else {
+    double r = vh / omega;
+    out.north += r * (std::sin(s.heading + turn) - std::sin(s.heading));
+    out.east += r * (std::cos(s.heading) - std::cos(s.heading + turn));
+  }
+  out.h = s.h - sinkRate(bank) * dt;
+  out.heading = wrapPi(s.heading + turn);
+  out.cost = s.cost + bank * bank * dt;
+  WindVector drift = wind.driftOverLinearDescent(s.h, out.h, dt);
+  out.north += drift.north;
+  out.east += drift.east;
+  return out;
+}
+
+}  // namespace dzbrief

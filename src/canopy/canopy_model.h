@@ -1,0 +1,67 @@
+#pragma once
+// The paper's point-mass parafoil kinematics (Fainkich et al., eq. 2-3), in a
+// north/east/up frame with compass headings and right-positive bank:
+//   dn/dt = V cos(gamma) cos(psi) + w_n      dh/dt = V sin(gamma)
+//   de/dt = V cos(gamma) sin(psi) + w_e      dpsi/dt = (g / V) tan(phi)
+//   gamma = atan(-1 / (cos(phi) L/D))        dJ/dt = phi^2
+
+#include <string>
+
+#include "canopy/wind.h"
+
+namespace dzbrief {
+
+/// A canopy's two constant characteristics plus the pilot's bank limit.
+struct CanopyParams {
+  std::string name = "generic";
+  double airspeed_ms = 15.0;
+  double glide_ratio = 3.0;
+  double max_bank_rad = 0.5235987755982988;  // 30 deg
+};
+
+/// Position in the site frame (metres from the origin, height above the
+/// landing area), compass heading (radians) and the running cost of bank.
+struct FlightState {
+  double north = 0.0;
+  double east = 0.0;
+  double h = 0.0;
+  double heading = 0.0;
+  double cost = 0.0;  ///< integral of bank^2 dt, rad^2 s
+};
+
+/// Time derivatives of a FlightState.
+struct FlightRates {
+  double north, east, h, heading, cost;
+};
+
+class CanopyModel {
+ public:
+  /// Throws std::invalid_argument unless V > 0, L/D > 0 and 0 < max bank < 90 deg.
+  explicit CanopyModel(CanopyParams params);
+
+  const CanopyParams& params() const { return params_; }
+  double maxBank() const { return params_.max_bank_rad; }
+
+  /// Flight-path angle gamma (negative: descending).
+  double glideAngle(double bank) const;
+  /// Sink rate, positive down, m/s.
+  double sinkRate(double bank) const;
+  /// Horizontal airspeed V cos(gamma), m/s.
+  double horizontalAirspeed(double bank) const;
+  /// Heading rate, rad/s, positive for a right turn.
+  double turnRate(double bank) const;
+  /// Air-relative turn radius, metres (infinite for wings level).
+  double turnRadius(double bank) const;
+
+  FlightRates rates(const FlightState& s, double bank, const WindProfile& wind) const;
+
+  /// Exact closed-form flight at constant bank for dt seconds: a circular arc
+  /// in the air mass plus the wind drift (exact for piecewise-linear profiles).
+  FlightState flyConstantBank(const FlightState& s, double bank, double dt,
+                              const WindProfile& wind) const;
+
+ private:
+  CanopyParams params_;
+};
+
+}  // namespace dzbrief

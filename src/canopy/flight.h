@@ -1,0 +1,84 @@
+#pragma once
+// Flying a bank schedule: the pilot's part above the hand-over height, then
+// the proportional final-approach law into the surface wind until touchdown.
+
+#include <functional>
+#include <vector>
+
+#include "canopy/canopy_model.h"
+#include "canopy/wind.h"
+
+namespace dzbrief {
+
+/// Rules that make the last part of every flight a straight final into the wind.
+struct FinalApproachRules {
+  double handover_m = 160.0;  ///< below this the law phi = gain * (psi_wind - psi) flies
+  double final_m = 100.0;     ///< below this the flight must be settled into the wind
+  double gain = 0.5;          ///< rad of bank per rad of heading error
+  double heading_tolerance_rad = 0.17453292519943295;  ///< 10 deg, below final_m
+  double bank_tolerance_rad = 0.08726646259971647;     ///< 5 deg, below final_m
+  double goal_height_m = 5.0;  ///< the landing area is reached at or below this height
+  /// Final heading when the surface wind is calm (e.g. the runway direction).
+  double calm_heading_rad = 0.0;
+};
+
+/// A piece of the pilot's schedule: bank changes linearly in time from
+/// bank_start to bank_end (constant when they are equal).
+struct BankSegment {
+  double bank_start = 0.0;
+  double bank_end = 0.0;
+  double duration_s = 0.0;
+};
+using BankSchedule = std::vector<BankSegment>;
+
+/// A point of a flown trajectory.
+struct FlightSample {
+  double t = 0.0;
+  FlightState state;
+  double bank = 0.0;          ///< bank commanded at this instant
+  bool final_approach = false;  ///< the law is flying
+};
+
+enum class FlightEnd { kTouchdown, kScheduleEnd, kAborted };
+
+/// Integrates the canopy model over schedules. Constant-bank pieces are exact
+/// (closed form); the law and bank ramps use RK4 with steps of at most law_dt.
+class FlightSimulator {
+ public:
+  FlightSimulator(const CanopyModel& canopy, const WindProfile& wind, FinalApproachRules rules,
+                  double law_dt = 0.1);
+
+  const CanopyModel& canopy() const { return canopy_; }
+  const WindProfile& wind() const { return wind_; }
+  const FinalApproachRules& rules() const { return rules_; }
+  /// Heading into the surface wind (or the calm heading), radians.
+  double intoWindHeading() const { return into_wind_; }
+  /// The final-approach law's bank for a state, clamped to the canopy limit.
+  double lawBank(const FlightState& s) const;
+
+  /// Called with consecutive samples; return false to stop the flight.
+  using Visitor = std::function<bool(const FlightSample& from, const FlightSample& to)>;
+
+  /// Flies the schedule from `start` (at time t0), splitting it into chunks of
+  /// at most max_dt seconds. Below the hand-over height the law replaces the
+  /// schedule. With to_touchdown the law flies on to the ground however long
+  /// the schedule is; otherwise the flight stops when the schedule's time is up.
+  /// The first sample passed to visit is the start.
+  FlightEnd fly(const FlightState& start, const BankSchedule& schedule, double max_dt,
+                bool to_touchdown, const Visitor& visit, double t0 = 0.0) const;
+
+  /// Convenience: every sample of fly().
+  std::vector<FlightSample> trajectory(const FlightState& start, const BankSchedule& schedule,
+                                       double max_dt, bool to_touchdown = true) const;
+
+ private:
+  FlightState rk4(const FlightState& s, double dt, const std::function<double(const FlightState&, double)>& bank) const;
+
+  const CanopyModel& canopy_;
+  const WindProfile& wind_;
+  FinalApproachRules rules_;
+  double law_dt_;
+  double into_wind_;
+};
+
+}  // namespace dzbrief

@@ -1,0 +1,85 @@
+#pragma once
+// A site definition (sites/NAME.json): where the site is, its map, and the
+// defaults for the canopy, the wind, the opening point and the planner.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "canopy/canopy_model.h"
+#include "canopy/flight.h"
+#include "canopy/wind.h"
+#include "core/diagnostics.h"
+#include "site/geo_frame.h"
+#include "site/site_map.h"
+
+namespace dzbrief {
+
+/// Where the canopy opens: a fixed point, or a distance upwind of the landing
+/// area (heading into the wind), which suits a jump run flown into the wind.
+struct OpeningSpec {
+  enum class Kind { kFixed, kUpwind };
+  Kind kind = Kind::kFixed;
+  LocalPoint position;       ///< kFixed
+  double heading_rad = 0.0;  ///< kFixed
+  double upwind_distance_m = 0.0;  ///< kUpwind
+  double height_m = 1000.0;
+};
+
+/// The planning workspace: a north/east box and a ceiling.
+struct Workspace {
+  double north_min = -1500, north_max = 1500, east_min = -1500, east_max = 1500;
+  double ceiling_m = 1500;
+  bool contains(double north, double east, double h) const {
+    return north >= north_min && north <= north_max && east >= east_min && east <= east_max && h >= 0.0 &&
+           h <= ceiling_m;
+  }
+};
+
+/// Planner defaults a site may set; flags override them.
+struct PlannerSettings {
+  std::string method = "sst-gate";
+  double time_s = 5.0;
+  unsigned iterations = 0;  ///< 0: no iteration limit
+  unsigned seed = 1;
+  double step_s = 1.0;
+  unsigned min_steps = 1;
+  unsigned max_steps = 10;
+  double selection_radius_m = 60.0;
+  double pruning_radius_m = 20.0;
+};
+
+struct Site {
+  std::string file;  ///< as given
+  std::string name;
+  std::string map_path;  ///< resolved against the site file's folder
+  GeoPoint origin;
+  double field_elevation_m = 0.0;  ///< landing area, metres MSL
+  std::unique_ptr<LocalFrame> frame;
+  SiteMap map;
+  OpeningSpec opening;
+  CanopyParams canopy;
+  WindProfile wind;
+  FinalApproachRules final_approach;
+  Workspace workspace;
+  PlannerSettings planner;
+  std::string alternate;  ///< advice when no safe plan exists
+
+  /// The opening state for a wind (the upwind rule needs it).
+  FlightState openingState(const WindProfile& wind) const;
+  /// Centroid of the first landing area, metres north/east.
+  LocalPoint landingTarget() const;
+  size_t noFlyCount() const;
+};
+
+/// Loads and validates a site file and its map. Every problem found goes to
+/// diags; returns nullptr if any is an error.
+std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& diags);
+/// As above, throwing InputError with all errors.
+std::unique_ptr<Site> loadSiteOrThrow(const std::string& path);
+
+/// Checks that need the whole site: a landing area exists and is usable, the
+/// opening point is clear, features lie near the workspace.
+void checkSiteConsistency(const Site& site, DiagnosticList& diags);
+
+}  // namespace dzbrief

@@ -1,0 +1,284 @@
+#include "site/site_map.h"
+
+#include <cpl_error.h>
+#include <gdal.h>
+#include <ogr_api.h>
+#include <ogr_feature.h>
+#include <ogr_geometry.h>
+#include <ogrsf_frmts.h>
+
+#include <CGAL/Polygon_2_algorithms.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "core/units.h"
+
+namespace dzbrief {
+
+namespace {
+
+const std::set<std::string> kKnownProperties = {"name",      "kind",   "floor_m", "ceiling_m", "floor_ft",
+                                                "ceiling_ft", "reason", "source",  "buffer_m",  "buffer_ft"};
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+// Reads an optional numeric property. Returns false when absent; reports
+// wrong types and non-finite values.
+bool numberProperty(OGRFeature& f, const char* key, double& out, DiagnosticList& diags, int index,
+                    const std::string& name) {
+  int i = f.GetFieldIndex(key);
+  if (i < 0 || !f.IsFieldSetAndNotNull(i)) return false;
+  OGRFieldType type = f.GetFieldDefnRef(i)->GetType();
+  if (type == OFTReal || type == OFTInteger || type == OFTInteger64) {
+    out = f.GetFieldAsDouble(i);
+  } else if (type == OFTString) {
+    // GDAL turns a column into strings when features disagree on its type.
+    const char* text = f.GetFieldAsString(i);
+    char* end = nullptr;
+    out = std::strtod(text, &end);
+    if (end == text || *end != '\0') {
+      diags.error(std::string(key) + " must be a number, not \"" + text + "\"", index, name);
+      return false;
+    }
+  } else {
+    diags.error(std::string(key) + " must be a number", index, name);
+    return false;
+  }
+  if (!std::isfinite(out)) {
+    diags.error(std::string(key) + " must be finite, not " + fmt(out), index, name);
+    return false;
+  }
+  return true;
+}
+
+std::string stringProperty(OGRFeature& f, const char* key) {
+  int i = f.GetFieldIndex(key);
+  if (i < 0 || !f.IsFieldSetAndNotNull(i)) return {};
+  return f.GetFieldAsString(i);
+}
+
+// One height bound given in metres or feet, never both.
+bool heightBound(OGRFeature& f, const std::string& stem, double& out_m, DiagnosticList& diags, int index,
+                 const std::string& name) {
+  double m = 0, ft = 0;
+  bool has_m = numberProperty(f, (stem + "_m").c_str(), m, diags, index, name);
+  bool has_ft = numberProperty(f, (stem + "_ft").c_str(), ft, diags, index, name);
+  if (has_m && has_ft) {
+    diags.error("give " + stem + "_m or " + stem + "_ft, not both", index, name);
+    return false;
+  }
+  if (!has_m && !has_ft) return false;
+  out_m = has_m ? m : feetToMetres(ft);
+  if (out_m < 0) {
+    diags.error(stem + " must not be negative (" + fmt(has_m ? m : ft) + (has_m ? " m)" : " ft)"), index, name);
+    return false;
+  }
+  return true;
+}
+
+// Converts an OGR ring (already in local east/north) to a CGAL polygon,
+// dropping the closing vertex and repeated vertices.
+Polygon2 toPolygon(const OGRLinearRing& ring) {
+  Polygon2 poly;
+  int n = ring.getNumPoints();
+  if (n > 1 && ring.getX(0) == ring.getX(n - 1) && ring.getY(0) == ring.getY(n - 1)) --n;
+  for (int i = 0; i < n; ++i) {
+    Point2 p(ring.getX(i), ring.getY(i));
+    if (poly.size() > 0 && *(poly.vertices_end() - 1) == p) continue;
+    poly.push_back(p);
+  }
+  return poly;
+}
+
+bool checkRing(const Polygon2& ring, const std::string& what, DiagnosticList& diags, int index,
+               const std::string& name) {
+  if (ring.size() < 3) {
+    diags.error(what + " is degenerate: it has fewer than 3 distinct vertices", index, name);
+    return false;
+  }
+  for (auto v = ring.vertices_begin(); v != ring.vertices_end(); ++v)
+    if (!std::isfinite(v->x()) || !std::isfinite(v->y())) {
+      diags.error(what + " has a non-finite coordinate", index, name);
+      return false;
+    }
+  if (!CGAL::is_simple_2(ring.vertices_begin(), ring.vertices_end(), Kernel())) {
+    diags.error(what + " is not simple: it intersects itself (CGAL is_simple_2)", index, name);
+    return false;
+  }
+  if (std::abs(ring.area()) < 1.0) {
+    diags.error(what + " is degenerate: it encloses less than 1 square metre", index, name);
+    return false;
+  }
+  return true;
+}
+
+bool convertPolygon(const OGRPolygon& poly, std::vector<PolygonWithHoles2>& out, DiagnosticList& diags, int index,
+                    const std::string& name, const std::string& part) {
+  const OGRLinearRing* exterior = poly.getExteriorRing();
+  if (!exterior) {
+    diags.error(part + "has no outer ring", index, name);
+    return false;
+  }
+  Polygon2 outer = toPolygon(*exterior);
+  if (!checkRing(outer, part + "outer ring", diags, index, name)) return false;
+  if (outer.is_clockwise_oriented()) outer.reverse_orientation();
+  PolygonWithHoles2 pwh(outer);
+  for (int h = 0; h < poly.getNumInteriorRings(); ++h) {
+    Polygon2 hole = toPolygon(*poly.getInteriorRing(h));
+    std::string what = part + "hole " + std::to_string(h + 1);
+    if (!checkRing(hole, what, diags, index, name)) return false;
+    for (auto v = hole.vertices_begin(); v != hole.vertices_end(); ++v)
+      if (outer.bounded_side(*v) != CGAL::ON_BOUNDED_SIDE) {
+        diags.error(what + " is not inside the outer ring", index, name);
+        return false;
+      }
+    if (hole.is_counterclockwise_oriented()) hole.reverse_orientation();
+    pwh.add_hole(hole);
+  }
+  out.push_back(pwh);
+  return true;
+}
+
+struct GdalQuiet {
+  GdalQuiet() {
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    CPLErrorReset();
+  }
+  ~GdalQuiet() { CPLPopErrorHandler(); }
+};
+
+}  // namespace
+
+SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags) {
+  static const bool registered = (GDALAllRegister(), true);
+  (void)registered;
+  SiteMap map;
+  map.path = path;
+  DiagnosticList local(path);
+
+  GdalQuiet quiet;
+  const char* drivers[] = {"GeoJSON", nullptr};
+  GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
+  if (!ds) {
+    std::string why = CPLGetLastErrorMsg();
+    local.error("not a readable GeoJSON FeatureCollection" + (why.empty() ? std::string() : ": " + why));
+    diags.append(local);
+    return map;
+  }
+  if (ds->GetLayerCount() != 1) {
+    local.error("expected one FeatureCollection, found " + std::to_string(ds->GetLayerCount()) + " layers");
+    diags.append(local);
+    return map;
+  }
+  OGRLayer* layer = ds->GetLayer(0);
+  const OGRSpatialReference* srs = layer->GetSpatialRef();
+  if (srs) {
+    const char* options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
+                             "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
+    if (!srs->IsSame(&frame.geographic(), options)) {
+      const char* srs_name = srs->GetName();
+      local.error(std::string("coordinates must be WGS84 longitude/latitude (RFC 7946), not ") +
+                  (srs_name ? srs_name : "another CRS"));
+      diags.append(local);
+      return map;
+    }
+  }
+
+  OGRFeatureDefn* defn = layer->GetLayerDefn();
+  for (int i = 0; i < defn->GetFieldCount(); ++i) {
+    std::string field = defn->GetFieldDefn(i)->GetNameRef();
+    if (!kKnownProperties.count(field))
+      local.warning("unknown property '" + field + "' is ignored (known: name, kind, floor_m/_ft, ceiling_m/_ft, "
+                    "reason, source, buffer_m/_ft)");
+  }
+
+  layer->ResetReading();
+  int index = -1;
+  for (auto& f : *layer) {
+    ++index;
+    const size_t errors_before = local.items().size();
+    auto hadError = [&] {
+      for (size_t k = errors_before; k < local.items().size(); ++k)
+        if (local.items()[k].severity == Diagnostic::Severity::kError) return true;
+      return false;
+    };
+    SiteFeature feature;
+    feature.index = index;
+    feature.name = stringProperty(*f, "name");
+    if (feature.name.empty()) local.error("has no name (property \"name\")", index);
+    const std::string& name = feature.name;
+
+    std::string kind = stringProperty(*f, "kind");
+    if (kind == "landing_area") {
+      feature.kind = FeatureKind::kLandingArea;
+    } else if (kind == "no_fly") {
+      feature.kind = FeatureKind::kNoFly;
+    } else if (kind.empty()) {
+      local.error("has no kind (property \"kind\": \"landing_area\" or \"no_fly\")", index, name);
+    } else {
+      local.error("unknown kind \"" + kind + "\" (use \"landing_area\" or \"no_fly\")", index, name);
+    }
+    feature.reason = stringProperty(*f, "reason");
+    feature.source = stringProperty(*f, "source");
+
+    double floor_m = 0, ceiling_m = 0;
+    bool has_floor = heightBound(*f, "floor", floor_m, local, index, name);
+    bool has_ceiling = heightBound(*f, "ceiling", ceiling_m, local, index, name);
+    if (feature.kind == FeatureKind::kNoFly) {
+      if (has_floor) feature.band.floor_m = floor_m;
+      if (has_ceiling) feature.band.ceiling_m = ceiling_m;
+      if (has_floor && has_ceiling && floor_m >= ceiling_m)
+        local.error("floor (" + fmt(floor_m) + " m) must be below ceiling (" + fmt(ceiling_m) + " m)", index, name);
+    } else if (has_floor || has_ceiling) {
+      local.warning("a landing area's floor/ceiling are ignored", index, name);
+    }
+    double buffer = 0;
+    if (heightBound(*f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
+
+    OGRGeometry* geom = f->GetGeometryRef();
+    std::vector<PolygonWithHoles2> parts;
+    if (!geom || geom->IsEmpty()) {
+      local.error("has no geometry", index, name);
+    } else {
+      std::unique_ptr<OGRGeometry> projected(geom->clone());
+      projected->assignSpatialReference(&frame.geographic());
+      OGRwkbGeometryType type = wkbFlatten(projected->getGeometryType());
+      if (type != wkbPolygon && type != wkbMultiPolygon) {
+        local.error(std::string("geometry must be a Polygon or MultiPolygon, not ") + OGRGeometryTypeToName(type),
+                    index, name);
+      } else {
+        OGREnvelope env;
+        projected->getEnvelope(&env);
+        if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 ||
+            env.MinY < -90 || env.MaxY > 90) {
+          local.error("coordinates are not longitude/latitude in degrees", index, name);
+        } else if (projected->transform(&frame.forward()) != OGRERR_NONE) {
+          local.error("GDAL could not project the geometry into the site frame", index, name);
+        } else if (type == wkbPolygon) {
+          convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
+        } else {
+          const OGRMultiPolygon* multi = projected->toMultiPolygon();
+          for (int p = 0; p < multi->getNumGeometries(); ++p)
+            convertPolygon(*multi->getGeometryRef(p), parts, local, index, name,
+                           "part " + std::to_string(p + 1) + " ");
+        }
+      }
+    }
+    if (hadError()) continue;
+    feature.drawn = Area(parts);
+    feature.area = feature.buffer_m > 0 ? bufferArea(feature.drawn, feature.buffer_m) : feature.drawn;
+    map.features.push_back(std::move(feature));
+  }
+  if (index < 0) local.error("the FeatureCollection has no features");
+  diags.append(local);
+  return map;
+}
+
+}  // namespace dzbrief

@@ -1,0 +1,42 @@
+#pragma once
+// A site map: a GeoJSON FeatureCollection in WGS84 lon/lat, read with GDAL and
+// projected into the site's local frame. The properties are the site format
+// (see sites/README.md).
+
+#include <string>
+#include <vector>
+
+#include "core/diagnostics.h"
+#include "site/geo_frame.h"
+#include "site/volumes.h"
+
+namespace dzbrief {
+
+enum class FeatureKind { kLandingArea, kNoFly };
+
+struct SiteFeature {
+  int index = 0;  ///< position in the FeatureCollection, from 0
+  std::string name;
+  FeatureKind kind = FeatureKind::kNoFly;
+  AltitudeBand band;    ///< the whole height range for a landing area
+  std::string reason;   ///< text for the briefing
+  std::string source;   ///< where the shape comes from (surveyed / estimated)
+  double buffer_m = 0.0;  ///< lateral safety margin added around a no-fly area
+  Area drawn;           ///< the polygon as mapped
+  Area area;            ///< the polygon used for planning (drawn + buffer)
+};
+
+struct SiteMap {
+  std::string path;
+  std::vector<SiteFeature> features;
+};
+
+/// Reads the map at `path`. Problems go to `diags` (every one found, not only
+/// the first); features with errors are left out of the result.
+SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags);
+
+/// Grows every polygon of `area` outward by `distance_m` (CGAL offset polygons,
+/// approximated by a polygon that contains the exact offset).
+Area bufferArea(const Area& area, double distance_m);
+
+}  // namespace dzbrief

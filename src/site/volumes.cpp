@@ -1,0 +1,142 @@
+#include "site/volumes.h"
+
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dzbrief {
+
+namespace {
+bool boxesOverlap(const CGAL::Bbox_2& a, const CGAL::Bbox_2& b) {
+  return a.xmin() <= b.xmax() && b.xmin() <= a.xmax() && a.ymin() <= b.ymax() && b.ymin() <= a.ymax();
+}
+CGAL::Bbox_2 segmentBox(const Point2& a, const Point2& b) {
+  return CGAL::Bbox_2(std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()),
+                      std::max(a.y(), b.y()));
+}
+}  // namespace
+
+Area::Area(std::vector<PolygonWithHoles2> parts) : parts_(std::move(parts)) {
+  bool first = true;
+  auto addRing = [&](const Polygon2& ring) {
+    for (auto e = ring.edges_begin(); e != ring.edges_end(); ++e)
+      edges_.push_back({e->source(), e->target(), segmentBox(e->source(), e->target())});
+  };
+  for (const auto& part : parts_) {
+    if (part.outer_boundary().size() < 3) throw std::invalid_argument("a polygon needs 3 or more vertices");
+    bbox_ = first ? part.outer_boundary().bbox() : bbox_ + part.outer_boundary().bbox();
+    first = false;
+    addRing(part.outer_boundary());
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) addRing(*h);
+  }
+}
+
+bool Area::containsPoint(const Point2& p) const {
+  if (p.x() < bbox_.xmin() || p.x() > bbox_.xmax() || p.y() < bbox_.ymin() || p.y() > bbox_.ymax())
+    return false;
+  for (const auto& part : parts_) {
+    bool in_outer = false;
+    switch (part.outer_boundary().bounded_side(p)) {
+      case CGAL::ON_BOUNDED_SIDE:
+      case CGAL::ON_BOUNDARY:
+        in_outer = true;
+        break;
+      case CGAL::ON_UNBOUNDED_SIDE:
+        in_outer = false;
+        break;
+    }
+    if (!in_outer) continue;
+    bool in_hole = false;
+    for (auto h = part.holes_begin(); h != part.holes_end() && !in_hole; ++h) {
+      switch (h->bounded_side(p)) {
+        case CGAL::ON_BOUNDED_SIDE:  // strictly inside a hole: outside the area
+          in_hole = true;
+          break;
+        case CGAL::ON_BOUNDARY:  // a hole's rim belongs to the area
+        case CGAL::ON_UNBOUNDED_SIDE:
+          break;
+      }
+    }
+    if (!in_hole) return true;
+  }
+  return false;
+}
+
+bool Area::contains(double north, double east) const { return containsPoint(Point2(east, north)); }
+
+bool Area::intersects(const Point2& a, const Point2& b) const {
+  CGAL::Bbox_2 box = segmentBox(a, b);
+  if (!boxesOverlap(box, bbox_)) return false;
+  // Either an end lies in the area, or the segment crosses a boundary;
+  // otherwise it lies wholly outside or wholly inside one hole.
+  if (containsPoint(a) || containsPoint(b)) return true;
+  Segment2 s(a, b);
+  for (const auto& e : edges_) {
+    if (!boxesOverlap(box, e.box)) continue;
+    if (CGAL::do_intersect(s, Segment2(e.a, e.b))) return true;
+  }
+  return false;
+}
+
+double Area::area_m2() const {
+  double total = 0.0;
+  for (const auto& part : parts_) {
+    total += std::abs(part.outer_boundary().area());
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) total -= std::abs(h->area());
+  }
+  return total;
+}
+
+Point2 Area::centroid() const {
+  // Area-weighted centroid of the rings (holes subtract).
+  double cx = 0.0, cy = 0.0, total = 0.0;
+  auto ring = [&](const Polygon2& poly, double sign) {
+    double a = 0.0, x = 0.0, y = 0.0;
+    for (auto e = poly.edges_begin(); e != poly.edges_end(); ++e) {
+      double cross = e->source().x() * e->target().y() - e->target().x() * e->source().y();
+      a += cross;
+      x += (e->source().x() + e->target().x()) * cross;
+      y += (e->source().y() + e->target().y()) * cross;
+    }
+    double s = (a >= 0 ? 1.0 : -1.0) * sign;
+    cx += s * x / 6.0;
+    cy += s * y / 6.0;
+    total += s * a / 2.0;
+  };
+  for (const auto& part : parts_) {
+    ring(part.outer_boundary(), 1.0);
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) ring(*h, -1.0);
+  }
+  if (total == 0.0) return Point2((bbox_.xmin() + bbox_.xmax()) / 2, (bbox_.ymin() + bbox_.ymax()) / 2);
+  return Point2(cx / total, cy / total);
+}
+
+size_t Area::vertexCount() const { return edges_.size(); }
+
+bool PrismVolume::contains(const Point3& p) const {
+  return band_.contains(p.h) && area_.contains(p.north, p.east);
+}
+
+bool PrismVolume::intersectsSegment(const Point3& a, const Point3& b) const {
+  double t0 = 0.0, t1 = 1.0;
+  double dh = b.h - a.h;
+  if (dh == 0.0) {
+    if (!band_.contains(a.h)) return false;
+  } else {
+    // Parameter range where floor <= h <= ceiling (closed, so conservative),
+    // widened by a hair so that rounding in the clip cannot lose a contact.
+    double tf = (band_.floor_m - a.h) / dh;
+    double tc = band_.unlimited() ? (dh > 0 ? INFINITY : -INFINITY) : (band_.ceiling_m - a.h) / dh;
+    double lo = std::min(tf, tc), hi = std::max(tf, tc);
+    t0 = std::max(0.0, lo - 1e-9);
+    t1 = std::min(1.0, hi + 1e-9);
+    if (t0 > t1) return false;
+  }
+  Point2 p0(a.east + (b.east - a.east) * t0, a.north + (b.north - a.north) * t0);
+  Point2 p1(a.east + (b.east - a.east) * t1, a.north + (b.north - a.north) * t1);
+  return area_.intersects(p0, p1);
+}
+
+}  // namespace dzbrief

@@ -1,0 +1,83 @@
+#pragma once
+// Altitude-banded constraint volumes: 2-D CGAL polygons (with holes) extruded
+// over a height band. Points use x = east, y = north, so polygons keep their
+// usual counter-clockwise orientation.
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace dzbrief {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point2 = Kernel::Point_2;
+using Segment2 = Kernel::Segment_2;
+using Polygon2 = CGAL::Polygon_2<Kernel>;
+using PolygonWithHoles2 = CGAL::Polygon_with_holes_2<Kernel>;
+
+/// A point in the site frame: metres north and east of the origin, metres above the landing area.
+struct Point3 {
+  double north = 0.0;
+  double east = 0.0;
+  double h = 0.0;
+};
+
+/// Heights [floor, ceiling) above the landing area.
+struct AltitudeBand {
+  double floor_m = 0.0;
+  double ceiling_m = std::numeric_limits<double>::infinity();
+  bool contains(double h) const { return h >= floor_m && h < ceiling_m; }
+  bool unlimited() const { return ceiling_m == std::numeric_limits<double>::infinity(); }
+};
+
+/// An area of one or more polygons with holes. Boundaries belong to the area.
+class Area {
+ public:
+  Area() = default;
+  /// Each part's outer boundary must be a simple polygon; holes lie inside it.
+  explicit Area(std::vector<PolygonWithHoles2> parts);
+
+  bool contains(double north, double east) const;
+  /// Does the closed segment touch the closed area? Exact predicates.
+  bool intersects(const Point2& a, const Point2& b) const;
+  const std::vector<PolygonWithHoles2>& parts() const { return parts_; }
+  const CGAL::Bbox_2& bbox() const { return bbox_; }
+  double area_m2() const;
+  Point2 centroid() const;
+  size_t vertexCount() const;
+
+ private:
+  struct Edge {
+    Point2 a, b;
+    CGAL::Bbox_2 box;
+  };
+  bool containsPoint(const Point2& p) const;
+
+  std::vector<PolygonWithHoles2> parts_;
+  std::vector<Edge> edges_;  // every outer and hole edge
+  CGAL::Bbox_2 bbox_;
+};
+
+/// An Area extruded over an AltitudeBand.
+class PrismVolume {
+ public:
+  PrismVolume(Area area, AltitudeBand band) : area_(std::move(area)), band_(band) {}
+
+  bool contains(const Point3& p) const;
+  /// Exact swept test of the straight 3-D segment a-b: clip it to the band,
+  /// then test the 2-D sub-segment against the area.
+  bool intersectsSegment(const Point3& a, const Point3& b) const;
+
+  const Area& area() const { return area_; }
+  const AltitudeBand& band() const { return band_; }
+
+ private:
+  Area area_;
+  AltitudeBand band_;
+};
+
+}  // namespace dzbrief
