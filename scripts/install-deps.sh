@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
-  libompl-dev libeigen3-dev libcgal-dev libgdal-dev gdal-bin
+  libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev libode-dev
+  libeigen3-dev libcgal-dev libgdal-dev gdal-bin
   libcairo2-dev libpango1.0-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev nlohmann-json3-dev
 )

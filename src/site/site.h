@@ -72,6 +72,9 @@ struct Site {
   size_t noFlyCount() const;
 };
 
+/// Reads {"from_deg", "speed_kt"|...} or {"north_ms", "east_ms"}.
+std::optional<WindVector> readWindObject(class JsonObject& o, DiagnosticList& diags);
+
 /// Loads and validates a site file and its map. Every problem found goes to
 /// diags; returns nullptr if any is an error.
 std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& diags);

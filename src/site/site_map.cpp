@@ -248,7 +248,6 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
       local.error("has no geometry", index, name);
     } else {
       std::unique_ptr<OGRGeometry> projected(geom->clone());
-      projected->assignSpatialReference(&frame.geographic());
       OGRwkbGeometryType type = wkbFlatten(projected->getGeometryType());
       if (type != wkbPolygon && type != wkbMultiPolygon) {
         local.error(std::string("geometry must be a Polygon or MultiPolygon, not ") + OGRGeometryTypeToName(type),

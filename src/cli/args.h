@@ -1,0 +1,44 @@
+#pragma once
+// Command-line flags: --name VALUE or --name=VALUE, each at most once.
+// Every parse error is an InputError naming the flag.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dzbrief {
+
+struct FlagSpec {
+  std::string name;  ///< without the leading "--"
+  bool takes_value = true;
+};
+
+class Args {
+ public:
+  /// Positional arguments are collected in order; flags not in `specs` are errors.
+  Args(const std::vector<std::string>& argv, const std::vector<FlagSpec>& specs);
+
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::optional<std::string> get(const std::string& name) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  std::optional<double> number(const std::string& name) const;
+  std::optional<unsigned> count(const std::string& name) const;
+  /// "10kt", "5ms", "5m/s", "12mph" or "20kmh", in m/s. A bare number is an
+  /// error: at a US dropzone "10" may mean knots or m/s.
+  std::optional<double> speed(const std::string& name) const;
+  /// Exactly n comma-separated finite numbers.
+  std::optional<std::vector<double>> numbers(const std::string& name, size_t n) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+/// Parses a finite number; throws InputError mentioning `what` otherwise.
+double parseNumber(const std::string& what, const std::string& text);
+/// Parses a speed with its unit (see Args::speed), in m/s.
+double parseSpeed(const std::string& what, const std::string& text);
+
+}  // namespace dzbrief

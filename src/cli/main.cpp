@@ -1,0 +1,56 @@
+// dzbrief: safe canopy landing patterns and briefing sheets for a dropzone.
+
+#include <ompl/util/Console.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/diagnostics.h"
+
+#ifndef DZBRIEF_VERSION
+#define DZBRIEF_VERSION "dev"
+#endif
+
+namespace {
+
+const char* kHelp = R"(usage: dzbrief COMMAND [options]
+
+commands:
+  plan     plan and verify one landing: dzbrief plan --site sites/paper-sample.json --out DIR
+
+Run "dzbrief COMMAND --help" for a command's options.
+
+exit status: 0 success, 1 no safe plan, 2 bad input, 3 internal error
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace dzbrief;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::fputs(kHelp, args.empty() ? stderr : stdout);
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::printf("dzbrief %s\n", DZBRIEF_VERSION);
+    return kExitOk;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "plan") return planCommand(args);
+    std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "dzbrief: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dzbrief: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,128 @@
+#include <cstdio>
+
+#include "cli/commands.h"
+#include "core/diagnostics.h"
+#include "core/file_io.h"
+#include "core/units.h"
+#include "output/plan_files.h"
+#include "planner/landing_planner.h"
+
+namespace dzbrief {
+
+const std::vector<FlagSpec> kConditionFlags = {
+    {"site"},  {"seed"},  {"time"},   {"iterations"}, {"method"},   {"wind-from"},
+    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false},
+};
+
+PlanInputs inputsFromFlags(const Site& site, const Args& args) {
+  PlanInputs in;
+  in.site = &site;
+  in.canopy = site.canopy;
+  in.wind = site.wind;
+  in.settings = site.planner;
+  if (auto v = args.count("seed")) in.settings.seed = *v;
+  if (args.has("time") && args.has("iterations")) throw InputError("give --time or --iterations, not both");
+  if (auto v = args.number("time")) {
+    if (!(*v > 0.0 && *v <= 3600.0)) throw InputError("--time: must be more than 0 and at most 3600 seconds");
+    in.settings.time_s = *v;
+    in.settings.iterations = 0;
+  }
+  if (auto v = args.count("iterations")) {
+    if (*v == 0) throw InputError("--iterations: must be at least 1");
+    in.settings.iterations = *v;
+  }
+  if (auto v = args.get("method")) in.settings.method = *v;
+  if (auto v = args.number("speed")) {
+    if (!(*v > 0.0 && *v < 60.0)) throw InputError("--speed: the airspeed must be between 0 and 60 m/s");
+    in.canopy.airspeed_ms = *v;
+  }
+  if (auto v = args.number("glide")) {
+    if (!(*v > 0.0 && *v < 20.0)) throw InputError("--glide: the glide ratio must be between 0 and 20");
+    in.canopy.glide_ratio = *v;
+  }
+  if (args.has("wind-from") != args.has("wind-speed"))
+    throw InputError("--wind-from and --wind-speed go together");
+  if (args.has("wind-from")) {
+    double from = *args.number("wind-from");
+    if (from < 0.0 || from > 360.0) throw InputError("--wind-from: give a compass direction from 0 to 360 degrees");
+    in.wind = WindProfile(WindVector::fromDirection(degToRad(from), *args.speed("wind-speed")));
+  }
+  in.start = site.openingState(in.wind);
+  if (auto v = args.numbers("start", 4)) {
+    const auto& s = *v;
+    in.start = {s[0], s[1], s[2], wrapPi(degToRad(s[3])), 0.0};
+  }
+  return in;
+}
+
+namespace {
+
+const char* kPlanHelp = R"(usage: dzbrief plan --site SITE.json --out DIR [options]
+
+Plans a landing for one wind condition, verifies it densely (every 0.1 s
+against every constraint volume) and writes DIR/plan.csv, DIR/plan.geojson and
+DIR/summary.json. Without a verified plan only DIR/summary.json is written,
+with the reason.
+
+options (flags override the site file's defaults):
+  --seed N                 random seed (default: the site's, else 1)
+  --time SECONDS           planning budget in wall-clock seconds (default 5)
+  --iterations N           planning budget in SST iterations (deterministic)
+  --method NAME            sst-gate (default): SST that flies the final-approach
+                           law from the hand-over to touchdown in one motion;
+                           sst: the paper's plain SST
+  --wind-from DEG          wind direction, compass degrees it blows FROM
+  --wind-speed VALUE       wind speed with a unit: 10kt, 5ms, 12mph, 20kmh
+  --start N,E,H,HDG        opening point: metres north and east of the site
+                           origin, metres above the landing area, heading deg
+  --speed V                canopy airspeed, m/s
+  --glide LD               canopy glide ratio
+
+exit status:
+  0  a verified plan was written
+  1  no safe plan was found (summary.json says why)
+  2  bad input: flags, site file, map (the message names the problem)
+  3  internal error
+)";
+
+void printOutcome(const PlanInputs& in, const PlanOutcome& o) {
+  if (!o.verified) {
+    std::fprintf(stderr, "dzbrief: no safe plan: %s\n", o.reason.c_str());
+    return;
+  }
+  const VerifiedPlan& p = o.plan;
+  std::fprintf(stderr,
+               "dzbrief: verified plan for %s: cost %.3f rad^2 s, flight %.0f s, max bank %.1f deg, "
+               "%u iterations in %.2f s (seed %u, %s)\n",
+               in.site->name.c_str(), p.cost, p.flight_time_s, radToDeg(p.max_bank_rad), o.search.iterations,
+               o.search.planning_time_s, in.settings.seed, in.settings.method.c_str());
+}
+
+}  // namespace
+
+int planCommand(const std::vector<std::string>& argv) {
+  std::vector<FlagSpec> flags = kConditionFlags;
+  flags.push_back({"out"});
+  Args args(argv, flags);
+  if (args.has("help")) {
+    std::fputs(kPlanHelp, stdout);
+    return kExitOk;
+  }
+  if (!args.positional().empty()) throw InputError("plan: unexpected argument \"" + args.positional()[0] + "\"");
+  auto site_path = args.get("site");
+  if (!site_path) throw InputError("plan: --site SITE.json is required (see dzbrief plan --help)");
+  auto out = args.get("out");
+  if (!out) throw InputError("plan: --out DIR is required (see dzbrief plan --help)");
+
+  auto site = loadSiteOrThrow(*site_path);
+  PlanInputs in = inputsFromFlags(*site, args);
+  if (!isKnownMethod(in.settings.method))
+    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-gate or sst)");
+  prepareOutputDir(*out);
+  PlanOutcome outcome = planLanding(in);
+  writePlanFiles(*out, in, outcome);
+  printOutcome(in, outcome);
+  return outcome.verified ? kExitOk : kExitNoSafePlan;
+}
+
+}  // namespace dzbrief

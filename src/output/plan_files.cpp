@@ -1,0 +1,159 @@
+#include "output/plan_files.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/file_io.h"
+#include "core/units.h"
+
+#ifndef DZBRIEF_VERSION
+#define DZBRIEF_VERSION "dev"
+#endif
+
+namespace dzbrief {
+
+using nlohmann::json;
+
+std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind) {
+  std::string out = "t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,cost,wind_north_ms,wind_east_ms\n";
+  char row[320];
+  for (const FlightSample& s : plan.samples) {
+    GeoPoint g = frame.toGeo({s.state.north, s.state.east});
+    WindVector w = wind.at(s.state.h);
+    std::snprintf(row, sizeof row, "%.2f,%.3f,%.3f,%.3f,%.3f,%.4f,%.9f,%.9f,%.6f,%.3f,%.3f\n", s.t, s.state.north,
+                  s.state.east, s.state.h, headingDeg(s.state.heading), radToDeg(s.bank), g.lat_deg, g.lon_deg,
+                  s.state.cost, w.north, w.east);
+    out += row;
+  }
+  return out;
+}
+
+std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const json& summary) {
+  json coords = json::array();
+  for (const FlightSample& s : plan.samples) {
+    GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
+    coords.push_back({std::round(g.lon_deg * 1e9) / 1e9, std::round(g.lat_deg * 1e9) / 1e9,
+                      std::round((s.state.h + site.field_elevation_m) * 1e3) / 1e3});
+  }
+  json doc = {{"type", "FeatureCollection"},
+              {"features",
+               json::array({{{"type", "Feature"},
+                             {"properties", summary},
+                             {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}}})}};
+  return doc.dump(1) + "\n";
+}
+
+json planSummary(const PlanInputs& in, const PlanOutcome& o) {
+  const Site& site = *in.site;
+  WindVector surface = in.wind.surface();
+  GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
+  json wind_levels = json::array();
+  for (const auto& l : in.wind.levels())
+    wind_levels.push_back({{"height_m", l.height_m},
+                           {"from_deg", headingDeg(l.wind.fromRad())},
+                           {"speed_ms", l.wind.speed()},
+                           {"speed_kt", msToKnots(l.wind.speed())},
+                           {"north_ms", l.wind.north},
+                           {"east_ms", l.wind.east}});
+  json s = {
+      {"dzbrief_version", DZBRIEF_VERSION},
+      {"solved", o.search.found},
+      {"verified", o.verified},
+      {"method", in.settings.method},
+      {"seed", in.settings.seed},
+      {"iterations", o.search.iterations},
+      {"tree_states", o.search.tree_states},
+      {"planning_time_s", o.search.planning_time_s},
+      {"budget", {{"time_s", in.settings.iterations > 0 ? json(nullptr) : json(in.settings.time_s)},
+                  {"iterations", in.settings.iterations > 0 ? json(in.settings.iterations) : json(nullptr)}}},
+      {"site",
+       {{"file", site.file},
+        {"name", site.name},
+        {"map", site.map_path},
+        {"origin", {{"lat_deg", site.origin.lat_deg}, {"lon_deg", site.origin.lon_deg}}},
+        {"field_elevation_m", site.field_elevation_m}}},
+      {"wind",
+       {{"from_deg", headingDeg(surface.fromRad())},
+        {"speed_ms", surface.speed()},
+        {"speed_kt", msToKnots(surface.speed())},
+        {"north_ms", surface.north},
+        {"east_ms", surface.east},
+        {"levels", wind_levels}}},
+      {"start",
+       {{"north_m", in.start.north},
+        {"east_m", in.start.east},
+        {"h_m", in.start.h},
+        {"h_ft", metresToFeet(in.start.h)},
+        {"heading_deg", headingDeg(in.start.heading)},
+        {"lat_deg", start_geo.lat_deg},
+        {"lon_deg", start_geo.lon_deg}}},
+      {"canopy",
+       {{"name", in.canopy.name},
+        {"airspeed_ms", in.canopy.airspeed_ms},
+        {"airspeed_kt", msToKnots(in.canopy.airspeed_ms)},
+        {"glide_ratio", in.canopy.glide_ratio},
+        {"max_bank_deg", radToDeg(in.canopy.max_bank_rad)}}},
+      {"final_approach",
+       {{"handover_m", site.final_approach.handover_m},
+        {"final_m", site.final_approach.final_m},
+        {"gain", site.final_approach.gain},
+        {"heading_tolerance_deg", radToDeg(site.final_approach.heading_tolerance_rad)},
+        {"bank_tolerance_deg", radToDeg(site.final_approach.bank_tolerance_rad)},
+        {"goal_height_m", site.final_approach.goal_height_m}}},
+      {"planner",
+       {{"step_s", in.settings.step_s},
+        {"min_steps", in.settings.min_steps},
+        {"max_steps", in.settings.max_steps},
+        {"selection_radius_m", in.settings.selection_radius_m},
+        {"pruning_radius_m", in.settings.pruning_radius_m}}},
+      {"volumes_checked", o.volumes_checked},
+  };
+  if (o.verified) {
+    const VerifiedPlan& p = o.plan;
+    const FlightSample& last = p.samples.back();
+    GeoPoint td = site.frame->toGeo({last.state.north, last.state.east});
+    s["cost"] = p.cost;
+    s["flight_time_s"] = p.flight_time_s;
+    s["max_bank_deg"] = radToDeg(p.max_bank_rad);
+    s["handover_time_s"] = p.handover_time_s;
+    s["final_leg_m"] = p.final_leg_m;
+    s["final_ground_speed_ms"] = p.final_ground_speed_ms;
+    s["final_ground_speed_kt"] = msToKnots(p.final_ground_speed_ms);
+    s["samples"] = p.samples.size();
+    s["verification_step_s"] = kVerifyStep;
+    s["max_chord_error_m"] = p.max_chord_error_m;
+    s["touchdown"] = {{"north_m", last.state.north},
+                      {"east_m", last.state.east},
+                      {"lat_deg", td.lat_deg},
+                      {"lon_deg", td.lon_deg},
+                      {"heading_deg", headingDeg(last.state.heading)}};
+    json schedule = json::array();
+    for (const auto& seg : o.search.schedule)
+      schedule.push_back({{"bank_deg", radToDeg(seg.bank_start)}, {"duration_s", seg.duration_s}});
+    s["schedule"] = schedule;
+  } else {
+    s["cost"] = nullptr;
+    s["flight_time_s"] = nullptr;
+    s["reason"] = o.reason;
+  }
+  return s;
+}
+
+void writePlanFiles(const std::string& dir, const PlanInputs& in, const PlanOutcome& outcome) {
+  namespace fs = std::filesystem;
+  const std::string csv = (fs::path(dir) / "plan.csv").string();
+  const std::string geojson = (fs::path(dir) / "plan.geojson").string();
+  json summary = planSummary(in, outcome);
+  AtomicFileSet files;
+  if (outcome.verified) {
+    files.add(csv, planCsv(outcome.plan, *in.site->frame, in.wind));
+    files.add(geojson, planGeoJson(outcome.plan, *in.site, summary));
+  } else {
+    removeIfExists(csv);
+    removeIfExists(geojson);
+  }
+  files.add((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+  files.commit();
+}
+
+}  // namespace dzbrief

@@ -1,0 +1,28 @@
+#pragma once
+// The safety rules for one piece of flown trajectory. The planner's propagator
+// and the verifier both apply them to every chunk between two samples.
+
+#include <string>
+
+#include "canopy/flight.h"
+#include "site/constraints.h"
+
+namespace dzbrief {
+
+class FlightCheck {
+ public:
+  FlightCheck(const ConstraintSet& constraints, const FlightSimulator& sim)
+      : constraints_(constraints), sim_(sim) {}
+
+  /// Empty if the chunk from-to is safe; otherwise what it breaks.
+  std::string violation(const FlightSample& from, const FlightSample& to) const;
+  bool ok(const FlightSample& from, const FlightSample& to) const { return violation(from, to).empty(); }
+
+  const ConstraintSet& constraints() const { return constraints_; }
+
+ private:
+  const ConstraintSet& constraints_;
+  const FlightSimulator& sim_;
+};
+
+}  // namespace dzbrief

@@ -1,0 +1,73 @@
+#include "planner/landing_planner.h"
+
+#include <cstdio>
+
+#include "core/diagnostics.h"
+#include "core/units.h"
+#include "planner/sst_planner.h"
+
+namespace dzbrief {
+
+bool isKnownMethod(const std::string& name) {
+  for (const char* m : kMethods)
+    if (name == m) return true;
+  return false;
+}
+
+namespace {
+std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c, d);
+  return buf;
+}
+}  // namespace
+
+PlanOutcome planLanding(const PlanInputs& in) {
+  if (!isKnownMethod(in.settings.method))
+    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-gate or sst)");
+  const Site& site = *in.site;
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site.final_approach);
+  ConstraintSet constraints(site);
+  FlightCheck check(constraints, sim);
+
+  const FlightState& s = in.start;
+  if (!constraints.insideWorkspace({s.north, s.east, s.h}))
+    throw InputError(site.file + ": " +
+                     fmt("the start (%.0f m N, %.0f m E, %.0f m) is outside the workspace or below the ground", s.north,
+                         s.east, s.h));
+  if (const SiteFeature* f = constraints.volumeHit({s.north, s.east, s.h}, {s.north, s.east, s.h}))
+    throw InputError(site.file + ": the start is inside no-fly volume " + std::to_string(f->index) + " '" +
+                     f->name + "'");
+  if (s.h <= site.final_approach.handover_m)
+    throw InputError(site.file + ": " + fmt("the start height (%.0f m) must be above the hand-over height (%.0f m)",
+                                           s.h, site.final_approach.handover_m));
+
+  PlanOutcome out;
+  out.volumes_checked = constraints.volumeCount();
+  const double airspeed = canopy.horizontalAirspeed(0.0);
+  const double wind = in.wind.maxSpeed();
+  if (wind >= airspeed) {
+    out.reason = fmt("the wind (%.1f kt, %.1f m/s) is at or above the canopy's airspeed (%.1f kt, %.1f m/s): "
+                     "it cannot fly forward into it",
+                     msToKnots(wind), wind, msToKnots(airspeed), airspeed);
+    return out;
+  }
+
+  SstOptions options;
+  options.gate = in.settings.method == "sst-gate";
+  out.search = runSst(in, sim, check, options);
+  if (!out.search.found) {
+    out.reason = "no solution reaching the landing area was found within the budget";
+    return out;
+  }
+  out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
+  if (!out.plan.verified) {
+    out.reason = "the planner's solution failed dense verification: " + out.plan.failure;
+    return out;
+  }
+  out.verified = true;
+  return out;
+}
+
+}  // namespace dzbrief

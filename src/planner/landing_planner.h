@@ -1,0 +1,31 @@
+#pragma once
+// The planning pipeline for one condition: check the inputs, search, and
+// verify the result densely. The one entry point the commands use.
+
+#include <string>
+
+#include "planner/plan_types.h"
+#include "planner/verifier.h"
+
+namespace dzbrief {
+
+/// Planning methods, selectable with --method.
+///   sst       the paper's method: plain SST, law flown step by step below the hand-over
+///   sst-gate  SST whose propagator flies the law from the hand-over crossing to touchdown
+const char* const kMethods[] = {"sst-gate", "sst"};
+bool isKnownMethod(const std::string& name);
+
+struct PlanOutcome {
+  bool verified = false;
+  std::string reason;  ///< why there is no safe plan
+  SearchResult search;
+  VerifiedPlan plan;
+  size_t volumes_checked = 0;
+};
+
+/// Throws InputError when the inputs themselves are wrong (a start outside the
+/// workspace or inside a volume, an unknown method). A condition that simply
+/// has no safe plan (e.g. wind at or above the airspeed) returns verified = false.
+PlanOutcome planLanding(const PlanInputs& in);
+
+}  // namespace dzbrief

@@ -1,0 +1,295 @@
+#include "planner/sst_planner.h"
+
+#include <ompl/base/Goal.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SpaceInformation.h>
+#include <ompl/control/StatePropagator.h>
+#include <ompl/control/planners/sst/SST.h>
+#include <ompl/control/spaces/RealVectorControlSpace.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "core/units.h"
+#include "planner/grid_nearest_neighbors.h"
+
+namespace dzbrief {
+
+namespace {
+
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+
+// State layout: position, heading, running cost and a flag the propagator
+// raises when the motion that produced the state broke a rule.
+enum StateIndex { kNorth, kEast, kH, kHeading, kCost, kViolation, kDimensions };
+
+double* values(ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+const double* values(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+
+FlightState toFlight(const ob::State* s) {
+  const double* v = values(s);
+  return {v[kNorth], v[kEast], v[kH], v[kHeading], v[kCost]};
+}
+
+void fromFlight(const FlightState& f, bool violation, ob::State* s) {
+  double* v = values(s);
+  v[kNorth] = f.north;
+  v[kEast] = f.east;
+  v[kH] = f.h;
+  v[kHeading] = f.heading;
+  v[kCost] = f.cost;
+  v[kViolation] = violation ? 1.0 : 0.0;
+}
+
+// Seeds derived from the user's seed, one per random stream.
+std::uint_fast32_t streamSeed(unsigned seed, unsigned stream) {
+  std::uint64_t x = (static_cast<std::uint64_t>(seed) << 8) + stream + 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<std::uint_fast32_t>((x ^ (x >> 31)) & 0x7FFFFFFF) | 1u;
+}
+
+// Samples positions uniformly in the workspace below the opening height.
+class FlightStateSampler : public ob::StateSampler {
+ public:
+  FlightStateSampler(const ob::StateSpace* space, const Workspace& ws, double top, unsigned seed)
+      : StateSampler(space), ws_(ws), top_(top) {
+    rng_.setLocalSeed(streamSeed(seed, 1));
+  }
+  void sampleUniform(ob::State* state) override {
+    FlightState f;
+    f.north = rng_.uniformReal(ws_.north_min, ws_.north_max);
+    f.east = rng_.uniformReal(ws_.east_min, ws_.east_max);
+    f.h = rng_.uniformReal(0.0, top_);
+    f.heading = rng_.uniformReal(-kPi, kPi);
+    fromFlight(f, false, state);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    FlightState f = toFlight(near);
+    f.north += rng_.uniformReal(-distance, distance);
+    f.east += rng_.uniformReal(-distance, distance);
+    f.h += rng_.uniformReal(-distance, distance);
+    fromFlight(f, false, state);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stddev) override {
+    FlightState f = toFlight(mean);
+    f.north += rng_.gaussian(0.0, stddev);
+    f.east += rng_.gaussian(0.0, stddev);
+    f.h += rng_.gaussian(0.0, stddev);
+    fromFlight(f, false, state);
+  }
+
+ private:
+  Workspace ws_;
+  double top_;
+};
+
+// Distance on (north, east, h) only: the paper's nearest-neighbour adaptation.
+class FlightStateSpace : public ob::RealVectorStateSpace {
+ public:
+  FlightStateSpace(const Workspace& ws, double top, unsigned seed)
+      : RealVectorStateSpace(kDimensions), ws_(ws), top_(top), seed_(seed) {
+    ob::RealVectorBounds b(kDimensions);
+    b.setLow(kNorth, ws.north_min);
+    b.setHigh(kNorth, ws.north_max);
+    b.setLow(kEast, ws.east_min);
+    b.setHigh(kEast, ws.east_max);
+    b.setLow(kH, 0.0);
+    b.setHigh(kH, ws.ceiling_m);
+    b.setLow(kHeading, -kPi);
+    b.setHigh(kHeading, kPi);
+    b.setLow(kCost, 0.0);
+    b.setHigh(kCost, 1e9);
+    b.setLow(kViolation, 0.0);
+    b.setHigh(kViolation, 1.0);
+    setBounds(b);
+  }
+  double distance(const ob::State* a, const ob::State* b) const override {
+    const double* u = values(a);
+    const double* v = values(b);
+    return std::sqrt((u[0] - v[0]) * (u[0] - v[0]) + (u[1] - v[1]) * (u[1] - v[1]) + (u[2] - v[2]) * (u[2] - v[2]));
+  }
+  ob::StateSamplerPtr allocDefaultStateSampler() const override {
+    return std::make_shared<FlightStateSampler>(this, ws_, top_, seed_);
+  }
+
+ private:
+  Workspace ws_;
+  double top_;
+  unsigned seed_;
+};
+
+class BankSampler : public oc::ControlSampler {
+ public:
+  BankSampler(const oc::ControlSpace* space, double max_bank, unsigned seed)
+      : ControlSampler(space), max_bank_(max_bank) {
+    rng_.setLocalSeed(streamSeed(seed, 2));
+  }
+  void sample(oc::Control* control) override {
+    control->as<oc::RealVectorControlSpace::ControlType>()->values[0] = rng_.uniformReal(-max_bank_, max_bank_);
+  }
+
+ private:
+  double max_bank_;
+};
+
+// Flies one propagation step with the simulator and raises the violation flag
+// if any chunk of the swept motion breaks a rule. A touchdown inside the
+// landing area is absorbing: further steps leave it unchanged.
+class FlightPropagator : public oc::StatePropagator {
+ public:
+  FlightPropagator(const oc::SpaceInformationPtr& si, const FlightSimulator& sim, const FlightCheck& check,
+                   const SstOptions& options)
+      : StatePropagator(si), sim_(sim), check_(check), options_(options) {}
+
+  void propagate(const ob::State* from, const oc::Control* control, double duration,
+                 ob::State* result) const override {
+    const double* v = values(from);
+    FlightState start = toFlight(from);
+    if (v[kViolation] != 0.0 || start.h <= 0.0) {
+      si_->copyState(result, from);
+      return;
+    }
+    double bank = control->as<oc::RealVectorControlSpace::ControlType>()->values[0];
+    FlightState end = start;
+    bool violated = false;
+    sim_.fly(start, {{bank, bank, duration}}, options_.check_chunk_s, options_.gate,
+             [&](const FlightSample& a, const FlightSample& b) {
+               end = b.state;
+               if (check_.ok(a, b)) return true;
+               violated = true;
+               return false;
+             });
+    fromFlight(end, violated, result);
+  }
+  bool canPropagateBackward() const override { return false; }
+
+ private:
+  const FlightSimulator& sim_;
+  const FlightCheck& check_;
+  SstOptions options_;
+};
+
+class NoViolation : public ob::StateValidityChecker {
+ public:
+  using StateValidityChecker::StateValidityChecker;
+  bool isValid(const ob::State* s) const override { return values(s)[kViolation] == 0.0; }
+};
+
+// The landing area at or below the goal height. Distance is zero inside, so
+// OMPL's strict "distance < threshold" test holds with a tiny threshold.
+class LandingGoal : public ob::GoalRegion {
+ public:
+  LandingGoal(const ob::SpaceInformationPtr& si, const ConstraintSet& constraints, double goal_h)
+      : GoalRegion(si), constraints_(constraints), goal_h_(goal_h) {
+    setThreshold(1e-9);
+  }
+  double distanceGoal(const ob::State* s) const override {
+    const double* v = values(s);
+    return constraints_.distanceToLandingArea(v[kNorth], v[kEast]) + std::max(0.0, v[kH] - goal_h_);
+  }
+
+ private:
+  const ConstraintSet& constraints_;
+  double goal_h_;
+};
+
+// Cost = integral of bank^2 dt, read off the running total in the states.
+class BankEffortObjective : public ob::OptimizationObjective {
+ public:
+  explicit BankEffortObjective(const ob::SpaceInformationPtr& si) : OptimizationObjective(si) {
+    description_ = "integral of bank^2 dt";
+  }
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* a, const ob::State* b) const override {
+    return ob::Cost(values(b)[kCost] - values(a)[kCost]);
+  }
+  bool isSatisfied(ob::Cost) const override { return false; }  // keep improving until the budget ends
+};
+
+// SST with every random stream seeded from the plan's seed and a
+// deterministic nearest-neighbour structure.
+class SeededSst : public oc::SST {
+ public:
+  SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m) : SST(si) {
+    rng_.setLocalSeed(streamSeed(seed, 3));
+    auto key = [](Motion* const& m) {
+      const double* v = values(m->state_);
+      return std::array<double, 3>{v[kNorth], v[kEast], v[kH]};
+    };
+    nn_ = std::make_shared<GridNearestNeighbors<Motion*>>(key, cell_m);
+    witnesses_ = std::make_shared<GridNearestNeighbors<Motion*>>(key, cell_m);
+  }
+  size_t treeSize() const { return nn_->size(); }
+};
+
+}  // namespace
+
+SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const FlightCheck& check,
+                    const SstOptions& options) {
+  const PlannerSettings& cfg = in.settings;
+  const Workspace& ws = check.constraints().workspace();
+  auto space = std::make_shared<FlightStateSpace>(ws, in.start.h, cfg.seed);
+  auto controls = std::make_shared<oc::RealVectorControlSpace>(space, 1);
+  ob::RealVectorBounds cb(1);
+  cb.setLow(-in.canopy.max_bank_rad);
+  cb.setHigh(in.canopy.max_bank_rad);
+  controls->setBounds(cb);
+  const double max_bank = in.canopy.max_bank_rad;
+  const unsigned seed = cfg.seed;
+  controls->setControlSamplerAllocator(
+      [max_bank, seed](const oc::ControlSpace* cs) { return std::make_shared<BankSampler>(cs, max_bank, seed); });
+
+  auto si = std::make_shared<oc::SpaceInformation>(space, controls);
+  si->setStateValidityChecker(std::make_shared<NoViolation>(si));
+  si->setStatePropagator(std::make_shared<FlightPropagator>(si, sim, check, options));
+  si->setPropagationStepSize(cfg.step_s);
+  si->setMinMaxControlDuration(cfg.min_steps, cfg.max_steps);
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space);
+  fromFlight(in.start, false, start.get());
+  pdef->addStartState(start);
+  pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim.rules().goal_height_m));
+  pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
+
+  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m));
+  planner->setSelectionRadius(cfg.selection_radius_m);
+  planner->setPruningRadius(cfg.pruning_radius_m);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  SearchResult out;
+  // SST polls the condition once per iteration, so counting polls counts iterations.
+  unsigned polls = 0;
+  const unsigned limit = cfg.iterations;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(cfg.time_s));
+  ob::PlannerTerminationCondition ptc([&polls, limit, deadline] {
+    ++polls;
+    return limit > 0 ? polls > limit : std::chrono::steady_clock::now() >= deadline;
+  });
+  ob::PlannerStatus status = planner->solve(ptc);
+  out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.iterations = polls > 0 ? polls - 1 : 0;
+  out.tree_states = planner->treeSize();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) return out;
+
+  auto& path = static_cast<oc::PathControl&>(*pdef->getSolutionPath());
+  for (size_t i = 0; i < path.getControlCount(); ++i) {
+    double bank = path.getControl(i)->as<oc::RealVectorControlSpace::ControlType>()->values[0];
+    out.schedule.push_back({bank, bank, path.getControlDuration(i)});
+  }
+  out.cost = values(path.getState(path.getStateCount() - 1))[kCost];
+  out.found = true;
+  return out;
+}
+
+}  // namespace dzbrief

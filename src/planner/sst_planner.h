@@ -1,0 +1,25 @@
+#pragma once
+// OMPL 1.5.2 control::SST with the paper's adaptations (Fainkich et al., Sec. IV):
+// cost = integral of bank^2 carried in the state, nearest neighbour on
+// (north, east, h) only, sampled bank held for min..max steps, the final-approach
+// law replacing the sampled bank below the hand-over height, and every motion
+// checked along its sweep.
+
+#include "planner/flight_check.h"
+#include "planner/plan_types.h"
+
+namespace dzbrief {
+
+struct SstOptions {
+  /// Fly the final-approach law from the hand-over crossing to touchdown within
+  /// the propagation step that crosses it ("sst-gate"); otherwise the tree
+  /// grows through the final approach one step at a time as in the paper ("sst").
+  bool gate = true;
+  double check_chunk_s = 0.25;  ///< sweep-check granularity inside the tree
+};
+
+/// Runs SST on the inputs. Deterministic for a seed and an iteration limit.
+SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const FlightCheck& check,
+                    const SstOptions& options);
+
+}  // namespace dzbrief

@@ -1,0 +1,43 @@
+#pragma once
+// Everything a flight must respect at a site, in one place: the no-fly volumes,
+// the workspace and the landing areas. Planner and verifier share it.
+
+#include <string>
+#include <vector>
+
+#include "site/site.h"
+#include "site/volumes.h"
+
+namespace dzbrief {
+
+class ConstraintSet {
+ public:
+  /// Keeps references into `site`, which must outlive this object.
+  explicit ConstraintSet(const Site& site);
+
+  /// The no-fly feature the straight segment a-b touches, or nullptr.
+  const SiteFeature* volumeHit(const Point3& a, const Point3& b) const;
+  bool insideWorkspace(const Point3& p) const;
+  /// Is the swept segment inside the workspace and clear of every volume?
+  bool segmentClear(const Point3& a, const Point3& b) const {
+    return insideWorkspace(b) && insideWorkspace(a) && !volumeHit(a, b);
+  }
+  /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
+  const SiteFeature* landingAreaAt(double north, double east) const;
+  /// Horizontal distance to the nearest landing area (0 inside).
+  double distanceToLandingArea(double north, double east) const;
+
+  size_t volumeCount() const { return volumes_.size(); }
+  const Workspace& workspace() const { return site_.workspace; }
+
+ private:
+  struct Volume {
+    PrismVolume prism;
+    const SiteFeature* feature;
+  };
+  const Site& site_;
+  std::vector<Volume> volumes_;
+  std::vector<const SiteFeature*> landing_;
+};
+
+}  // namespace dzbrief

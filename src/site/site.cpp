@@ -1,0 +1,276 @@
+#include "site/site.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "core/json_reader.h"
+#include "core/units.h"
+
+namespace dzbrief {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+void readCanopy(JsonObject& o, CanopyParams& c, DiagnosticList& diags) {
+  if (auto v = o.string("name")) c.name = *v;
+  if (auto v = o.speed("airspeed")) c.airspeed_ms = *v;
+  if (auto v = o.number("glide_ratio")) c.glide_ratio = *v;
+  if (auto v = o.number("max_bank_deg")) c.max_bank_rad = degToRad(*v);
+  o.rejectUnknownKeys();
+  if (!(c.airspeed_ms > 0.0)) diags.error("\"canopy.airspeed\" must be positive");
+  if (!(c.glide_ratio > 0.0 && c.glide_ratio < 20.0)) diags.error("\"canopy.glide_ratio\" must be between 0 and 20");
+  if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < degToRad(80.0)))
+    diags.error("\"canopy.max_bank_deg\" must be between 0 and 80");
+}
+
+}  // namespace
+
+std::optional<WindVector> readWindObject(JsonObject& o, DiagnosticList& diags) {
+  auto from = o.number("from_deg");
+  auto speed = o.speed("speed");
+  auto north = o.number("north_ms");
+  auto east = o.number("east_ms");
+  o.rejectUnknownKeys();
+  if ((from || speed) && (north || east)) {
+    diags.error("\"" + o.where() + "\": give from_deg and speed, or north_ms and east_ms, not both");
+    return std::nullopt;
+  }
+  if (from || speed) {
+    if (!from || !speed) {
+      diags.error("\"" + o.where() + "\": from_deg and speed_* go together");
+      return std::nullopt;
+    }
+    if (*speed < 0) {
+      diags.error("\"" + o.where() + ".speed\" must not be negative");
+      return std::nullopt;
+    }
+    return WindVector::fromDirection(degToRad(*from), *speed);
+  }
+  return WindVector{north.value_or(0.0), east.value_or(0.0)};
+}
+
+FlightState Site::openingState(const WindProfile& wind) const {
+  FlightState s;
+  s.h = opening.height_m;
+  if (opening.kind == OpeningSpec::Kind::kFixed) {
+    s.north = opening.position.north;
+    s.east = opening.position.east;
+    s.heading = opening.heading_rad;
+    return s;
+  }
+  // Upwind of the target, heading into the wind (the jump run's direction).
+  WindVector surface = wind.surface();
+  double into = surface.speed() > 0.05 ? surface.fromRad() : final_approach.calm_heading_rad;
+  LocalPoint target = landingTarget();
+  s.north = target.north + opening.upwind_distance_m * std::cos(into);
+  s.east = target.east + opening.upwind_distance_m * std::sin(into);
+  s.heading = wrapPi(into);
+  return s;
+}
+
+LocalPoint Site::landingTarget() const {
+  for (const auto& f : map.features)
+    if (f.kind == FeatureKind::kLandingArea) {
+      Point2 c = f.drawn.centroid();
+      return {c.y(), c.x()};
+    }
+  return {};
+}
+
+size_t Site::noFlyCount() const {
+  size_t n = 0;
+  for (const auto& f : map.features) n += f.kind == FeatureKind::kNoFly;
+  return n;
+}
+
+std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
+  DiagnosticList diags(path);
+  auto site = std::make_unique<Site>();
+  site->file = path;
+  auto doc = readJsonFile(path, diags);
+  if (!doc) {
+    out.append(diags);
+    return nullptr;
+  }
+  JsonObject root(*doc, "", diags);
+  if (!root.valid()) {
+    out.append(diags);
+    return nullptr;
+  }
+  if (auto v = root.string("name", true)) site->name = *v;
+  if (site->name.empty() && root.has("name")) diags.error("\"name\" must not be empty");
+  auto map = root.string("map", true);
+  if (map) site->map_path = (fs::path(path).parent_path() / *map).lexically_normal().string();
+
+  if (auto o = root.object("origin", true)) {
+    auto lat = o->number("lat_deg", true);
+    auto lon = o->number("lon_deg", true);
+    o->rejectUnknownKeys();
+    if (lat && lon) site->origin = {*lat, *lon};
+    if (lat && std::abs(*lat) > 89.0) diags.error("\"origin.lat_deg\" must be within +-89");
+    if (lon && std::abs(*lon) > 180.0) diags.error("\"origin.lon_deg\" must be within +-180");
+  }
+  if (auto e = root.length("field_elevation")) site->field_elevation_m = *e;
+
+  if (diags.hasErrors()) {
+    out.append(diags);
+    return nullptr;
+  }
+  site->frame = std::make_unique<LocalFrame>(site->origin);
+
+  std::optional<JsonObject> opening = root.object("opening", true);
+  if (opening) {
+    auto rule = opening->string("rule");
+    if (auto h = opening->length("height", true)) site->opening.height_m = *h;
+    if (rule) {
+      if (*rule != "upwind") diags.error("\"opening.rule\" must be \"upwind\" (or leave it out for a fixed point)");
+      site->opening.kind = OpeningSpec::Kind::kUpwind;
+      if (auto d = opening->length("distance", true)) site->opening.upwind_distance_m = *d;
+    } else {
+      auto north = opening->number("north_m");
+      auto east = opening->number("east_m");
+      auto lat = opening->number("lat_deg");
+      auto lon = opening->number("lon_deg");
+      if ((north || east) && (lat || lon)) {
+        diags.error("\"opening\": give north_m/east_m or lat_deg/lon_deg, not both");
+      } else if (lat && lon) {
+        site->opening.position = site->frame->toLocal({*lat, *lon});
+      } else if (north && east) {
+        site->opening.position = {*north, *east};
+      } else {
+        diags.error("\"opening\" needs north_m and east_m, lat_deg and lon_deg, or \"rule\": \"upwind\"");
+      }
+      if (auto hdg = opening->number("heading_deg", true)) site->opening.heading_rad = wrapPi(degToRad(*hdg));
+    }
+    opening->rejectUnknownKeys();
+    if (!(site->opening.height_m > 0.0)) diags.error("\"opening.height\" must be above the landing area");
+  }
+
+  if (auto c = root.object("canopy")) readCanopy(*c, site->canopy, diags);
+  if (auto w = root.object("wind"))
+    if (auto v = readWindObject(*w, diags)) site->wind = WindProfile(*v);
+
+  if (auto w = root.object("workspace")) {
+    Workspace& ws = site->workspace;
+    if (auto half = w->length("half_width")) {
+      ws = {-*half, *half, -*half, *half, ws.ceiling_m};
+    }
+    if (auto v = w->number("north_min_m")) ws.north_min = *v;
+    if (auto v = w->number("north_max_m")) ws.north_max = *v;
+    if (auto v = w->number("east_min_m")) ws.east_min = *v;
+    if (auto v = w->number("east_max_m")) ws.east_max = *v;
+    if (auto v = w->length("ceiling")) ws.ceiling_m = *v;
+    w->rejectUnknownKeys();
+    if (!(ws.north_min < ws.north_max && ws.east_min < ws.east_max))
+      diags.error("\"workspace\": each minimum must be below its maximum");
+    if (!(ws.ceiling_m > 0.0)) diags.error("\"workspace.ceiling\" must be positive");
+  }
+
+  if (auto f = root.object("final_approach")) {
+    FinalApproachRules& r = site->final_approach;
+    if (auto v = f->length("handover")) r.handover_m = *v;
+    if (auto v = f->length("final")) r.final_m = *v;
+    if (auto v = f->number("gain")) r.gain = *v;
+    if (auto v = f->number("heading_tolerance_deg")) r.heading_tolerance_rad = degToRad(*v);
+    if (auto v = f->number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
+    if (auto v = f->length("goal_height")) r.goal_height_m = *v;
+    if (auto v = f->number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
+    f->rejectUnknownKeys();
+    if (!(r.final_m > 0.0 && r.final_m <= r.handover_m))
+      diags.error("\"final_approach\": final must be positive and not above handover");
+    if (!(r.gain > 0.0 && r.gain <= 5.0)) diags.error("\"final_approach.gain\" must be between 0 and 5");
+    if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
+  }
+
+  if (auto p = root.object("planner")) {
+    PlannerSettings& s = site->planner;
+    if (auto v = p->string("method")) s.method = *v;
+    if (auto v = p->number("time_s")) s.time_s = *v;
+    if (auto v = p->count("iterations")) s.iterations = *v;
+    if (auto v = p->count("seed")) s.seed = *v;
+    if (auto v = p->number("step_s")) s.step_s = *v;
+    if (auto v = p->count("min_steps")) s.min_steps = *v;
+    if (auto v = p->count("max_steps")) s.max_steps = *v;
+    if (auto v = p->length("selection_radius")) s.selection_radius_m = *v;
+    if (auto v = p->length("pruning_radius")) s.pruning_radius_m = *v;
+    p->rejectUnknownKeys();
+    if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
+    if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps))
+      diags.error("\"planner\": need 1 <= min_steps <= max_steps");
+  }
+  if (auto v = root.string("alternate")) site->alternate = *v;
+  root.rejectUnknownKeys();
+
+  if (site->opening.height_m > site->workspace.ceiling_m)
+    diags.error("the opening height (" + fmt(site->opening.height_m) + " m) is above the workspace ceiling (" +
+                fmt(site->workspace.ceiling_m) + " m)");
+
+  if (map && !diags.hasErrors()) {
+    site->map = loadSiteMap(site->map_path, *site->frame, diags);
+    if (!diags.hasErrors()) checkSiteConsistency(*site, diags);
+  }
+  out.append(diags);
+  if (out.hasErrors()) return nullptr;
+  return site;
+}
+
+std::unique_ptr<Site> loadSiteOrThrow(const std::string& path) {
+  DiagnosticList diags(path);
+  auto site = loadSite(path, diags);
+  if (!site) throw InputError(diags);
+  for (const auto& d : diags.items())
+    if (d.severity == Diagnostic::Severity::kWarning) std::fprintf(stderr, "%s\n", d.str().c_str());
+  return site;
+}
+
+void checkSiteConsistency(const Site& site, DiagnosticList& diags) {
+  DiagnosticList local(site.map_path);
+  const SiteFeature* landing = nullptr;
+  for (const auto& f : site.map.features)
+    if (f.kind == FeatureKind::kLandingArea && !landing) landing = &f;
+  if (!landing) local.error("no landing area: add a feature with \"kind\": \"landing_area\"");
+
+  const Workspace& ws = site.workspace;
+  for (const auto& f : site.map.features) {
+    const CGAL::Bbox_2& b = f.area.bbox();
+    // "Far" outside: more than the workspace's own size away.
+    double margin = std::max(ws.north_max - ws.north_min, ws.east_max - ws.east_min);
+    if (b.xmin() > ws.east_max + margin || b.xmax() < ws.east_min - margin || b.ymin() > ws.north_max + margin ||
+        b.ymax() < ws.north_min - margin)
+      local.error("lies far outside the workspace (is the origin or the map right?)", f.index, f.name);
+    if (f.kind == FeatureKind::kLandingArea) {
+      if (b.xmin() < ws.east_min || b.xmax() > ws.east_max || b.ymin() < ws.north_min || b.ymax() > ws.north_max)
+        local.error("landing area extends outside the workspace", f.index, f.name);
+      continue;
+    }
+    if (!landing || f.band.floor_m > site.final_approach.goal_height_m) continue;
+    // A no-fly volume at the ground that covers the whole landing area leaves nowhere to land.
+    Point2 c = landing->drawn.centroid();
+    if (f.area.contains(c.y(), c.x()))
+      local.error("covers the landing area '" + landing->name + "' at the ground", f.index, f.name);
+  }
+  diags.append(local);
+
+  DiagnosticList own(site.file);
+  if (site.opening.kind == OpeningSpec::Kind::kFixed) {
+    FlightState s = site.openingState(site.wind);
+    if (!ws.contains(s.north, s.east, s.h))
+      own.error("the opening point (" + fmt(s.north) + " m N, " + fmt(s.east) + " m E, " + fmt(s.h) +
+                " m) is outside the workspace");
+    for (const auto& f : site.map.features)
+      if (f.kind == FeatureKind::kNoFly && f.band.contains(s.h) && f.area.contains(s.north, s.east))
+        own.error("the opening point is inside no-fly volume " + std::to_string(f.index) + " '" + f.name + "'");
+  }
+  diags.append(own);
+}
+
+}  // namespace dzbrief
