@@ -1,2 +1,179 @@
+// The dzbrief command line end to end: real files in, real files out.
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "site/geo_frame.h"
+#include "test_util.h"
+
+using dzbrief::testing::readAll;
+using dzbrief::testing::ScratchDir;
+using dzbrief::testing::sourcePath;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int status;
+  std::string err;
+};
+
+CommandResult runDzbrief(const std::string& args) {
+  ScratchDir logs;
+  std::string cmd = std::string(DZBRIEF_EXE) + " " + args + " >" + logs.file("out") + " 2>" + logs.file("err");
+  int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readAll(logs.file("out")) + readAll(logs.file("err"))};
+}
+
+const std::string kSample = sourcePath("sites/paper-sample.json");
+
+std::vector<std::vector<double>> csvRows(const std::string& text, std::string& header) {
+  std::istringstream in(text);
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(Cli, PlansTheSampleEndToEnd) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("plan --site " + kSample + " --out " + out.path() + " --seed 1 --iterations 3000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string header;
+  auto rows = csvRows(readAll(out.file("plan.csv")), header);
+  EXPECT_EQ(header.rfind("t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,cost", 0), 0u) << header;
+  ASSERT_GT(rows.size(), 100u);
+  dzbrief::LocalFrame frame({32.7767, 35.0231});
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    ASSERT_GE(row.size(), 9u);
+    if (i > 0) EXPECT_LE(row[0] - rows[i - 1][0], 0.1 + 1e-9);
+    EXPECT_LE(std::abs(row[5]), 30.0 + 1e-6);
+    if (i % 50 == 0) {  // lat/lon agree with GDAL's transform of north/east
+      dzbrief::LocalPoint p = frame.toLocal({row[6], row[7]});
+      EXPECT_NEAR(p.north, row[1], 0.01);
+      EXPECT_NEAR(p.east, row[2], 0.01);
+    }
+  }
+  EXPECT_DOUBLE_EQ(rows.front()[1], -1500.0);
+  EXPECT_DOUBLE_EQ(rows.back()[3], 0.0);
+  auto summary = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_TRUE(summary["solved"].get<bool>());
+  EXPECT_TRUE(summary["verified"].get<bool>());
+  EXPECT_EQ(summary["seed"], 1);
+  EXPECT_EQ(summary["iterations"], 3000);
+  EXPECT_EQ(summary["method"], "sst-gate");
+  EXPECT_NEAR(summary["cost"].get<double>(), rows.back()[8], 1e-5);
+  EXPECT_NEAR(summary["wind"]["from_deg"].get<double>(), 45.0, 1e-9);
+  for (const char* key : {"flight_time_s", "planning_time_s", "site", "start", "canopy"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  auto geo = nlohmann::json::parse(readAll(out.file("plan.geojson")));
+  auto& coords = geo["features"][0]["geometry"]["coordinates"];
+  EXPECT_EQ(geo["features"][0]["geometry"]["type"], "LineString");
+  EXPECT_EQ(coords.size(), rows.size());
+  EXPECT_NEAR(coords[0][2].get<double>(), 1000.0, 1e-6);
+}
+
+TEST(Cli, SameSeedAndIterationsGiveAByteIdenticalPlan) {
+  ScratchDir a, b;
+  ASSERT_EQ(runDzbrief("plan --site " + kSample + " --out " + a.path() + " --seed 7 --iterations 2000").status, 0);
+  ASSERT_EQ(runDzbrief("plan --site " + kSample + " --out " + b.path() + " --seed 7 --iterations 2000").status, 0);
+  EXPECT_EQ(readAll(a.file("plan.csv")), readAll(b.file("plan.csv")));
+}
+
+TEST(Cli, FlagsOverrideTheSite) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("plan --site " + kSample + " --out " + out.path() +
+                  " --iterations 3000 --wind-from 270 --wind-speed 8kt --speed 15 --glide 3 --start -1000,0,900,90");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_NEAR(s["wind"]["from_deg"].get<double>(), 270.0, 1e-9);
+  EXPECT_NEAR(s["wind"]["speed_kt"].get<double>(), 8.0, 1e-9);
+  EXPECT_NEAR(s["canopy"]["airspeed_ms"].get<double>(), 15.0, 1e-12);
+  EXPECT_NEAR(s["start"]["heading_deg"].get<double>(), 90.0, 1e-9);
+  EXPECT_NEAR(s["start"]["h_m"].get<double>(), 900.0, 1e-9);
+}
+
+TEST(Cli, NoSafePlanWritesOnlyTheSummaryWithTheReason) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("plan --site " + kSample + " --out " + out.path() + " --iterations 100 --wind-from 0 --wind-speed 40kt");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_FALSE(fs::exists(out.file("plan.csv")));
+  EXPECT_FALSE(fs::exists(out.file("plan.geojson")));
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_FALSE(s["verified"].get<bool>());
+  EXPECT_NE(s["reason"].get<std::string>().find("airspeed"), std::string::npos);
+}
+
+TEST(Cli, BadFlagsAndValuesAreClearErrors) {
+  ScratchDir out;
+  const std::string base = "plan --site " + kSample + " --out " + out.path() + " ";
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {base + "--bogus 1", "unknown option --bogus"},
+      {base + "--seed", "--seed needs a value"},
+      {base + "--seed -3", "--seed: \"-3\" is not a whole number"},
+      {base + "--time 1 --iterations 10", "give --time or --iterations, not both"},
+      {base + "--time nan", "--time: \"nan\" is not a finite number"},
+      {base + "--time 0", "--time: must be more than 0"},
+      {base + "--wind-from 90", "--wind-from and --wind-speed go together"},
+      {base + "--wind-from 90 --wind-speed 10", "needs a unit"},
+      {base + "--wind-from 400 --wind-speed 10kt", "compass direction"},
+      {base + "--start 1,2,3", "expected 4 comma-separated numbers, got 3"},
+      {base + "--start 0,0,200,0", "inside no-fly volume 1"},
+      {base + "--start -1000,0,-20,0", "below the ground"},
+      {base + "--method rrt", "unknown method \"rrt\""},
+      {base + "--speed -1", "--speed: the airspeed must be"},
+      {"plan --out " + out.path(), "--site SITE.json is required"},
+      {"plan --site " + kSample, "--out DIR is required"},
+      {"plan --site /nonexistent/site.json --out " + out.path(), "/nonexistent/site.json: cannot read"},
+      {"fly", "unknown command \"fly\""},
+      {"plan --site " + kSample + " --out /proc/version/plans", "cannot create the directory"},
+  };
+  for (const auto& c : cases) {
+    CommandResult r = runDzbrief(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\nexpected: " << c.message << "\ngot: " << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(out.path()));  // nothing written for bad input
+}
+
+TEST(Cli, UnwritableOutputIsABadInputAndWritesNothing) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root can write anywhere";
+  ScratchDir dir;
+  fs::create_directory(dir.file("locked"));
+  fs::permissions(dir.file("locked"), fs::perms::owner_read | fs::perms::owner_exec);
+  CommandResult r = runDzbrief("plan --site " + kSample + " --out " + dir.file("locked") + " --iterations 100");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not writable"), std::string::npos) << r.err;
+}
+
+TEST(Cli, OutputPathThatIsAFileIsABadInput) {
+  ScratchDir dir;
+  std::string file = dir.write("taken", "x");
+  CommandResult r = runDzbrief("plan --site " + kSample + " --out " + file + " --iterations 100");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("exists and is not a directory"), std::string::npos) << r.err;
+}
+
+TEST(Cli, HelpDocumentsTheExitCodes) {
+  CommandResult r = runDzbrief("plan --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.err.find("exit status"), std::string::npos);
+  EXPECT_NE(r.err.find("--wind-speed"), std::string::npos);
+}

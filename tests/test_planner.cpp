@@ -1,2 +1,123 @@
+// The SST planner and the dense verifier, on the paper's sample problem.
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+
+#include <cmath>
+
+#include "core/units.h"
+#include "planner/landing_planner.h"
+#include "planner/verifier.h"
+#include "site/constraints.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::sourcePath;
+
+namespace {
+
+class PaperSample : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+    in_.site = site_.get();
+    in_.canopy = site_->canopy;
+    in_.wind = site_->wind;
+    in_.start = site_->openingState(site_->wind);
+    in_.settings = site_->planner;
+    in_.settings.iterations = 3000;
+  }
+  std::unique_ptr<Site> site_;
+  PlanInputs in_;
+};
+
+// Flies a schedule through the verifier with the sample's rules.
+VerifiedPlan fly(const PlanInputs& in, const BankSchedule& schedule) {
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, in.site->final_approach);
+  ConstraintSet constraints(*in.site);
+  FlightCheck check(constraints, sim);
+  return verifyPlan(sim, check, in.start, schedule);
+}
+
+}  // namespace
+
+TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
+  for (const char* method : kMethods) {
+    in_.settings.method = method;
+    in_.settings.iterations = std::string(method) == "sst" ? 20000 : 3000;
+    PlanOutcome o = planLanding(in_);
+    ASSERT_TRUE(o.search.found) << method;
+    ASSERT_TRUE(o.verified) << method << ": " << o.reason;
+    EXPECT_EQ(o.search.iterations, in_.settings.iterations);
+    const VerifiedPlan& p = o.plan;
+    // The verifier's cost and the tree's agree (both integrate bank^2).
+    EXPECT_NEAR(p.cost, o.search.cost, 0.05 * o.search.cost) << method;
+    EXPECT_GT(p.cost, 0.0);
+    EXPECT_LE(p.max_bank_rad, degToRad(30) + 1e-9);
+    EXPECT_DOUBLE_EQ(p.samples.back().state.h, 0.0);
+    EXPECT_LE(std::abs(p.samples.back().state.north), 200.0);
+    EXPECT_LE(std::abs(p.samples.back().state.east), 200.0);
+    for (size_t i = 1; i < p.samples.size(); ++i) ASSERT_LE(p.samples[i].t - p.samples[i - 1].t, 0.1 + 1e-9);
+    EXPECT_LT(p.max_chord_error_m, 0.05);
+  }
+}
+
+TEST_F(PaperSample, ASeedGivesTheSamePlan) {
+  PlanOutcome a = planLanding(in_);
+  PlanOutcome b = planLanding(in_);
+  ASSERT_TRUE(a.verified);
+  ASSERT_EQ(a.search.schedule.size(), b.search.schedule.size());
+  for (size_t i = 0; i < a.search.schedule.size(); ++i) {
+    EXPECT_EQ(a.search.schedule[i].bank_start, b.search.schedule[i].bank_start);
+    EXPECT_EQ(a.search.schedule[i].duration_s, b.search.schedule[i].duration_s);
+  }
+  in_.settings.seed = 2;
+  PlanOutcome c = planLanding(in_);
+  EXPECT_NE(a.plan.cost, c.plan.cost);
+}
+
+TEST_F(PaperSample, VerifierRejectsFlyingThroughTheBand) {
+  in_.start = {-400, 0, 320, 0.0, 0};  // straight north: over the area at about 240 m
+  VerifiedPlan p = fly(in_, {{0.0, 0.0, 200.0}});
+  EXPECT_FALSE(p.verified);
+  EXPECT_NE(p.failure.find("no-fly volume 1"), std::string::npos) << p.failure;
+}
+
+TEST_F(PaperSample, VerifierRejectsLandingOutsideTheArea) {
+  in_.start = {-1400, -1400, 400, degToRad(45), 0};
+  VerifiedPlan p = fly(in_, {{0.0, 0.0, 200.0}});
+  EXPECT_FALSE(p.verified);
+  EXPECT_NE(p.failure.find("outside the landing area"), std::string::npos) << p.failure;
+}
+
+TEST_F(PaperSample, VerifierRejectsAScheduleThatNeverReachesTheHandover) {
+  VerifiedPlan p = fly(in_, {{0.0, 0.0, 10.0}});
+  EXPECT_FALSE(p.verified);
+  EXPECT_NE(p.failure.find("above the hand-over"), std::string::npos) << p.failure;
+}
+
+TEST_F(PaperSample, VerifierRejectsLeavingTheWorkspace) {
+  in_.start = {1400, 0, 1000, 0, 0};  // heading north, 100 m from the edge
+  VerifiedPlan p = fly(in_, {{0.0, 0.0, 100.0}});
+  EXPECT_FALSE(p.verified);
+  EXPECT_NE(p.failure.find("leaves the workspace"), std::string::npos) << p.failure;
+}
+
+TEST_F(PaperSample, WindAtTheAirspeedHasNoSafePlan) {
+  in_.wind = WindProfile(WindVector::fromDirection(degToRad(270), 19.0));
+  PlanOutcome o = planLanding(in_);
+  EXPECT_FALSE(o.verified);
+  EXPECT_NE(o.reason.find("at or above the canopy's airspeed"), std::string::npos) << o.reason;
+}
+
+TEST_F(PaperSample, StartsInsideAVolumeOrUnderGroundAreInputErrors) {
+  in_.start = {0, 0, 200, 0, 0};
+  EXPECT_THROW(planLanding(in_), InputError);
+  in_.start = {-1000, 0, -5, 0, 0};
+  EXPECT_THROW(planLanding(in_), InputError);
+  in_.start = {-1000, 0, std::nan(""), 0, 0};
+  EXPECT_THROW(planLanding(in_), InputError);
+  in_.start = site_->openingState(site_->wind);
+  in_.settings.method = "rrt";
+  EXPECT_THROW(planLanding(in_), InputError);
+}

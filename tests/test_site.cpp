@@ -1,2 +1,217 @@
+// Site files and maps: GDAL reading real GeoJSON, the local frame, and every
+// kind of bad input named with its file, feature and problem.
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/units.h"
+#include "site/constraints.h"
+#include "site/geo_frame.h"
+#include "site/site.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::ScratchDir;
+using dzbrief::testing::sourcePath;
+
+namespace {
+
+const GeoPoint kOrigin{32.7767, 35.0231};
+
+// A GeoJSON ring around a local rectangle (metres), approximately converted.
+std::string ring(double n0, double e0, double n1, double e1) {
+  auto ll = [](double n, double e) {
+    std::ostringstream o;
+    o.precision(12);
+    o << "[" << kOrigin.lon_deg + e / (111320.0 * std::cos(degToRad(kOrigin.lat_deg))) << ", "
+      << kOrigin.lat_deg + n / 110950.0 << "]";
+    return o.str();
+  };
+  return "[[" + ll(n0, e0) + ", " + ll(n0, e1) + ", " + ll(n1, e1) + ", " + ll(n1, e0) + ", " + ll(n0, e0) + "]]";
+}
+
+std::string feature(const std::string& props, const std::string& coords, const std::string& type = "Polygon") {
+  return R"({"type": "Feature", "properties": {)" + props + R"(}, "geometry": {"type": ")" + type +
+         R"(", "coordinates": )" + coords + "}}";
+}
+
+std::string collection(const std::vector<std::string>& features, const std::string& extra = "") {
+  std::string s = R"({"type": "FeatureCollection", )" + extra + R"("features": [)";
+  for (size_t i = 0; i < features.size(); ++i) s += (i ? ", " : "") + features[i];
+  return s + "]}";
+}
+
+const std::string kLanding = feature(R"("name": "LZ", "kind": "landing_area")", ring(-100, -100, 100, 100));
+const std::string kBand = feature(R"("name": "Band", "kind": "no_fly", "floor_m": 150, "ceiling_m": 300)",
+                                  ring(-100, -100, 100, 100));
+
+std::string siteJson(const std::string& extra = "",
+                     const std::string& opening = R"({"north_m": -800, "east_m": 0, "height_m": 1000, "heading_deg": 0})") {
+  return R"({"name": "Test site", "map": "map.geojson", "origin": {"lat_deg": 32.7767, "lon_deg": 35.0231},
+             "opening": )" + opening + R"(, "workspace": {"half_width_m": 1500, "ceiling_m": 1500})" + extra + "}";
+}
+
+// Loads a site made of `site` and `map`; returns all diagnostics as text.
+std::string problems(const std::string& site, const std::string& map, bool* loaded = nullptr) {
+  ScratchDir dir;
+  dir.write("map.geojson", map);
+  std::string path = dir.write("site.json", site);
+  DiagnosticList diags(path);
+  auto s = loadSite(path, diags);
+  if (loaded) *loaded = s != nullptr;
+  std::string out;
+  for (const auto& d : diags.items()) out += d.str() + "\n";
+  // Every error names the file it is about.
+  for (const auto& d : diags.items()) EXPECT_FALSE(d.file.empty()) << d.str();
+  EXPECT_EQ(s == nullptr, diags.hasErrors()) << out;
+  return out;
+}
+
+void expectRejected(const std::string& site, const std::string& map, const std::string& needle) {
+  bool loaded = true;
+  std::string text = problems(site, map, &loaded);
+  EXPECT_FALSE(loaded) << "should have been rejected: " << needle;
+  EXPECT_NE(text.find(needle), std::string::npos) << "expected \"" << needle << "\" in:\n" << text;
+}
+
+}  // namespace
+
+TEST(LocalFrame, GoldenRoundTrips) {
+  LocalFrame frame(kOrigin);
+  // Golden values from gdaltransform (PROJ aeqd about the origin).
+  GeoPoint ne = frame.toGeo({200, 200});
+  EXPECT_NEAR(ne.lat_deg, 32.7785034000740, 1e-10);
+  EXPECT_NEAR(ne.lon_deg, 35.0252347901538, 1e-10);
+  for (LocalPoint p : {LocalPoint{0, 0}, LocalPoint{-1500, 500}, LocalPoint{1234.5, -987.6}}) {
+    LocalPoint back = frame.toLocal(frame.toGeo(p));
+    EXPECT_NEAR(back.north, p.north, 0.01);
+    EXPECT_NEAR(back.east, p.east, 0.01);
+  }
+  LocalPoint o = frame.toLocal(kOrigin);
+  EXPECT_NEAR(o.north, 0.0, 1e-6);
+  EXPECT_NEAR(o.east, 0.0, 1e-6);
+  EXPECT_THROW(LocalFrame(GeoPoint{std::nan(""), 0}), std::invalid_argument);
+  EXPECT_THROW(LocalFrame(GeoPoint{95, 0}), std::invalid_argument);
+}
+
+TEST(Site, PaperSampleLoadsExactly) {
+  DiagnosticList diags;
+  auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);
+  ASSERT_TRUE(site) << (diags.items().empty() ? "" : diags.items()[0].str());
+  ASSERT_EQ(site->map.features.size(), 2u);
+  const SiteFeature& lz = site->map.features[0];
+  EXPECT_EQ(lz.kind, FeatureKind::kLandingArea);
+  EXPECT_NEAR(lz.area.area_m2(), 160000.0, 1.0);
+  EXPECT_TRUE(lz.area.contains(199.99, 199.99));
+  EXPECT_FALSE(lz.area.contains(200.02, 0));
+  const SiteFeature& band = site->map.features[1];
+  EXPECT_EQ(band.kind, FeatureKind::kNoFly);
+  EXPECT_DOUBLE_EQ(band.band.floor_m, 150.0);
+  EXPECT_DOUBLE_EQ(band.band.ceiling_m, 300.0);
+  FlightState s = site->openingState(site->wind);
+  EXPECT_DOUBLE_EQ(s.north, -1500.0);
+  EXPECT_DOUBLE_EQ(s.east, 500.0);
+  EXPECT_DOUBLE_EQ(s.h, 1000.0);
+  EXPECT_NEAR(site->wind.surface().north, -3.0, 1e-12);
+  EXPECT_NEAR(site->canopy.airspeed_ms, 19.2, 1e-12);
+  ConstraintSet c(*site);
+  EXPECT_EQ(c.volumeCount(), 1u);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(c.insideWorkspace({nan, 0, 500}));
+  EXPECT_FALSE(c.insideWorkspace({0, 0, std::numeric_limits<double>::infinity()}));
+  EXPECT_FALSE(c.insideWorkspace({0, 0, -0.1}));
+  EXPECT_FALSE(c.insideWorkspace({1500.1, 0, 500}));
+}
+
+TEST(Site, AValidSmallSiteLoadsWithHolesAndMultiPolygons) {
+  std::string holed = feature(R"("name": "Ring", "kind": "no_fly", "ceiling_ft": 1000)",
+                              "[" + ring(300, 300, 700, 700).substr(1, ring(300, 300, 700, 700).size() - 2) + ", " +
+                                  ring(400, 400, 600, 600).substr(1, ring(400, 400, 600, 600).size() - 2) + "]");
+  std::string multi = feature(R"("name": "Twins", "kind": "no_fly")",
+                              "[" + ring(-700, -700, -600, -600) + ", " + ring(-700, 600, -600, 700) + "]",
+                              "MultiPolygon");
+  bool loaded = false;
+  std::string text = problems(siteJson(), collection({kLanding, holed, multi}), &loaded);
+  EXPECT_TRUE(loaded) << text;
+}
+
+TEST(SiteErrors, InvalidJson) { expectRejected("{\"name\": ", collection({kLanding}), "invalid JSON at byte"); }
+TEST(SiteErrors, EmptyFile) { expectRejected("  \n", collection({kLanding}), "the file is empty"); }
+TEST(SiteErrors, UnknownKey) { expectRejected(siteJson(R"(, "colour": "red")"), collection({kLanding}), "\"colour\" is not a known key"); }
+TEST(SiteErrors, WrongType) { expectRejected(siteJson(R"(, "canopy": {"glide_ratio": "three"})"), collection({kLanding}), "\"canopy.glide_ratio\" must be a number"); }
+TEST(SiteErrors, InvalidGeoJson) { expectRejected(siteJson(), "{\"type\": \"FeatureCollection\", \"features\": [", "not a readable GeoJSON"); }
+TEST(SiteErrors, EmptyCollection) { expectRejected(siteJson(), collection({}), "has no features"); }
+TEST(SiteErrors, NotWgs84) {
+  expectRejected(siteJson(),
+                 collection({kLanding}, R"("crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::3857"}}, )"),
+                 "must be WGS84");
+}
+TEST(SiteErrors, UnknownKind) {
+  expectRejected(siteJson(), collection({kLanding, feature(R"("name": "Pond", "kind": "lake")", ring(500, 500, 600, 600))}),
+                 "feature 1 'Pond': unknown kind \"lake\"");
+}
+TEST(SiteErrors, MissingName) {
+  expectRejected(siteJson(), collection({kLanding, feature(R"("kind": "no_fly")", ring(500, 500, 600, 600))}),
+                 "feature 1: has no name");
+}
+TEST(SiteErrors, FloorNotBelowCeiling) {
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "floor_m": 300, "ceiling_m": 300)",
+                                               ring(500, 500, 600, 600))}),
+                 "feature 1 'Bad': floor (300 m) must be below ceiling (300 m)");
+}
+TEST(SiteErrors, NegativeAltitude) {
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "floor_ft": -10)", ring(500, 500, 600, 600))}),
+                 "floor must not be negative (-10 ft)");
+}
+TEST(SiteErrors, NonFiniteAltitude) {
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "ceiling_m": "inf")", ring(500, 500, 600, 600))}),
+                 "ceiling_m must be finite");
+}
+TEST(SiteErrors, BothMetresAndFeet) {
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "ceiling_m": 300, "ceiling_ft": 1000)",
+                                               ring(500, 500, 600, 600))}),
+                 "give ceiling_m or ceiling_ft, not both");
+}
+TEST(SiteErrors, SelfIntersectingPolygon) {
+  std::string r = ring(500, 500, 600, 600);
+  // Swap two corners to make a bow tie.
+  std::string bowtie = feature(R"("name": "Bowtie", "kind": "no_fly")",
+                               "[[[35.03, 32.78], [35.04, 32.79], [35.04, 32.78], [35.03, 32.79], [35.03, 32.78]]]");
+  expectRejected(siteJson(), collection({kLanding, bowtie}), "feature 1 'Bowtie': outer ring is not simple");
+}
+TEST(SiteErrors, DegeneratePolygon) {
+  std::string flat = feature(R"("name": "Line", "kind": "no_fly")",
+                             "[[[35.03, 32.78], [35.04, 32.79], [35.03, 32.78], [35.03, 32.78]]]");
+  expectRejected(siteJson(), collection({kLanding, flat}), "feature 1 'Line': outer ring is degenerate");
+}
+TEST(SiteErrors, NoLandingArea) { expectRejected(siteJson(), collection({kBand}), "no landing area"); }
+TEST(SiteErrors, LandingAreaUnderAGroundVolume) {
+  std::string cover = feature(R"("name": "Runway", "kind": "no_fly", "ceiling_m": 457)", ring(-200, -50, 200, 50));
+  expectRejected(siteJson(), collection({kLanding, cover}), "feature 1 'Runway': covers the landing area 'LZ' at the ground");
+}
+TEST(SiteErrors, OpeningInsideAVolume) {
+  std::string high = feature(R"("name": "Stack", "kind": "no_fly", "floor_m": 900, "ceiling_m": 1200)", ring(-900, -100, -700, 100));
+  expectRejected(siteJson(), collection({kLanding, high}), "the opening point is inside no-fly volume 1 'Stack'");
+}
+TEST(SiteErrors, OpeningOutsideTheWorkspace) {
+  expectRejected(siteJson("", R"({"north_m": -2000, "east_m": 0, "height_m": 1000, "heading_deg": 0})"),
+                 collection({kLanding}), "outside the workspace");
+}
+TEST(SiteErrors, FeatureFarOutsideTheWorkspace) {
+  expectRejected(siteJson(), collection({kLanding, feature(R"("name": "Elsewhere", "kind": "no_fly")", ring(50000, 0, 50100, 100))}),
+                 "feature 1 'Elsewhere': lies far outside the workspace");
+}
+TEST(SiteErrors, DirectoryAsSiteFile) {
+  ScratchDir dir;
+  DiagnosticList diags;
+  EXPECT_EQ(loadSite(dir.path(), diags), nullptr);
+  ASSERT_FALSE(diags.items().empty());
+  EXPECT_NE(diags.items()[0].str().find("is a directory"), std::string::npos);
+}

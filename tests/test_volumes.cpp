@@ -1,2 +1,129 @@
+// Altitude-banded CGAL volumes: golden hit/miss cases, holes, bands, swept segments.
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+
+#include <cmath>
+#include <limits>
+
+#include "site/site_map.h"
+#include "site/volumes.h"
+
+using namespace dzbrief;
+
+namespace {
+
+Polygon2 square(double cx, double cy, double half) {
+  Polygon2 p;
+  p.push_back(Point2(cx - half, cy - half));
+  p.push_back(Point2(cx + half, cy - half));
+  p.push_back(Point2(cx + half, cy + half));
+  p.push_back(Point2(cx - half, cy + half));
+  return p;
+}
+
+Area squareArea(double half) { return Area({PolygonWithHoles2(square(0, 0, half))}); }
+
+Area squareWithHole(double half, double hole_half) {
+  PolygonWithHoles2 p(square(0, 0, half));
+  Polygon2 hole = square(0, 0, hole_half);
+  hole.reverse_orientation();
+  p.add_hole(hole);
+  return Area({p});
+}
+
+}  // namespace
+
+TEST(Area, GoldenPointsInsideOutsideAndOnTheBoundary) {
+  Area a = squareArea(200);
+  EXPECT_TRUE(a.contains(0, 0));
+  EXPECT_TRUE(a.contains(199.999, -199.999));
+  EXPECT_TRUE(a.contains(200, 0));  // the boundary belongs to the area
+  EXPECT_FALSE(a.contains(200.001, 0));
+  EXPECT_FALSE(a.contains(0, -1000));
+  EXPECT_NEAR(a.area_m2(), 160000.0, 1e-6);
+  EXPECT_NEAR(a.centroid().x(), 0.0, 1e-9);
+}
+
+TEST(Area, HolesAreOutsideButTheirRimIsInside) {
+  Area a = squareWithHole(200, 50);
+  EXPECT_FALSE(a.contains(0, 0));
+  EXPECT_TRUE(a.contains(50, 0));
+  EXPECT_TRUE(a.contains(100, 100));
+  EXPECT_NEAR(a.area_m2(), 160000.0 - 10000.0, 1e-6);
+  // A segment wholly inside the hole touches nothing; one leaving it does.
+  EXPECT_FALSE(a.intersects(Point2(-10, -10), Point2(10, 10)));
+  EXPECT_TRUE(a.intersects(Point2(0, 0), Point2(0, 60)));
+}
+
+TEST(Area, MultiPolygonParts) {
+  Area a({PolygonWithHoles2(square(-500, 0, 50)), PolygonWithHoles2(square(500, 0, 50))});
+  EXPECT_TRUE(a.contains(0, -500));   // north 0, east -500
+  EXPECT_TRUE(a.contains(0, 500));
+  EXPECT_FALSE(a.contains(0, 0));
+  EXPECT_FALSE(a.intersects(Point2(-400, 100), Point2(400, 100)));
+  EXPECT_TRUE(a.intersects(Point2(-600, 0), Point2(600, 0)));
+}
+
+TEST(PrismVolume, BandIsHalfOpenForPoints) {
+  PrismVolume v(squareArea(200), AltitudeBand{150, 300});
+  EXPECT_FALSE(v.contains({0, 0, 149.999}));
+  EXPECT_TRUE(v.contains({0, 0, 150}));
+  EXPECT_TRUE(v.contains({0, 0, 299.999}));
+  EXPECT_FALSE(v.contains({0, 0, 300}));
+  EXPECT_FALSE(v.contains({0, 500, 200}));
+  PrismVolume ground(squareArea(10), AltitudeBand{});
+  EXPECT_TRUE(ground.contains({0, 0, 0}));
+  EXPECT_TRUE(ground.contains({0, 0, 1e6}));  // unlimited ceiling
+}
+
+TEST(PrismVolume, SegmentClippingACornerBetweenTwoSamplesIsCaught) {
+  PrismVolume v(squareArea(200), AltitudeBand{150, 300});
+  // Both ends outside the square; the chord cuts its north-east corner.
+  Point3 a{130, 260, 200}, b{260, 130, 199};
+  EXPECT_FALSE(v.contains(a));
+  EXPECT_FALSE(v.contains(b));
+  EXPECT_TRUE(v.intersectsSegment(a, b));
+  // The same chord shifted just clear of the corner (north + east = 410 > 400) misses.
+  EXPECT_FALSE(v.intersectsSegment({150, 260, 200}, {260, 150, 199}));
+}
+
+TEST(PrismVolume, SegmentsAreClippedToTheBand) {
+  PrismVolume v(squareArea(200), AltitudeBand{150, 300});
+  Point3 high_outside{-500, 0, 250}, low_inside{0, 0, 100};
+  // Height reaches 150 at t = 2/3 where north = -167: over the area while still in the band.
+  EXPECT_TRUE(v.intersectsSegment(high_outside, low_inside));
+  Point3 far_outside{-1000, 0, 250};
+  // Height reaches 150 at north = -333, still outside: over the area only below the band.
+  EXPECT_FALSE(v.intersectsSegment(far_outside, low_inside));
+  // Flying level above the ceiling over the area.
+  EXPECT_FALSE(v.intersectsSegment({-500, 0, 301}, {500, 0, 301}));
+  // Level inside the band across the area.
+  EXPECT_TRUE(v.intersectsSegment({-500, 0, 200}, {500, 0, 200}));
+  // A degenerate segment is a point test.
+  EXPECT_TRUE(v.intersectsSegment({0, 0, 200}, {0, 0, 200}));
+}
+
+TEST(PrismVolume, NonFiniteInputsNeverCountAsClear) {
+  PrismVolume v(squareArea(200), AltitudeBand{0, 300});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(v.contains({nan, 0, 10}));
+  EXPECT_TRUE(v.contains({0, 5000, inf}));
+  EXPECT_TRUE(v.intersectsSegment({-5000, 0, 10}, {nan, 0, 10}));
+  // An area never claims a non-finite point (a landing area must not accept one).
+  EXPECT_FALSE(squareArea(200).contains(nan, 0));
+  EXPECT_FALSE(squareArea(200).contains(0, -inf));
+  Area empty;
+  EXPECT_FALSE(empty.contains(0, 0));
+}
+
+TEST(Buffer, GrowsTheAreaByTheDistance) {
+  Area a = squareArea(100);
+  Area b = bufferArea(a, 50);
+  EXPECT_TRUE(b.contains(149, 0));
+  EXPECT_TRUE(b.contains(0, -149));
+  EXPECT_TRUE(b.contains(135, 135));    // corner: within 50 m of (100, 100)
+  EXPECT_FALSE(b.contains(152, 0));
+  EXPECT_FALSE(b.contains(137, 137));   // 52 m from the corner
+  EXPECT_GT(b.area_m2(), a.area_m2());
+}

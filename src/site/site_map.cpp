@@ -9,6 +9,7 @@
 
 #include <CGAL/Polygon_2_algorithms.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -99,7 +100,10 @@ Polygon2 toPolygon(const OGRLinearRing& ring) {
 
 bool checkRing(const Polygon2& ring, const std::string& what, DiagnosticList& diags, int index,
                const std::string& name) {
-  if (ring.size() < 3) {
+  std::vector<Point2> distinct(ring.vertices_begin(), ring.vertices_end());
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (distinct.size() < 3) {
     diags.error(what + " is degenerate: it has fewer than 3 distinct vertices", index, name);
     return false;
   }

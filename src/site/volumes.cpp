@@ -34,6 +34,7 @@ Area::Area(std::vector<PolygonWithHoles2> parts) : parts_(std::move(parts)) {
 }
 
 bool Area::containsPoint(const Point2& p) const {
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
   if (p.x() < bbox_.xmin() || p.x() > bbox_.xmax() || p.y() < bbox_.ymin() || p.y() > bbox_.ymax())
     return false;
   for (const auto& part : parts_) {
@@ -115,11 +116,18 @@ Point2 Area::centroid() const {
 
 size_t Area::vertexCount() const { return edges_.size(); }
 
+namespace {
+bool finite(const Point3& p) { return std::isfinite(p.north) && std::isfinite(p.east) && std::isfinite(p.h); }
+}  // namespace
+
+// Non-finite input cannot be shown to be clear, so it counts as inside.
 bool PrismVolume::contains(const Point3& p) const {
+  if (!finite(p)) return true;
   return band_.contains(p.h) && area_.contains(p.north, p.east);
 }
 
 bool PrismVolume::intersectsSegment(const Point3& a, const Point3& b) const {
+  if (!finite(a) || !finite(b)) return true;
   double t0 = 0.0, t1 = 1.0;
   double dh = b.h - a.h;
   if (dh == 0.0) {
