@@ -160,7 +160,7 @@ TEST(FlightSimulator, LawSettlesIntoTheWindAndLandsExactlyOnTheGround) {
   CanopyModel model(paperCanopy());
   WindProfile wind(WindVector{-3, -3});  // from 045
   FlightSimulator sim(model, wind, FinalApproachRules{});
-  EXPECT_NEAR(radToDeg(sim.intoWindHeading()), 45.0, 1e-9);
+  EXPECT_NEAR(radToDeg(sim.finalHeading()), 45.0, 1e-9);
   // Start just above the hand-over heading 60 deg off the wind.
   FlightState s{0, 0, 170, degToRad(105), 0};
   auto samples = sim.trajectory(s, {{0.0, 0.0, 100.0}}, 0.1);
@@ -175,7 +175,7 @@ TEST(FlightSimulator, LawSettlesIntoTheWindAndLandsExactlyOnTheGround) {
       EXPECT_LE(std::abs(samples[i].bank), degToRad(30) + 1e-12);
     }
     if (samples[i].state.h < 100.0)
-      EXPECT_LT(std::abs(wrapPi(sim.intoWindHeading() - samples[i].state.heading)), degToRad(10));
+      EXPECT_LT(std::abs(wrapPi(sim.finalHeading() - samples[i].state.heading)), degToRad(10));
   }
   EXPECT_TRUE(reached_handover);
   // The schedule's 100 s are not needed: the law flies to the ground.

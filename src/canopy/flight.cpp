@@ -10,12 +10,21 @@ namespace dzbrief {
 FlightSimulator::FlightSimulator(const CanopyModel& canopy, const WindProfile& wind,
                                  FinalApproachRules rules, double law_dt)
     : canopy_(canopy), wind_(wind), rules_(rules), law_dt_(law_dt) {
-  WindVector surface = wind_.surface();
-  into_wind_ = surface.speed() > 0.05 ? surface.fromRad() : wrapTwoPi(rules_.calm_heading_rad);
+  final_heading_ = rules_.finalHeading(wind_.surface());
+}
+
+double FinalApproachRules::finalHeading(const WindVector& surface) const {
+  const bool calm = surface.speed() <= 0.05;
+  const double into = calm ? calm_heading_rad : surface.fromRad();
+  if (landing_headings_rad.empty()) return wrapPi(into);
+  double best = landing_headings_rad.front();
+  for (double h : landing_headings_rad)
+    if (std::abs(wrapPi(h - into)) < std::abs(wrapPi(best - into)) - 1e-12) best = h;
+  return wrapPi(best);
 }
 
 double FlightSimulator::lawBank(const FlightState& s) const {
-  double bank = rules_.gain * wrapPi(into_wind_ - s.heading);
+  double bank = rules_.gain * wrapPi(final_heading_ - s.heading);
   return std::clamp(bank, -canopy_.maxBank(), canopy_.maxBank());
 }
 

@@ -3,6 +3,7 @@
 // the proportional final-approach law into the surface wind until touchdown.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "canopy/canopy_model.h"
@@ -20,6 +21,15 @@ struct FinalApproachRules {
   double goal_height_m = 5.0;  ///< the landing area is reached at or below this height
   /// Final heading when the surface wind is calm (e.g. the runway direction).
   double calm_heading_rad = 0.0;
+  /// The landing directions a site allows (e.g. along its runways). Empty:
+  /// always straight into the wind, as in the paper. Otherwise the final is
+  /// flown on the allowed direction closest to into-wind.
+  std::vector<double> landing_headings_rad;
+  /// Largest crosswind on the final a site accepts, m/s.
+  double max_crosswind_ms = std::numeric_limits<double>::infinity();
+
+  /// The heading of the final approach for a surface wind, radians in (-pi, pi].
+  double finalHeading(const WindVector& surface) const;
 };
 
 /// A piece of the pilot's schedule: bank changes linearly in time from
@@ -51,8 +61,8 @@ class FlightSimulator {
   const CanopyModel& canopy() const { return canopy_; }
   const WindProfile& wind() const { return wind_; }
   const FinalApproachRules& rules() const { return rules_; }
-  /// Heading into the surface wind (or the calm heading), radians.
-  double intoWindHeading() const { return into_wind_; }
+  /// Heading of the final approach (see FinalApproachRules::finalHeading).
+  double finalHeading() const { return final_heading_; }
   /// The final-approach law's bank for a state, clamped to the canopy limit.
   double lawBank(const FlightState& s) const;
 
@@ -78,7 +88,7 @@ class FlightSimulator {
   const WindProfile& wind_;
   FinalApproachRules rules_;
   double law_dt_;
-  double into_wind_;
+  double final_heading_;
 };
 
 }  // namespace dzbrief

@@ -111,6 +111,25 @@ std::optional<double> JsonObject::speed(const std::string& stem, bool required) 
   return out;
 }
 
+std::optional<std::vector<double>> JsonObject::numbers(const std::string& key, bool required) {
+  const json* v = raw(key, required);
+  if (!v) return std::nullopt;
+  std::vector<double> out;
+  if (v->is_array() && !v->empty())
+    for (const auto& e : *v) {
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        out.clear();
+        break;
+      }
+      out.push_back(e.get<double>());
+    }
+  if (out.empty()) {
+    diags_->error(name(key) + " must be a non-empty array of finite numbers");
+    return std::nullopt;
+  }
+  return out;
+}
+
 std::optional<JsonObject> JsonObject::object(const std::string& key, bool required) {
   const json* v = raw(key, required);
   if (!v) return std::nullopt;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/diagnostics.h"
 
@@ -28,6 +29,8 @@ class JsonObject {
   std::optional<double> length(const std::string& stem, bool required = false);
   /// A speed given as key_ms, key_kt, key_mph or key_kmh, in m/s.
   std::optional<double> speed(const std::string& stem, bool required = false);
+  /// A non-empty array of finite numbers.
+  std::optional<std::vector<double>> numbers(const std::string& key, bool required = false);
   /// A nested object; nullopt when absent or not an object.
   std::optional<JsonObject> object(const std::string& key, bool required = false);
 

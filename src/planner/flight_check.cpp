@@ -29,8 +29,8 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
     if (s->state.h >= rules.final_m) continue;
     if (std::abs(s->bank) > rules.bank_tolerance_rad + 1e-12)
       return "banks more than the final-approach tolerance below the final height" + at(*s);
-    if (std::abs(wrapPi(sim_.intoWindHeading() - s->state.heading)) > rules.heading_tolerance_rad + 1e-12)
-      return "is not headed into the wind below the final height" + at(*s);
+    if (std::abs(wrapPi(sim_.finalHeading() - s->state.heading)) > rules.heading_tolerance_rad + 1e-12)
+      return "is not on the final heading below the final height" + at(*s);
   }
   if (to.state.h <= 0.0 && !constraints_.landingAreaAt(to.state.north, to.state.east))
     return "touches down outside the landing area" + at(to);

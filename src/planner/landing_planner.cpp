@@ -54,6 +54,18 @@ PlanOutcome planLanding(const PlanInputs& in) {
     return out;
   }
 
+  const FinalApproachRules& rules = site.final_approach;
+  const WindVector surface = in.wind.surface();
+  const double off_wind = wrapPi(sim.finalHeading() - surface.fromRad());
+  const double crosswind = surface.speed() * std::abs(std::sin(off_wind));
+  if (surface.speed() > 0.05 && (crosswind > rules.max_crosswind_ms || std::cos(off_wind) < 0.0)) {
+    out.reason = fmt("the surface wind gives a %.1f kt (%.1f m/s) crosswind on the site's landing direction "
+                     "%03.0f deg (limit %.0f kt)",
+                     msToKnots(crosswind), crosswind, headingDeg(sim.finalHeading()), msToKnots(rules.max_crosswind_ms));
+    if (std::cos(off_wind) < 0.0) out.reason += " and a tailwind";
+    return out;
+  }
+
   SstOptions options;
   options.gate = in.settings.method == "sst-gate";
   out.search = runSst(in, sim, check, options);

@@ -184,6 +184,11 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (auto v = f->number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
     if (auto v = f->length("goal_height")) r.goal_height_m = *v;
     if (auto v = f->number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
+    if (f->has("landing_headings_deg")) {
+      if (auto list = f->numbers("landing_headings_deg"))
+        for (double h : *list) r.landing_headings_rad.push_back(wrapPi(degToRad(h)));
+    }
+    if (auto v = f->speed("max_crosswind")) r.max_crosswind_ms = *v;
     f->rejectUnknownKeys();
     if (!(r.final_m > 0.0 && r.final_m <= r.handover_m))
       diags.error("\"final_approach\": final must be positive and not above handover");
