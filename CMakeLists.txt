@@ -17,6 +17,8 @@ find_package(GDAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo-pdf)
 
 add_library(dzbrief_lib STATIC
   src/core/diagnostics.cpp
@@ -37,13 +39,18 @@ add_library(dzbrief_lib STATIC
   src/planner/landing_planner.cpp
   src/output/plan_files.cpp
   src/cli/args.cpp
+  src/render/canvas.cpp
+  src/render/site_layer.cpp
+  src/render/briefing_sheet.cpp
   src/cli/plan_command.cpp
+  src/cli/brief_command.cpp
+  src/cli/site_command.cpp
 )
 target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
 target_compile_options(dzbrief_lib PRIVATE -Wall -Wextra)
 target_link_libraries(dzbrief_lib PUBLIC ${OMPL_LIBRARIES} CGAL::CGAL GDAL::GDAL Eigen3::Eigen
-                      nlohmann_json::nlohmann_json Threads::Threads)
+                      nlohmann_json::nlohmann_json Threads::Threads PkgConfig::PANGOCAIRO)
 
 add_executable(dzbrief src/cli/main.cpp)
 target_link_libraries(dzbrief PRIVATE dzbrief_lib)

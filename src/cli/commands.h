@@ -24,5 +24,7 @@ extern const std::vector<FlagSpec> kConditionFlags;
 PlanInputs inputsFromFlags(const Site& site, const Args& args);
 
 int planCommand(const std::vector<std::string>& argv);
+int briefCommand(const std::vector<std::string>& argv);
+int siteCommand(const std::vector<std::string>& argv);
 
 }  // namespace dzbrief

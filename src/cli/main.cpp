@@ -19,7 +19,9 @@ namespace {
 const char* kHelp = R"(usage: dzbrief COMMAND [options]
 
 commands:
+  brief    the day's briefing sheets: dzbrief brief --site sites/elsinore.json --out DIR
   plan     plan and verify one landing: dzbrief plan --site sites/paper-sample.json --out DIR
+  site     check or render a site: dzbrief site check sites/elsinore.json
 
 Run "dzbrief COMMAND --help" for a command's options.
 
@@ -44,6 +46,8 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (command == "plan") return planCommand(args);
+    if (command == "brief") return briefCommand(args);
+    if (command == "site") return siteCommand(args);
     std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
     return kExitBadInput;
   } catch (const InputError& e) {

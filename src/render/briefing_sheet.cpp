@@ -1,0 +1,386 @@
+#include "render/briefing_sheet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/units.h"
+#include "render/canvas.h"
+#include "render/site_layer.h"
+
+namespace dzbrief {
+
+namespace {
+
+constexpr double kMapX = 20, kMapY = 104, kMapW = 1090, kMapH = 1036;
+constexpr double kPanelX = 1130, kPanelW = 604;
+
+std::string format(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+// Altitude colours, from the opening (dark blue) to the ground (orange).
+Rgb altitudeColour(double fraction) {
+  const Rgb stops[] = {{0.93, 0.42, 0.08}, {0.95, 0.78, 0.10}, {0.20, 0.70, 0.55}, {0.15, 0.45, 0.80}, {0.22, 0.12, 0.50}};
+  double t = std::clamp(fraction, 0.0, 1.0) * 4;
+  int i = std::min(3, static_cast<int>(t));
+  double u = t - i;
+  return {stops[i].r + (stops[i + 1].r - stops[i].r) * u, stops[i].g + (stops[i + 1].g - stops[i].g) * u,
+          stops[i].b + (stops[i + 1].b - stops[i].b) * u};
+}
+
+MapFrame sheetFrame(const PlanInputs& in, const PlanOutcome& o) {
+  double ext[4];
+  siteExtent(*in.site, ext);
+  auto include = [&](double n, double e) {
+    ext[0] = std::min(ext[0], n);
+    ext[1] = std::max(ext[1], n);
+    ext[2] = std::min(ext[2], e);
+    ext[3] = std::max(ext[3], e);
+  };
+  include(in.start.north, in.start.east);
+  if (o.verified)
+    for (const auto& s : o.plan.samples) include(s.state.north, s.state.east);
+  return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
+}
+
+// A boxed label beside a map point, flipped to the left near the map's right
+// edge and moved down past labels already placed.
+struct Box {
+  double x, y, w, h;
+  bool overlaps(const Box& o) const { return x < o.x + o.w && o.x < x + w && y < o.y + o.h && o.y < y + h; }
+};
+
+void label(cairo_t* cr, const MapFrame& f, double x, double y, const std::string& text, std::vector<Box>& placed,
+           double size = 14) {
+  cairo_save(cr);
+  double w = text.size() * size * 0.6 + 10;
+  double left = x + w + 12 > f.x + f.w ? x - w - 12 : x + 8;
+  for (int tries = 0; tries < 8; ++tries) {
+    Box b{left, y - size * 0.75, w, size * 1.5};
+    bool clear = true;
+    for (const auto& p : placed) clear = clear && !b.overlaps(p);
+    if (clear) break;
+    y += size * 1.6;
+  }
+  placed.push_back({left, y - size * 0.75, w, size * 1.5});
+  cairo_new_path(cr);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
+  cairo_rectangle(cr, left, y - size * 0.75, w, size * 1.5);
+  cairo_fill(cr);
+  setColour(cr, {0.05, 0.05, 0.05});
+  drawText(cr, left + 5, y - size * 0.65, text, size, true);
+  cairo_restore(cr);
+}
+
+std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToFeet(h), h); }
+
+void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
+  WindVector w = in.wind.surface();
+  double x = f.x + 14, y = f.y + 14;
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+  cairo_rectangle(cr, x, y, 300, 120);
+  cairo_fill(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x, y, 300, 120);
+  cairo_stroke(cr);
+  double cx = x + 60, cy = y + 60;
+  if (w.speed() > 0.05) {
+    double to = w.fromRad() + kPi;  // arrow points downwind
+    double dx = std::sin(to), dy = -std::cos(to);
+    cairo_set_line_width(cr, 6);
+    cairo_move_to(cr, cx - dx * 40, cy - dy * 40);
+    cairo_line_to(cr, cx + dx * 28, cy + dy * 28);
+    cairo_stroke(cr);
+    cairo_move_to(cr, cx + dx * 44, cy + dy * 44);
+    cairo_line_to(cr, cx + dx * 20 - dy * 14, cy + dy * 20 + dx * 14);
+    cairo_line_to(cr, cx + dx * 20 + dy * 14, cy + dy * 20 - dx * 14);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+    drawText(cr, x + 120, y + 14, "WIND", 16, true);
+    drawText(cr, x + 120, y + 38, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
+    drawText(cr, x + 120, y + 70, format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed()), 18);
+  } else {
+    drawText(cr, x + 20, y + 40, "WIND CALM", 24, true);
+  }
+}
+
+void drawLegend(cairo_t* cr, const MapFrame& f, double top_h) {
+  double w = 300, h = 176, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_fill(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_stroke(cr);
+  struct Item {
+    Rgb c;
+    const char* text;
+  } items[] = {{kLandingColour, "Landing area"},
+               {kGroundVolumeColour, "No fly from the ground"},
+               {kAloftVolumeColour, "No fly above its floor"}};
+  for (int i = 0; i < 3; ++i) {
+    setColour(cr, items[i].c, 0.6);
+    cairo_rectangle(cr, x + 12, y + 12 + i * 28, 28, 18);
+    cairo_fill(cr);
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, x + 50, y + 12 + i * 28, items[i].text, 14);
+  }
+  drawText(cr, x + 12, y + 98, "Track, by height:", 14);
+  for (int i = 0; i < 240; ++i) {
+    setColour(cr, altitudeColour(1.0 - i / 240.0));
+    cairo_rectangle(cr, x + 12 + i, y + 122, 1.2, 14);
+    cairo_fill(cr);
+  }
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, x + 12, y + 140, format("%.0f ft", metresToFeet(top_h)), 13);
+  drawText(cr, x + 252, y + 140, "0 ft", 13, false, Align::kRight);
+}
+
+void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const MapFrame& f) {
+  const auto& s = o.plan.samples;
+  const FinalApproachRules& rules = in.site->final_approach;
+  // Halo under the final approach, then a white casing, then the coloured track.
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_source_rgba(cr, 1.0, 0.95, 0.2, 0.75);
+  cairo_set_line_width(cr, 20);
+  bool started = false;
+  for (const auto& p : s)
+    if (p.final_approach) {
+      if (!started) cairo_move_to(cr, f.px(p.state.east), f.py(p.state.north));
+      else cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
+      started = true;
+    }
+  cairo_stroke(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_set_line_width(cr, 8);
+  cairo_move_to(cr, f.px(s.front().state.east), f.py(s.front().state.north));
+  for (const auto& p : s) cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 4.5);
+  const double top = s.front().state.h;
+  for (size_t i = 1; i < s.size(); ++i) {
+    setColour(cr, altitudeColour(s[i].state.h / top));
+    cairo_move_to(cr, f.px(s[i - 1].state.east), f.py(s[i - 1].state.north));
+    cairo_line_to(cr, f.px(s[i].state.east), f.py(s[i].state.north));
+    cairo_stroke(cr);
+  }
+  // Turn points: where the pilot's bank changes by more than 5 degrees.
+  setColour(cr, {0.1, 0.1, 0.1});
+  for (size_t i = 1; i < s.size(); ++i)
+    if (!s[i].final_approach && std::abs(s[i].bank - s[i - 1].bank) > degToRad(5)) {
+      cairo_new_path(cr);
+      cairo_arc(cr, f.px(s[i].state.east), f.py(s[i].state.north), 4.5, 0, 2 * kPi);
+      cairo_fill(cr);
+    }
+  // Altitude labels: opening, every 1000 ft, hand-over, final, touchdown.
+  std::vector<Box> placed;
+  auto mark = [&](const FlightSample& p, const std::string& text, Rgb c) {
+    double x = f.px(p.state.east), y = f.py(p.state.north);
+    setColour(cr, c);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 8, 0, 2 * kPi);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 2);
+    cairo_stroke(cr);
+    label(cr, f, x, y, text, placed);
+  };
+  mark(s.front(), "OPEN " + altitudeText(s.front().state.h), {0.22, 0.12, 0.50});
+  for (double ft = 1000; feetToMetres(ft) < top - 60; ft += 1000)
+    for (size_t i = 1; i < s.size(); ++i)
+      if (s[i - 1].state.h > feetToMetres(ft) && s[i].state.h <= feetToMetres(ft)) {
+        mark(s[i], altitudeText(feetToMetres(ft)), altitudeColour(feetToMetres(ft) / top));
+        break;
+      }
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i].final_approach && !s[i - 1].final_approach) {
+      mark(s[i], "HAND-OVER " + altitudeText(rules.handover_m), {0.9, 0.6, 0.0});
+      break;
+    }
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i - 1].state.h >= rules.final_m && s[i].state.h < rules.final_m) {
+      mark(s[i], format("FINAL %03.0f\u00b0  ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
+                     altitudeText(rules.final_m),
+           {0.93, 0.42, 0.08});
+      break;
+    }
+  mark(s.back(), "TOUCHDOWN", {0.8, 0.1, 0.1});
+}
+
+struct Series {
+  std::vector<double> t, v;
+};
+
+void drawPlot(cairo_t* cr, double x, double y, double w, double h, const std::string& title, const Series& s,
+              double vmin, double vmax, double tick, const std::string& unit,
+              const std::vector<std::pair<double, std::string>>& guides) {
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, x, y, title, 18, true);
+  double px = x + 64, py = y + 30, pw = w - 74, ph = h - 62;
+  cairo_set_source_rgb(cr, 0.97, 0.97, 0.97);
+  cairo_rectangle(cr, px, py, pw, ph);
+  cairo_fill(cr);
+  double tmax = s.t.empty() ? 1.0 : std::max(1.0, s.t.back());
+  auto X = [&](double t) { return px + t / tmax * pw; };
+  auto Y = [&](double v) { return py + ph - (v - vmin) / (vmax - vmin) * ph; };
+  cairo_set_line_width(cr, 1);
+  for (double v = std::ceil(vmin / tick) * tick; v <= vmax + 1e-9; v += tick) {
+    cairo_set_source_rgb(cr, 0.82, 0.82, 0.82);
+    cairo_move_to(cr, px, Y(v));
+    cairo_line_to(cr, px + pw, Y(v));
+    cairo_stroke(cr);
+    setColour(cr, {0.2, 0.2, 0.2});
+    drawText(cr, px - 6, Y(v) - 8, format("%.0f", v + 0.0), 12, false, Align::kRight);
+  }
+  for (const auto& [v, text] : guides) {
+    setColour(cr, {0.9, 0.5, 0.0});
+    double dash[] = {5, 4};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_move_to(cr, px, Y(v));
+    cairo_line_to(cr, px + pw, Y(v));
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    drawText(cr, px + pw - 4, Y(v) - 16, text, 11, false, Align::kRight);
+  }
+  double step = tmax > 150 ? 30 : tmax > 60 ? 20 : 10;
+  for (double t = 0; t <= tmax + 1e-9; t += step) {
+    setColour(cr, {0.2, 0.2, 0.2});
+    drawText(cr, X(t), py + ph + 4, format("%.0f", t), 12, false, Align::kCentre);
+  }
+  drawText(cr, px + pw, py + ph + 18, "time, s", 12, false, Align::kRight);
+  drawText(cr, x, py + 4, unit, 12);
+  setColour(cr, {0.15, 0.35, 0.75});
+  cairo_set_line_width(cr, 2.2);
+  for (size_t i = 0; i < s.t.size(); ++i) {
+    if (i == 0) cairo_move_to(cr, X(s.t[i]), Y(s.v[i]));
+    else cairo_line_to(cr, X(s.t[i]), Y(s.v[i]));
+  }
+  cairo_stroke(cr);
+  setColour(cr, {0.3, 0.3, 0.3});
+  cairo_rectangle(cr, px, py, pw, ph);
+  cairo_stroke(cr);
+}
+
+void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+  const VerifiedPlan& p = o.plan;
+  const CanopyParams& c = in.canopy;
+  GeoPoint g = in.site->frame->toGeo({in.start.north, in.start.east});
+  std::string text =
+      "<b>Canopy</b>  " + c.name + "\n" +
+      format("    airspeed %.0f kt (%.1f m/s), glide %.1f : 1, bank limit %.0f\u00b0\n", msToKnots(c.airspeed_ms),
+             c.airspeed_ms, c.glide_ratio, radToDeg(c.max_bank_rad)) +
+      "<b>Opening</b>  " + altitudeText(in.start.h) + format(" AGL, heading %03.0f\u00b0\n", headingDeg(in.start.heading)) +
+      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + format("%.0f m N, %.0f m E of the origin)\n", in.start.north + 0.0, std::round(in.start.east) + 0.0) +
+      format("<b>Flight time</b>  %.0f s (%.1f min)\n", p.flight_time_s, p.flight_time_s / 60) +
+      format("<b>Maximum bank</b>  %.0f\u00b0     <b>Cost</b> \u222b\u03c6\u00b2dt = %.2f rad\u00b2s\n", radToDeg(p.max_bank_rad), p.cost) +
+      format("<b>Final approach</b>  %03.0f\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
+      altitudeText(in.site->final_approach.final_m) + "\n" +
+      format("    %.0f ft (%.0f m) long, ", metresToFeet(p.final_leg_m), p.final_leg_m) +
+      format("ground speed %.0f kt (%.1f m/s)\n", msToKnots(p.final_ground_speed_ms), p.final_ground_speed_ms) +
+      format("<b>Hand-over</b> at %.0f ft: from there fly straight at the final heading, wings level by %.0f ft",
+             metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, x, y, "Plan summary", 18, true);
+  drawText(cr, x, y + 30, text, 15, false, Align::kLeft, w, true);
+}
+
+void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+  setColour(cr, {0.75, 0.05, 0.05});
+  cairo_rectangle(cr, x, y, w, 110);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  drawText(cr, x + w / 2, y + 14, "NO SAFE PLAN", 64, true, Align::kCentre);
+  setColour(cr, {0.1, 0.1, 0.1});
+  double h = drawText(cr, x, y + 130, "<b>Why:</b> " + o.reason, 20, false, Align::kLeft, w, true);
+  std::string advice = "<b>Do not fly a pattern from this sheet.</b> Hold upwind, high and clear of every no-fly "
+                       "area, and land at the alternate: ";
+  advice += in.site->alternate.empty() ? "ask the DZ's safety officer." : in.site->alternate;
+  drawText(cr, x, y + 150 + h, advice, 20, false, Align::kLeft, w, true);
+}
+
+}  // namespace
+
+void sheetMapPoint(const PlanInputs& in, const PlanOutcome& o, double north, double east, double& x, double& y) {
+  MapFrame f = sheetFrame(in, o);
+  x = f.px(east);
+  y = f.py(north);
+}
+
+void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const SheetContext& ctx) {
+  const Site& site = *in.site;
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, 20, 14, site.name + " \u2014 landing pattern", 30, true);
+  WindVector w = in.wind.surface();
+  std::string cond = w.speed() > 0.05 ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
+                                               msToKnots(w.speed()), w.speed())
+                                      : std::string("Calm wind");
+  drawText(cr, 20, 58, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
+  drawText(cr, kSheetWidth - 20, 22, o.verified ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
+
+  MapFrame f = sheetFrame(in, o);
+  drawSiteLayer(cr, f, site);
+  if (o.verified) drawTrack(cr, in, o, f);
+  drawWindBox(cr, in, f);
+  drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
+  drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
+  drawLegend(cr, f, in.start.h);
+
+  if (o.verified) {
+    Series alt, bank;
+    for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
+      const auto& s = o.plan.samples[i];
+      alt.t.push_back(s.t);
+      alt.v.push_back(metresToFeet(s.state.h));
+      bank.t.push_back(s.t);
+      bank.v.push_back(radToDeg(s.bank));
+    }
+    const auto& last = o.plan.samples.back();
+    alt.t.push_back(last.t);
+    alt.v.push_back(0);
+    double top_ft = std::ceil(metresToFeet(in.start.h) / 500) * 500;
+    drawPlot(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
+             {{metresToFeet(site.final_approach.handover_m), "hand-over"},
+              {metresToFeet(site.final_approach.final_m), "final"}});
+    drawPlot(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -30, 30, 10, "deg", {});
+    drawSummary(cr, in, o, kPanelX, 680, kPanelW);
+  } else {
+    drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
+  }
+
+  // Footer.
+  setColour(cr, {0.3, 0.3, 0.3});
+  cairo_set_line_width(cr, 1);
+  cairo_move_to(cr, 20, 1150);
+  cairo_line_to(cr, kSheetWidth - 20, 1150);
+  cairo_stroke(cr);
+  std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
+                     in.settings.method + "   \u00b7   dzbrief " + ctx.version;
+  drawText(cr, 20, 1160, left, 15);
+  std::string right = o.verified ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
+                                       " constraint volumes, the workspace and the final-approach rules"
+                                 : "No plan on this sheet: nothing was verified";
+  drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
+  bool estimated = false;
+  for (const auto& feat : site.map.features) estimated = estimated || feat.source.rfind("estimated", 0) == 0;
+  if (estimated) {
+    setColour(cr, {0.75, 0.05, 0.05});
+    drawText(cr, 20, 1192,
+             "Map includes ESTIMATED features (see the site file). Check the pattern against the dropzone's own "
+             "landing-area map and brief before you fly it.",
+             15, true);
+  }
+  setColour(cr, {0.3, 0.3, 0.3});
+  drawText(cr, kSheetWidth - 20, 1212, "A planning aid, not a substitute for the DZ brief or your judgement.", 13,
+           false, Align::kRight);
+}
+
+}  // namespace dzbrief

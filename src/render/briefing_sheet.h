@@ -1,0 +1,30 @@
+#pragma once
+// One briefing sheet per wind condition: the map with the planned ground track,
+// the altitude and bank panels, a summary and a footer; or, when there is no
+// safe plan, a sheet that says so and what to do instead.
+
+#include <cairo.h>
+
+#include <string>
+
+#include "planner/landing_planner.h"
+
+namespace dzbrief {
+
+/// Sheet size in pixels: A4 landscape at 150 dpi.
+constexpr int kSheetWidth = 1754;
+constexpr int kSheetHeight = 1240;
+
+struct SheetContext {
+  std::string title;      ///< e.g. the condition's name
+  std::string date;       ///< YYYY-MM-DD
+  std::string version;
+};
+
+/// Draws the sheet in kSheetWidth x kSheetHeight pixel space.
+void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& outcome, const SheetContext& ctx);
+
+/// Where a point of the site lands on the sheet's map (for tests and overlays).
+void sheetMapPoint(const PlanInputs& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
+
+}  // namespace dzbrief

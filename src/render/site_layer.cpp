@@ -1,0 +1,211 @@
+#include "render/site_layer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/units.h"
+#include "render/canvas.h"
+
+namespace dzbrief {
+
+const Rgb kLandingColour{0.20, 0.65, 0.25};
+const Rgb kGroundVolumeColour{0.85, 0.15, 0.10};
+const Rgb kAloftVolumeColour{0.55, 0.25, 0.75};
+
+MapFrame MapFrame::fit(double x, double y, double w, double h, double north_min, double north_max, double east_min,
+                       double east_max) {
+  MapFrame f;
+  f.x = x;
+  f.y = y;
+  f.w = w;
+  f.h = h;
+  f.centre_north = (north_min + north_max) / 2;
+  f.centre_east = (east_min + east_max) / 2;
+  double span_n = std::max(north_max - north_min, 50.0) * 1.08;
+  double span_e = std::max(east_max - east_min, 50.0) * 1.08;
+  f.px_per_m = std::min(w / span_e, h / span_n);
+  return f;
+}
+
+namespace {
+std::string height(double m) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f ft (%.0f m)", metresToFeet(m), m);
+  return buf;
+}
+
+void tracePolygon(cairo_t* cr, const MapFrame& f, const Polygon2& p) {
+  bool first = true;
+  for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) {
+    if (first)
+      cairo_move_to(cr, f.px(v->x()), f.py(v->y()));
+    else
+      cairo_line_to(cr, f.px(v->x()), f.py(v->y()));
+    first = false;
+  }
+  cairo_close_path(cr);
+}
+
+void traceArea(cairo_t* cr, const MapFrame& f, const Area& a) {
+  for (const auto& part : a.parts()) {
+    tracePolygon(cr, f, part.outer_boundary());
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) tracePolygon(cr, f, *h);
+  }
+}
+}  // namespace
+
+std::string bandLabel(const AltitudeBand& band) {
+  if (band.floor_m <= 0 && band.unlimited()) return "all altitudes";
+  if (band.floor_m <= 0) return "SFC to " + height(band.ceiling_m);
+  if (band.unlimited()) return "above " + height(band.floor_m);
+  return height(band.floor_m) + " to " + height(band.ceiling_m);
+}
+
+void siteExtent(const Site& site, double out[4]) {
+  out[0] = out[2] = 1e300;
+  out[1] = out[3] = -1e300;
+  for (const auto& f : site.map.features) {
+    const auto& b = f.area.bbox();
+    out[0] = std::min(out[0], b.ymin());
+    out[1] = std::max(out[1], b.ymax());
+    out[2] = std::min(out[2], b.xmin());
+    out[3] = std::max(out[3], b.xmax());
+  }
+}
+
+void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site) {
+  cairo_save(cr);
+  cairo_rectangle(cr, f.x, f.y, f.w, f.h);
+  cairo_clip(cr);
+  setColour(cr, {0.96, 0.95, 0.90});
+  cairo_paint(cr);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+  // Volumes first, landing areas on top.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& feat : site.map.features) {
+      bool landing = feat.kind == FeatureKind::kLandingArea;
+      if (landing != (pass == 1)) continue;
+      Rgb c = landing ? kLandingColour : feat.band.floor_m > 0 ? kAloftVolumeColour : kGroundVolumeColour;
+      if (!landing && feat.buffer_m > 0) {  // the buffered volume the planner uses, lightly
+        traceArea(cr, f, feat.area);
+        setColour(cr, c, 0.12);
+        cairo_fill_preserve(cr);
+        setColour(cr, c, 0.5);
+        cairo_set_line_width(cr, 1.0);
+        double dash[] = {6, 4};
+        cairo_set_dash(cr, dash, 2, 0);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+      }
+      traceArea(cr, f, feat.drawn);
+      setColour(cr, c, landing ? 0.55 : 0.30);
+      cairo_fill_preserve(cr);
+      setColour(cr, c);
+      cairo_set_line_width(cr, 2.0);
+      cairo_stroke(cr);
+    }
+  // Labels inside each feature, placed away from the landing areas and from
+  // labels already drawn (long runways otherwise label over the landing area).
+  std::vector<Point2> taken;
+  for (const auto& feat : site.map.features)
+    if (feat.kind == FeatureKind::kLandingArea) taken.push_back(feat.drawn.centroid());
+  for (const auto& feat : site.map.features) {
+    Point2 c = feat.drawn.centroid();
+    if (feat.kind == FeatureKind::kNoFly) {
+      const Polygon2& outer = feat.drawn.parts().front().outer_boundary();
+      Point2 best = c;
+      double best_gap = -1;
+      for (int k = 0; k <= 8; ++k)
+        for (auto v = outer.vertices_begin(); v != outer.vertices_end(); ++v) {
+          Point2 q(c.x() + (v->x() - c.x()) * k / 10.0, c.y() + (v->y() - c.y()) * k / 10.0);
+          if (!feat.drawn.contains(q.y(), q.x())) continue;
+          double gap = 1e300;
+          for (const auto& t : taken) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
+          if (gap > best_gap + 1.0) {
+            best_gap = gap;
+            best = q;
+          }
+        }
+      c = best;
+      taken.push_back(c);
+    }
+    double x = f.px(c.x()), y = f.py(c.y());
+    std::string label = feat.name + "\n" + (feat.kind == FeatureKind::kLandingArea ? "LANDING AREA" : "NO FLY " + bandLabel(feat.band));
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+    double size = std::clamp(f.w / 90.0, 10.0, 15.0);
+    double width = size * 17;
+    cairo_rectangle(cr, x - width / 2, y - size * 1.4, width, size * 2.8);
+    cairo_fill(cr);
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, x - width / 2, y - size * 1.3, label, size, feat.kind == FeatureKind::kLandingArea, Align::kCentre,
+             width);
+  }
+  cairo_restore(cr);
+  setColour(cr, {0.2, 0.2, 0.2});
+  cairo_set_line_width(cr, 1.5);
+  cairo_rectangle(cr, f.x, f.y, f.w, f.h);
+  cairo_stroke(cr);
+}
+
+void drawNorthArrow(cairo_t* cr, double x, double y, double size) {
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_arc(cr, x, y + size * 0.55, size * 0.75, 0, 2 * kPi);
+  cairo_fill(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_move_to(cr, x, y);
+  cairo_line_to(cr, x + size * 0.3, y + size);
+  cairo_line_to(cr, x, y + size * 0.75);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+  cairo_move_to(cr, x, y);
+  cairo_line_to(cr, x - size * 0.3, y + size);
+  cairo_line_to(cr, x, y + size * 0.75);
+  cairo_close_path(cr);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+  drawText(cr, x, y + size * 1.0, "N", size * 0.45, true, Align::kCentre);
+}
+
+void drawScaleBar(cairo_t* cr, const MapFrame& f, double x, double y) {
+  // The largest round length that fits in a fifth of the map.
+  double target = f.w / 5 / f.px_per_m, length = 10;
+  for (double c : {10, 20, 50, 100, 200, 250, 500, 1000, 2000, 5000})
+    if (c <= target) length = c;
+  double px = length * f.px_per_m;
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_rectangle(cr, x - 8, y - 24, px + 16, 52);
+  cairo_fill(cr);
+  for (int i = 0; i < 4; ++i) {
+    setColour(cr, i % 2 ? Rgb{1, 1, 1} : Rgb{0.1, 0.1, 0.1});
+    cairo_rectangle(cr, x + px * i / 4, y, px / 4, 8);
+    cairo_fill(cr);
+  }
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x, y, px, 8);
+  cairo_stroke(cr);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f m  (%.0f ft)", length, metresToFeet(length));
+  drawText(cr, x + px / 2, y - 22, buf, 13, false, Align::kCentre);
+  drawText(cr, x, y + 10, "0", 11);
+}
+
+std::string renderSitePng(const Site& site, int width, int height) {
+  return renderPng(width, height, [&](cairo_t* cr) {
+    double ext[4];
+    siteExtent(site, ext);
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, 20, 14, site.name + " - site map", 26, true);
+    drawText(cr, 20, 50, "Heights above the landing area (field elevation " +
+                             std::to_string(static_cast<int>(std::lround(metresToFeet(site.field_elevation_m)))) +
+                             " ft MSL). Dashed: the lateral safety buffer the planner uses.", 15);
+    MapFrame f = MapFrame::fit(20, 80, width - 40, height - 100, ext[0], ext[1], ext[2], ext[3]);
+    drawSiteLayer(cr, f, site);
+    drawNorthArrow(cr, f.x + f.w - 50, f.y + 20, 50);
+    drawScaleBar(cr, f, f.x + 30, f.y + f.h - 40);
+  });
+}
+
+}  // namespace dzbrief
