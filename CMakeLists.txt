@@ -36,6 +36,7 @@ add_library(dzbrief_lib STATIC
   src/planner/flight_check.cpp
   src/planner/sst_planner.cpp
   src/planner/verifier.cpp
+  src/planner/smoother.cpp
   src/planner/landing_planner.cpp
   src/output/plan_files.cpp
   src/cli/args.cpp

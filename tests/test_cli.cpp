@@ -76,7 +76,7 @@ TEST(Cli, PlansTheSampleEndToEnd) {
   EXPECT_TRUE(summary["verified"].get<bool>());
   EXPECT_EQ(summary["seed"], 1);
   EXPECT_EQ(summary["iterations"], 3000);
-  EXPECT_EQ(summary["method"], "sst-gate");
+  EXPECT_EQ(summary["method"], "sst-smooth");
   EXPECT_NEAR(summary["cost"].get<double>(), rows.back()[8], 1e-5);
   EXPECT_NEAR(summary["wind"]["from_deg"].get<double>(), 45.0, 1e-9);
   for (const char* key : {"flight_time_s", "planning_time_s", "site", "start", "canopy"})

@@ -50,8 +50,14 @@ TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
     ASSERT_TRUE(o.verified) << method << ": " << o.reason;
     EXPECT_EQ(o.search.iterations, in_.settings.iterations);
     const VerifiedPlan& p = o.plan;
-    // The verifier's cost and the tree's agree (both integrate bank^2).
-    EXPECT_NEAR(p.cost, o.search.cost, 0.05 * o.search.cost) << method;
+    if (std::string(method) == "sst-smooth") {
+      // Polishing only ever lowers the verified cost of the SST plan.
+      EXPECT_LT(p.cost, o.sst_cost) << method;
+      EXPECT_GT(o.polish_evaluations, 0u);
+    } else {
+      // The verifier's cost and the tree's agree (both integrate bank^2).
+      EXPECT_NEAR(p.cost, o.search.cost, 0.05 * o.search.cost) << method;
+    }
     EXPECT_GT(p.cost, 0.0);
     EXPECT_LE(p.max_bank_rad, degToRad(30) + 1e-9);
     EXPECT_DOUBLE_EQ(p.samples.back().state.h, 0.0);
@@ -60,6 +66,19 @@ TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
     for (size_t i = 1; i < p.samples.size(); ++i) ASSERT_LE(p.samples[i].t - p.samples[i - 1].t, 0.1 + 1e-9);
     EXPECT_LT(p.max_chord_error_m, 0.05);
   }
+}
+
+TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
+  PlanOutcome o = planLanding(in_);  // default method: sst-smooth
+  ASSERT_TRUE(o.verified) << o.reason;
+  // Golden figures for seed 1, 3000 iterations, 3000 polishing flights
+  // (deterministic); the paper's SST plans cost about 10.
+  EXPECT_LT(o.plan.cost, 1.0);
+  EXPECT_LT(o.plan.cost, 0.2 * o.sst_cost);
+  double max_step = 0;
+  for (size_t i = 1; i < o.plan.samples.size(); ++i)
+    max_step = std::max(max_step, std::abs(o.plan.samples[i].bank - o.plan.samples[i - 1].bank));
+  EXPECT_LT(max_step, degToRad(2.0));  // no jumps between discrete bank angles
 }
 
 TEST_F(PaperSample, ASeedGivesTheSamePlan) {

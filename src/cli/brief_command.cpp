@@ -132,7 +132,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   auto site = loadSiteOrThrow(*site_path);
   PlanInputs base = inputsFromFlags(*site, args);
   if (!isKnownMethod(base.settings.method))
-    throw InputError("--method: unknown method \"" + base.settings.method + "\" (use sst-gate or sst)");
+    throw InputError("--method: unknown method \"" + base.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   prepareOutputDir(*out);
 
   std::vector<PlanInputs> inputs(conditions.size(), base);

@@ -68,9 +68,11 @@ options (flags override the site file's defaults):
   --seed N                 random seed (default: the site's, else 1)
   --time SECONDS           planning budget in wall-clock seconds (default 5)
   --iterations N           planning budget in SST iterations (deterministic)
-  --method NAME            sst-gate (default): SST that flies the final-approach
-                           law from the hand-over to touchdown in one motion;
-                           sst: the paper's plain SST
+  --method NAME            sst-smooth (default): sst-gate, then the plan polished
+                           into a smooth bank schedule of lower cost;
+                           sst-gate: SST that flies the final-approach law from
+                           the hand-over to touchdown in one motion;
+                           sst: the paper's plain SST (discrete bank angles)
   --wind-from DEG          wind direction, compass degrees it blows FROM
   --wind-speed VALUE       wind speed with a unit: 10kt, 5ms, 12mph, 20kmh
   --start N,E,H,HDG        opening point: metres north and east of the site
@@ -117,7 +119,7 @@ int planCommand(const std::vector<std::string>& argv) {
   auto site = loadSiteOrThrow(*site_path);
   PlanInputs in = inputsFromFlags(*site, args);
   if (!isKnownMethod(in.settings.method))
-    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-gate or sst)");
+    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   prepareOutputDir(*out);
   PlanOutcome outcome = planLanding(in);
   writePlanFiles(*out, in, outcome);

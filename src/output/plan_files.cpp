@@ -107,6 +107,8 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o) {
         {"selection_radius_m", in.settings.selection_radius_m},
         {"pruning_radius_m", in.settings.pruning_radius_m}}},
       {"volumes_checked", o.volumes_checked},
+      {"sst_cost", o.sst_cost > 0 ? json(o.sst_cost) : json(nullptr)},
+      {"polish_evaluations", o.polish_evaluations},
   };
   if (o.verified) {
     const VerifiedPlan& p = o.plan;

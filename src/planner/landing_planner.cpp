@@ -1,9 +1,11 @@
 #include "planner/landing_planner.h"
 
+#include <chrono>
 #include <cstdio>
 
 #include "core/diagnostics.h"
 #include "core/units.h"
+#include "planner/smoother.h"
 #include "planner/sst_planner.h"
 
 namespace dzbrief {
@@ -24,7 +26,7 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0, double
 
 PlanOutcome planLanding(const PlanInputs& in) {
   if (!isKnownMethod(in.settings.method))
-    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-gate or sst)");
+    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   const Site& site = *in.site;
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
@@ -66,19 +68,44 @@ PlanOutcome planLanding(const PlanInputs& in) {
     return out;
   }
 
+  const bool smooth = in.settings.method == "sst-smooth";
   SstOptions options;
-  options.gate = in.settings.method == "sst-gate";
-  out.search = runSst(in, sim, check, options);
-  if (!out.search.found) {
+  options.gate = in.settings.method != "sst";
+  PlanInputs sst_in = in;
+  if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
+  out.search = runSst(sst_in, sim, check, options);
+  if (out.search.found) {
+    out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
+    out.verified = out.plan.verified;
+    out.sst_cost = out.plan.cost;
+  }
+  if (smooth) {
+    // Polish the SST plan, or search from a straight glide when SST found none.
+    SmoothOptions so;
+    so.seed = in.settings.seed;
+    if (in.settings.iterations > 0) {
+      so.evaluations = in.settings.polish_evaluations;
+    } else {
+      so.evaluations = 100000000;
+      so.time_s = std::max(0.05, in.settings.time_s - out.search.planning_time_s);
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    SmoothResult polished = smoothSchedule(sim, check, in.start, out.verified ? out.search.schedule : BankSchedule{}, so);
+    out.search.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.polish_evaluations = polished.evaluations;
+    if (polished.found && (!out.verified || polished.cost < out.plan.cost)) {
+      VerifiedPlan p = verifyPlan(sim, check, in.start, polished.schedule);
+      if (p.verified) {  // the verifier, not the smoother, decides
+        out.plan = std::move(p);
+        out.search.schedule = polished.schedule;
+        out.search.found = out.verified = true;
+      }
+    }
+  }
+  if (!out.search.found)
     out.reason = "no solution reaching the landing area was found within the budget";
-    return out;
-  }
-  out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
-  if (!out.plan.verified) {
+  else if (!out.verified)
     out.reason = "the planner's solution failed dense verification: " + out.plan.failure;
-    return out;
-  }
-  out.verified = true;
   return out;
 }
 

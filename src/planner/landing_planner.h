@@ -10,15 +10,18 @@
 namespace dzbrief {
 
 /// Planning methods, selectable with --method.
-///   sst       the paper's method: plain SST, law flown step by step below the hand-over
-///   sst-gate  SST whose propagator flies the law from the hand-over crossing to touchdown
-const char* const kMethods[] = {"sst-gate", "sst"};
+///   sst-smooth  sst-gate, then its plan polished into a smooth, cheaper one (default)
+///   sst-gate    SST whose propagator flies the law from the hand-over crossing to touchdown
+///   sst         the paper's method: plain SST, law flown step by step below the hand-over
+const char* const kMethods[] = {"sst-smooth", "sst-gate", "sst"};
 bool isKnownMethod(const std::string& name);
 
 struct PlanOutcome {
   bool verified = false;
   std::string reason;  ///< why there is no safe plan
   SearchResult search;
+  double sst_cost = 0.0;            ///< cost of the verified SST plan before polishing
+  unsigned polish_evaluations = 0;  ///< flights the smoother tried
   VerifiedPlan plan;
   size_t volumes_checked = 0;
 };

@@ -32,6 +32,20 @@ const SiteFeature* ConstraintSet::landingAreaAt(double north, double east) const
   return nullptr;
 }
 
+Point2 ConstraintSet::landingTargetNear(double north, double east) const {
+  Point2 best(0, 0);
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const auto* f : landing_) {
+    Point2 c = f->drawn.centroid();
+    double d = std::hypot(c.x() - east, c.y() - north);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
 double ConstraintSet::distanceToLandingArea(double north, double east) const {
   if (landingAreaAt(north, east)) return 0.0;
   Point2 p(east, north);

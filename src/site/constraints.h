@@ -24,6 +24,8 @@ class ConstraintSet {
   }
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;
+  /// The centroid (x = east, y = north) of the landing area nearest to a point.
+  Point2 landingTargetNear(double north, double east) const;
   /// Horizontal distance to the nearest landing area (0 inside).
   double distanceToLandingArea(double north, double east) const;
 

@@ -207,8 +207,11 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (auto v = p->count("max_steps")) s.max_steps = *v;
     if (auto v = p->length("selection_radius")) s.selection_radius_m = *v;
     if (auto v = p->length("pruning_radius")) s.pruning_radius_m = *v;
+    if (auto v = p->count("polish_evaluations")) s.polish_evaluations = *v;
+    if (auto v = p->number("polish_share")) s.polish_share = *v;
     p->rejectUnknownKeys();
     if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
+    if (!(s.polish_share >= 0.0 && s.polish_share < 1.0)) diags.error("\"planner.polish_share\" must be in [0, 1)");
     if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps))
       diags.error("\"planner\": need 1 <= min_steps <= max_steps");
   }

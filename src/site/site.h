@@ -38,7 +38,7 @@ struct Workspace {
 
 /// Planner defaults a site may set; flags override them.
 struct PlannerSettings {
-  std::string method = "sst-gate";
+  std::string method = "sst-smooth";
   double time_s = 5.0;
   unsigned iterations = 0;  ///< 0: no iteration limit
   unsigned seed = 1;
@@ -47,6 +47,8 @@ struct PlannerSettings {
   unsigned max_steps = 10;
   double selection_radius_m = 60.0;
   double pruning_radius_m = 20.0;
+  unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
+  double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
 };
 
 struct Site {

@@ -1,0 +1,31 @@
+#pragma once
+// Polishes a plan into a smooth one of lower cost: the pilot's bank becomes
+// piecewise linear between knots a few seconds apart, and a (1+1) evolution
+// strategy moves the knots to lower the integral of bank^2 while every
+// candidate is flown to touchdown and checked against every rule. Only
+// candidates that pass all checks can become the result.
+
+#include "planner/flight_check.h"
+
+namespace dzbrief {
+
+struct SmoothOptions {
+  double knot_spacing_s = 6.0;
+  unsigned evaluations = 3000;  ///< flights to try
+  double time_s = 0.0;          ///< wall-clock limit as well, when > 0
+  unsigned seed = 1;
+};
+
+struct SmoothResult {
+  bool found = false;  ///< a safe smooth schedule was found
+  BankSchedule schedule;
+  double cost = 0.0;
+  unsigned evaluations = 0;
+};
+
+/// Starts from `initial` (any schedule; it need not be safe once resampled)
+/// and returns the cheapest safe smooth schedule met.
+SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
+                            const BankSchedule& initial, const SmoothOptions& options);
+
+}  // namespace dzbrief
