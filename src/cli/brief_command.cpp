@@ -39,6 +39,8 @@ options:
   --iterations N        planning budget per condition in SST iterations
   --jobs N              conditions planned in parallel (default: the CPU count)
   --seed N  --method NAME  --speed V  --glide LD   as for dzbrief plan
+                        (a condition with no solution is tried once more
+                        with the next seed)
 
 exit status:
   0  every condition has a verified plan
@@ -146,11 +148,21 @@ int briefCommand(const std::vector<std::string>& argv) {
   auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
     for (size_t i; (i = next++) < conditions.size();) {
-      try {
-        outcomes[i] = planLanding(inputs[i]);
-      } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
-        outcomes[i] = PlanOutcome{};
-        outcomes[i].reason = e.what();
+      // A second attempt with the next seed when the first finds nothing.
+      for (unsigned attempt = 0; attempt < 2; ++attempt) {
+        PlanInputs in = inputs[i];
+        in.settings.seed += attempt;
+        try {
+          outcomes[i] = planLanding(in);
+        } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
+          outcomes[i] = PlanOutcome{};
+          outcomes[i].reason = e.what();
+          break;
+        }
+        if (outcomes[i].verified || outcomes[i].search.found) {
+          inputs[i] = in;
+          break;
+        }
       }
       std::lock_guard<std::mutex> lock(io);
       const PlanOutcome& o = outcomes[i];

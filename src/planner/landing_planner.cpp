@@ -71,6 +71,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
   const bool smooth = in.settings.method == "sst-smooth";
   SstOptions options;
   options.gate = in.settings.method != "sst";
+  options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
   PlanInputs sst_in = in;
   if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
   out.search = runSst(sst_in, sim, check, options);

@@ -34,6 +34,7 @@ struct Score {
   bool safe = false;
   double cost = 0.0;
   double north = 0.0, east = 0.0;  ///< touchdown
+  double handover_heading = 0.0;
   double penalty = 0.0;  ///< how badly it breaks the rules (0 when safe)
   double value() const { return cost + 1000.0 * penalty; }
 };
@@ -47,6 +48,7 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   FlightSample last;
   FlightEnd end = sim.fly(start, schedule, kVerifyStep, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
+    if (b.final_approach && !a.final_approach) out.handover_heading = b.state.heading;
     if (!check.ok(a, b)) bad_time += std::max(b.t - a.t, 0.01);
     return b.t < 3600.0;
   });
@@ -129,9 +131,10 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
   };
   int stalls = 0;
   while (!outOfBudget() && evals < stop_at && stalls < 4) {
-    // A Gauss-Newton step: the least-effort knots that, to first order, move
-    // the touchdown to the landing target; then backtrack until it is safe.
-    Eigen::MatrixXd G(2, n);
+    // A Gauss-Newton step: the least-effort knots that, to first order, put
+    // the touchdown on the landing target and reach the hand-over already on
+    // the final heading; then backtrack until it is safe.
+    Eigen::MatrixXd G(3, n);
     const double h = degToRad(0.5);
     for (size_t i = 0; i < n && !outOfBudget(); ++i) {
       trial = knots;
@@ -139,12 +142,14 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
       Score s = evaluate(trial);
       G(0, i) = (s.north - current.north) / (trial[i] - knots[i]);
       G(1, i) = (s.east - current.east) / (trial[i] - knots[i]);
+      G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / (trial[i] - knots[i]);
     }
     if (outOfBudget()) break;
     Eigen::VectorXd kc = Eigen::Map<Eigen::VectorXd>(knots.data(), n);
-    Eigen::Vector2d miss(target.y() - current.north, target.x() - current.east);
+    Eigen::Vector3d miss(target.y() - current.north, target.x() - current.east,
+                         wrapPi(sim.finalHeading() - current.handover_heading));
     Eigen::MatrixXd QiGt = Qinv.solve(G.transpose());
-    Eigen::Matrix2d S = G * QiGt + Eigen::Matrix2d::Identity() * 1e-9;
+    Eigen::Matrix3d S = G * QiGt + Eigen::Matrix3d::Identity() * 1e-9;
     Eigen::VectorXd goal = QiGt * S.ldlt().solve(miss + G * kc);
     bool moved = false;
     const double before = current.value();

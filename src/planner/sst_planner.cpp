@@ -3,7 +3,7 @@
 #include <ompl/base/Goal.h>
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/SpaceInformation.h>
@@ -183,20 +183,54 @@ class NoViolation : public ob::StateValidityChecker {
 
 // The landing area at or below the goal height. Distance is zero inside, so
 // OMPL's strict "distance < threshold" test holds with a tiny threshold.
-class LandingGoal : public ob::GoalRegion {
+//
+// With gate sampling on, SST's goal-biased samples are drawn from the straight
+// final approach lines that end in the landing area, between the hand-over
+// height and a little above it: the tree is pulled towards places from which
+// the final-approach law lands. Those samples only guide the search.
+class LandingGoal : public ob::GoalSampleableRegion {
  public:
-  LandingGoal(const ob::SpaceInformationPtr& si, const ConstraintSet& constraints, double goal_h)
-      : GoalRegion(si), constraints_(constraints), goal_h_(goal_h) {
+  LandingGoal(const ob::SpaceInformationPtr& si, const ConstraintSet& constraints, const FlightSimulator& sim,
+              bool sample_gates, unsigned seed)
+      : GoalSampleableRegion(si), constraints_(constraints), goal_h_(sim.rules().goal_height_m),
+        handover_(sim.rules().handover_m), sample_gates_(sample_gates) {
     setThreshold(1e-9);
+    rng_.setLocalSeed(streamSeed(seed, 4));
+    final_heading_ = sim.finalHeading();
+    const CanopyModel& c = sim.canopy();
+    WindVector w = sim.wind().surface();
+    double vh = c.horizontalAirspeed(0.0), sink = c.sinkRate(0.0);
+    back_north_ = (vh * std::cos(final_heading_) + w.north) / sink;  // metres per metre of height
+    back_east_ = (vh * std::sin(final_heading_) + w.east) / sink;
   }
   double distanceGoal(const ob::State* s) const override {
     const double* v = values(s);
     return constraints_.distanceToLandingArea(v[kNorth], v[kEast]) + std::max(0.0, v[kH] - goal_h_);
   }
+  unsigned int maxSampleCount() const override { return sample_gates_ ? 1000000000u : 0u; }
+  void sampleGoal(ob::State* s) const override {
+    const auto& areas = constraints_.landingAreas();
+    const SiteFeature* lz = areas[rng_.uniformInt(0, static_cast<int>(areas.size()) - 1)];
+    const auto& b = lz->drawn.bbox();
+    FlightState f;
+    for (int tries = 0; tries < 100; ++tries) {
+      f.east = rng_.uniformReal(b.xmin(), b.xmax());
+      f.north = rng_.uniformReal(b.ymin(), b.ymax());
+      if (lz->drawn.contains(f.north, f.east)) break;
+    }
+    f.h = rng_.uniformReal(handover_, handover_ + 200.0);
+    f.north -= back_north_ * f.h;
+    f.east -= back_east_ * f.h;
+    f.heading = final_heading_;
+    fromFlight(f, false, s);
+  }
 
  private:
   const ConstraintSet& constraints_;
-  double goal_h_;
+  double goal_h_, handover_;
+  bool sample_gates_;
+  double final_heading_ = 0.0, back_north_ = 0.0, back_east_ = 0.0;
+  mutable ompl::RNG rng_;
 };
 
 // Cost = integral of bank^2 dt, read off the running total in the states.
@@ -256,12 +290,13 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
   ob::ScopedState<> start(space);
   fromFlight(in.start, false, start.get());
   pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim.rules().goal_height_m));
+  pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
 
   auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m));
   planner->setSelectionRadius(cfg.selection_radius_m);
   planner->setPruningRadius(cfg.pruning_radius_m);
+  planner->setGoalBias(options.goal_bias);
   planner->setProblemDefinition(pdef);
   planner->setup();
 

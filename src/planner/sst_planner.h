@@ -16,6 +16,9 @@ struct SstOptions {
   /// grows through the final approach one step at a time as in the paper ("sst").
   bool gate = true;
   double check_chunk_s = 0.25;  ///< sweep-check granularity inside the tree
+  /// Share of SST's samples drawn from the final-approach gates (0: uniform
+  /// samples only, as in the paper).
+  double goal_bias = 0.0;
 };
 
 /// Runs SST on the inputs. Deterministic for a seed and an iteration limit.

@@ -30,6 +30,7 @@ class ConstraintSet {
   double distanceToLandingArea(double north, double east) const;
 
   size_t volumeCount() const { return volumes_.size(); }
+  const std::vector<const SiteFeature*>& landingAreas() const { return landing_; }
   const Workspace& workspace() const { return site_.workspace; }
 
  private:
