@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include <Eigen/Dense>
@@ -23,19 +24,12 @@ double bankAt(const BankSchedule& s, double t) {
   return s.empty() ? 0.0 : s.back().bank_end;
 }
 
-BankSchedule fromKnots(const std::vector<double>& knots, double spacing) {
-  BankSchedule s;
-  for (size_t i = 0; i + 1 < knots.size(); ++i) s.push_back({knots[i], knots[i + 1], spacing});
-  s.push_back({knots.back(), knots.back(), 600.0});  // hold until the hand-over
-  return s;
-}
-
 struct Score {
   bool safe = false;
   double cost = 0.0;
+  double penalty = 0.0;            ///< how badly it breaks the rules (0 when safe)
   double north = 0.0, east = 0.0;  ///< touchdown
   double handover_heading = 0.0;
-  double penalty = 0.0;  ///< how badly it breaks the rules (0 when safe)
   double value() const { return cost + 1000.0 * penalty; }
 };
 
@@ -63,12 +57,166 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   return out;
 }
 
+// A family of schedules described by a parameter vector, with the quadratic
+// form Q such that p' Q p is the schedule's integral of bank^2 dt.
+struct Parametrization {
+  std::function<BankSchedule(const std::vector<double>&)> schedule;
+  Eigen::MatrixXd Q;
+  bool smooth = true;  ///< bank continuous in time
+};
+
+// Bank piecewise linear between knots `spacing` seconds apart.
+Parametrization knotsEvery(double spacing, size_t n) {
+  Parametrization p;
+  p.schedule = [spacing](const std::vector<double>& k) {
+    BankSchedule s;
+    for (size_t i = 0; i + 1 < k.size(); ++i) s.push_back({k[i], k[i + 1], spacing});
+    s.push_back({k.back(), k.back(), 600.0});  // hold until the hand-over
+    return s;
+  };
+  p.Q = Eigen::MatrixXd::Zero(n, n);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    p.Q(i, i) += spacing / 3;
+    p.Q(i + 1, i + 1) += spacing / 3;
+    p.Q(i, i + 1) += spacing / 6;
+    p.Q(i + 1, i) += spacing / 6;
+  }
+  return p;
+}
+
+// The given schedule's constant pieces, each with its own bank.
+Parametrization piecesOf(const BankSchedule& initial) {
+  Parametrization p;
+  std::vector<double> durations;
+  for (const auto& seg : initial) durations.push_back(seg.duration_s);
+  p.schedule = [durations](const std::vector<double>& b) {
+    BankSchedule s;
+    for (size_t i = 0; i < b.size(); ++i) s.push_back({b[i], b[i], durations[i]});
+    return s;
+  };
+  p.Q = Eigen::MatrixXd::Zero(durations.size(), durations.size());
+  for (size_t i = 0; i < durations.size(); ++i) p.Q(i, i) = durations[i];
+  p.smooth = false;
+  return p;
+}
+
 }  // namespace
 
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options) {
-  SmoothResult result;
+  SmoothResult result;  // the best smooth schedule
+  SmoothResult stepped;  // the best piecewise-constant one, used only if no smooth one is safe
   const double max_bank = sim.canopy().maxBank() * 0.999;
+  std::mt19937_64 rng(0x5EEDull * 1000003ull + options.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(options.time_s));
+  unsigned& evals = result.evaluations;
+  auto outOfBudget = [&] {
+    return evals >= options.evaluations || (options.time_s > 0 && std::chrono::steady_clock::now() >= deadline);
+  };
+  const Point2 target = check.constraints().landingTargetNear(0.0, 0.0);
+
+  // One local descent in a parametrization from x, until the budget, `stop_at`
+  // evaluations, or four rounds without progress. Every safe candidate met
+  // competes for the result.
+  using Clock = std::chrono::steady_clock;
+  struct Stop {
+    unsigned evals;
+    Clock::time_point time;
+  };
+  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop) {
+    const size_t n = x.size();
+    auto evaluate = [&](const std::vector<double>& p) {
+      ++evals;
+      BankSchedule s = param.schedule(p);
+      Score sc = score(sim, check, start, s);
+      SmoothResult& best = param.smooth ? result : stepped;
+      if (sc.safe && (!best.found || sc.cost < best.cost)) {
+        best.found = true;
+        best.cost = sc.cost;
+        best.schedule = std::move(s);
+      }
+      return sc;
+    };
+    auto clampAll = [&](std::vector<double>& p) {
+      for (double& v : p) v = std::clamp(v, -max_bank, max_bank);
+    };
+    const Eigen::LDLT<Eigen::MatrixXd> Qinv(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
+    Score current = evaluate(x);
+    auto better = [&](const Score& s) {
+      return current.safe ? (s.safe && s.cost < current.cost) : s.value() < current.value();
+    };
+    double sigma = degToRad(4.0);
+    std::vector<double> trial(n);
+    for (int stalls = 0; stalls < 4 && !outOfBudget() && evals < stop.evals &&
+                         (options.time_s <= 0 || Clock::now() < stop.time);) {
+      const double before = current.value();
+      // A Gauss-Newton step: the least-effort parameters that, to first order,
+      // put the touchdown on the landing target and reach the hand-over on the
+      // final heading; then backtrack until it is better (and safe, once safe).
+      Eigen::MatrixXd G(3, n);
+      const double h = degToRad(0.5);
+      for (size_t i = 0; i < n && !outOfBudget(); ++i) {
+        trial = x;
+        trial[i] += trial[i] + h > max_bank ? -h : h;
+        Score s = evaluate(trial);
+        double dx = trial[i] - x[i];
+        G(0, i) = (s.north - current.north) / dx;
+        G(1, i) = (s.east - current.east) / dx;
+        G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
+      }
+      if (outOfBudget()) break;
+      Eigen::VectorXd xc = Eigen::Map<Eigen::VectorXd>(x.data(), n);
+      Eigen::Vector3d miss(target.y() - current.north, target.x() - current.east,
+                           wrapPi(sim.finalHeading() - current.handover_heading));
+      Eigen::MatrixXd QiGt = Qinv.solve(G.transpose());
+      Eigen::Matrix3d S = G * QiGt + Eigen::Matrix3d::Identity() * 1e-9;
+      Eigen::VectorXd goal = QiGt * S.ldlt().solve(miss + G * xc);
+      bool moved = false;
+      for (double alpha = 1.0; alpha > 0.01 && !outOfBudget(); alpha *= 0.5) {
+        for (size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
+        clampAll(trial);
+        Score s = evaluate(trial);
+        if (better(s)) {
+          x = trial;
+          current = s;
+          moved = true;
+          break;
+        }
+      }
+      // Random local moves ((1+1) evolution strategy with the 1/5 rule), which
+      // also get past what the linear model misses.
+      for (int m = 0; m < (moved ? 5 : 40) && !outOfBudget(); ++m) {
+        trial = x;
+        if (rng() % 4 == 0) {
+          for (double& v : trial) v += sigma * normal(rng);
+        } else {
+          size_t centre = rng() % n, width = 1 + rng() % 4;
+          for (size_t i = centre >= width ? centre - width : 0; i < std::min(n, centre + width + 1); ++i)
+            trial[i] += sigma * normal(rng);
+        }
+        clampAll(trial);
+        Score s = evaluate(trial);
+        if (better(s)) {
+          x.swap(trial);
+          current = s;
+          sigma = std::min(sigma * 1.5, degToRad(10.0));
+        } else {
+          sigma = std::max(sigma * 0.92, degToRad(0.2));
+        }
+      }
+      stalls = current.value() < before - 1e-4 ? 0 : stalls + 1;
+    }
+  };
+  // A stop after a fraction of what remains of the budget.
+  auto share = [&](double f) {
+    Clock::time_point now = Clock::now();
+    return Stop{evals + static_cast<unsigned>(f * (options.evaluations > evals ? options.evaluations - evals : 0)),
+                now + std::chrono::duration_cast<Clock::duration>(f * (deadline > now ? deadline - now : Clock::duration(0)))};
+  };
+
   // Knots up to the hand-over (of the initial plan, or of a straight glide)
   // and a little beyond.
   double horizon = (start.h - sim.rules().handover_m) / sim.canopy().sinkRate(0.0);
@@ -77,130 +225,33 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
       if (!b.final_approach) horizon = b.t;
       return !b.final_approach;
     });
-  horizon = std::max(horizon, 0.0) + 4 * options.knot_spacing_s;
-  const size_t n = static_cast<size_t>(std::ceil(horizon / options.knot_spacing_s)) + 1;
-  std::vector<double> knots(n);
-  for (size_t i = 0; i < n; ++i) knots[i] = std::clamp(bankAt(initial, i * options.knot_spacing_s), -max_bank, max_bank);
-
-  std::mt19937_64 rng(0x5EEDull * 1000003ull + options.seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(options.time_s));
-  auto accept = [&](const std::vector<double>& k, const Score& s) {
-    if (s.safe && (!result.found || s.cost < result.cost)) {
-      result.found = true;
-      result.cost = s.cost;
-      result.schedule = fromKnots(k, options.knot_spacing_s);
-    }
-  };
-  unsigned& evals = result.evaluations;
-  auto outOfBudget = [&] {
-    return evals >= options.evaluations || (options.time_s > 0 && std::chrono::steady_clock::now() >= deadline);
-  };
-  auto evaluate = [&](const std::vector<double>& k) {
-    ++evals;
-    Score s = score(sim, check, start, fromKnots(k, options.knot_spacing_s));
-    accept(k, s);
-    return s;
-  };
-  auto clampAll = [&](std::vector<double>& k) {
-    for (double& v : k) v = std::clamp(v, -max_bank, max_bank);
-  };
-
-  // The integral of a piecewise-linear bank squared is the quadratic form k' Q k.
-  const double d = options.knot_spacing_s;
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
-  for (size_t i = 0; i + 1 < n; ++i) {
-    Q(i, i) += d / 3;
-    Q(i + 1, i + 1) += d / 3;
-    Q(i, i + 1) += d / 6;
-    Q(i + 1, i) += d / 6;
-  }
-  Q += Eigen::MatrixXd::Identity(n, n) * 1e-6;
-  const Eigen::LDLT<Eigen::MatrixXd> Qinv(Q);
-  const Point2 target = check.constraints().landingTargetNear(0.0, 0.0);
-
-  std::vector<double> trial(n);
-  // One local descent from `knots`, until the budget or `stop_at` evaluations.
-  auto descend = [&](std::vector<double> knots, unsigned stop_at) {
-  Score current = evaluate(knots);
-  double sigma = degToRad(4.0);
-  auto better = [&](const Score& s) {
-    return current.safe ? (s.safe && s.cost < current.cost) : s.value() < current.value();
-  };
-  int stalls = 0;
-  while (!outOfBudget() && evals < stop_at && stalls < 4) {
-    // A Gauss-Newton step: the least-effort knots that, to first order, put
-    // the touchdown on the landing target and reach the hand-over already on
-    // the final heading; then backtrack until it is safe.
-    Eigen::MatrixXd G(3, n);
-    const double h = degToRad(0.5);
-    for (size_t i = 0; i < n && !outOfBudget(); ++i) {
-      trial = knots;
-      trial[i] += trial[i] + h > max_bank ? -h : h;
-      Score s = evaluate(trial);
-      G(0, i) = (s.north - current.north) / (trial[i] - knots[i]);
-      G(1, i) = (s.east - current.east) / (trial[i] - knots[i]);
-      G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / (trial[i] - knots[i]);
-    }
-    if (outOfBudget()) break;
-    Eigen::VectorXd kc = Eigen::Map<Eigen::VectorXd>(knots.data(), n);
-    Eigen::Vector3d miss(target.y() - current.north, target.x() - current.east,
-                         wrapPi(sim.finalHeading() - current.handover_heading));
-    Eigen::MatrixXd QiGt = Qinv.solve(G.transpose());
-    Eigen::Matrix3d S = G * QiGt + Eigen::Matrix3d::Identity() * 1e-9;
-    Eigen::VectorXd goal = QiGt * S.ldlt().solve(miss + G * kc);
-    bool moved = false;
-    const double before = current.value();
-    for (double alpha = 1.0; alpha > 0.01 && !outOfBudget(); alpha *= 0.5) {
-      for (size_t i = 0; i < n; ++i) trial[i] = knots[i] + alpha * (goal[i] - knots[i]);
-      clampAll(trial);
-      Score s = evaluate(trial);
-      if (better(s)) {
-        knots = trial;
-        current = s;
-        moved = true;
-        break;
-      }
-    }
-    // Random local moves, which also get past what the linear model misses.
-    for (int m = 0; m < (moved ? 5 : 40) && !outOfBudget(); ++m) {
-      trial = knots;
-      if (rng() % 4 == 0) {
-        for (double& k : trial) k += sigma * normal(rng);
-      } else {
-        size_t centre = rng() % n, width = 1 + rng() % 4;
-        for (size_t i = centre >= width ? centre - width : 0; i < std::min(n, centre + width + 1); ++i)
-          trial[i] += sigma * normal(rng);
-      }
-      clampAll(trial);
-      Score s = evaluate(trial);
-      if (better(s)) {
-        knots.swap(trial);
-        current = s;
-        sigma = std::min(sigma * 1.5, degToRad(10.0));
-      } else {
-        sigma = std::max(sigma * 0.92, degToRad(0.2));
-      }
-    }
-    stalls = current.value() < before - 1e-4 ? 0 : stalls + 1;
-  }
-  };
-
-  // Starts: a straight glide, the given plan, then the best so far shaken.
-  std::vector<double> zeros(n, 0.0);
-  auto share = [&](double f) {
-    return evals + static_cast<unsigned>(std::min<double>(options.evaluations - evals, f * (options.evaluations - evals)));
-  };
-  descend(zeros, share(initial.empty() ? 0.5 : 0.4));
-  if (!initial.empty()) descend(knots, share(0.5));
-  while (!outOfBudget() && result.found) {
-    std::vector<double> shaken(n);
+  const double spacing = options.knot_spacing_s;
+  const size_t n = static_cast<size_t>(std::ceil((std::max(horizon, 0.0) + 4 * spacing) / spacing)) + 1;
+  const Parametrization knots = knotsEvery(spacing, n);
+  auto knotsOf = [&](const BankSchedule& s, double noise) {
+    std::vector<double> k(n);
     for (size_t i = 0; i < n; ++i)
-      shaken[i] = std::clamp(bankAt(result.schedule, i * options.knot_spacing_s) + degToRad(3.0) * normal(rng),
-                             -max_bank, max_bank);
-    descend(shaken, share(0.5));
+      k[i] = std::clamp(bankAt(s, i * spacing) + noise * normal(rng), -max_bank, max_bank);
+    return k;
+  };
+
+  // 1. A straight glide, bent by the descent into a smooth pattern.
+  descend(knots, std::vector<double>(n, 0.0), share(initial.empty() ? 0.5 : 0.3));
+  if (!initial.empty()) {
+    // 2. The given plan's own pieces: it starts safe, and shrinking its turns
+    //    keeps it safe while the cost falls.
+    std::vector<double> banks;
+    for (const auto& seg : initial) banks.push_back(seg.bank_start);
+    descend(piecesOf(initial), banks, share(0.4));
+    // 3. That result (or the plan) resampled onto knots.
+    descend(knots, knotsOf(stepped.found ? stepped.schedule : initial, 0.0), share(0.5));
+  }
+  // 4. Restarts around the best schedule so far.
+  while (!outOfBudget() && result.found) descend(knots, knotsOf(result.schedule, degToRad(3.0)), share(0.5));
+  if (!result.found && stepped.found) {
+    stepped.evaluations = result.evaluations;
+    stepped.smooth = false;
+    return stepped;
   }
   return result;
 }

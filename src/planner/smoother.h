@@ -17,7 +17,8 @@ struct SmoothOptions {
 };
 
 struct SmoothResult {
-  bool found = false;  ///< a safe smooth schedule was found
+  bool found = false;  ///< a safe schedule was found
+  bool smooth = true;  ///< bank piecewise linear (false: the input's pieces, re-banked)
   BankSchedule schedule;
   double cost = 0.0;
   unsigned evaluations = 0;
