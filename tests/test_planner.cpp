@@ -75,10 +75,18 @@ TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
   // (deterministic); the paper's SST plans cost about 10.
   EXPECT_LT(o.plan.cost, 1.0);
   EXPECT_LT(o.plan.cost, 0.2 * o.sst_cost);
-  double max_step = 0;
-  for (size_t i = 1; i < o.plan.samples.size(); ++i)
-    max_step = std::max(max_step, std::abs(o.plan.samples[i].bank - o.plan.samples[i - 1].bank));
-  EXPECT_LT(max_step, degToRad(2.0));  // no jumps between discrete bank angles
+  // No jumps between discrete bank angles; only the hand-over to the law,
+  // which the smoother aims to reach already on the final heading, may step.
+  double max_step = 0, handover_step = 0;
+  for (size_t i = 1; i < o.plan.samples.size(); ++i) {
+    double step = std::abs(o.plan.samples[i].bank - o.plan.samples[i - 1].bank);
+    if (o.plan.samples[i].final_approach && !o.plan.samples[i - 1].final_approach)
+      handover_step = step;
+    else
+      max_step = std::max(max_step, step);
+  }
+  EXPECT_LT(max_step, degToRad(1.0));
+  EXPECT_LT(handover_step, degToRad(10.0));
 }
 
 TEST_F(PaperSample, ASeedGivesTheSamePlan) {
