@@ -177,3 +177,76 @@ TEST(Cli, HelpDocumentsTheExitCodes) {
   EXPECT_NE(r.err.find("exit status"), std::string::npos);
   EXPECT_NE(r.err.find("--wind-speed"), std::string::npos);
 }
+
+TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() +
+                               " --wind-grid 0:90:90@5kt --iterations 1500 --jobs 2 --date 2026-12-12");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"wind-000-05kt.png", "wind-090-05kt.png", "index.png", "briefing.pdf", "summary.json"})
+    EXPECT_TRUE(fs::exists(out.file(f))) << f;
+  EXPECT_EQ(readAll(out.file("briefing.pdf")).rfind("%PDF", 0), 0u);
+  EXPECT_EQ(readAll(out.file("index.png")).substr(1, 3), "PNG");
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_EQ(s["conditions_total"], 2);
+  EXPECT_EQ(s["conditions_verified"], 2);
+  EXPECT_EQ(s["date"], "2026-12-12");
+  EXPECT_NE(r.err.find("[2/2]"), std::string::npos);  // progress on stderr
+}
+
+TEST(CliBrief, FailingConditionsGetASheetAndExitOne) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() +
+                               " --wind-grid 0:0:10@45kt --iterations 200");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(fs::exists(out.file("wind-000-45kt.png")));
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_FALSE(s["conditions"][0]["verified"].get<bool>());
+  EXPECT_NE(s["conditions"][0]["reason"].get<std::string>().find("airspeed"), std::string::npos);
+}
+
+TEST(CliBrief, BadFlagsAreClearErrorsAndWriteNothing) {
+  ScratchDir out;
+  const std::string base = "brief --site " + kSample + " --out " + out.path() + " ";
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {base + "--wind-grid north", "--wind-grid: \"north\" must look like"},
+      {base + "--wind-grid 0:90:0@5kt", "STEP > 0"},
+      {base + "--wind-grid 0:90:45@5", "speeds need a unit"},
+      {base + "--date 2026-13-01", "--date: \"2026-13-01\" is not YYYY-MM-DD"},
+      {base + "--jobs 0", "--jobs: must be from 1 to 256"},
+      {base + "--wind-from 90", "unknown option --wind-from"},
+  };
+  for (const auto& c : cases) {
+    CommandResult r = runDzbrief(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\nexpected: " << c.message << "\ngot: " << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(out.path()));
+}
+
+TEST(CliSite, CheckPassesTheShippedSitesAndRejectsABadOne) {
+  for (const char* site : {"sites/elsinore.json", "sites/paper-sample.json"}) {
+    CommandResult r = runDzbrief("site check " + sourcePath(site));
+    EXPECT_EQ(r.status, 0) << site << "\n" << r.err;
+    EXPECT_NE(r.err.find(": OK: "), std::string::npos) << r.err;
+  }
+  ScratchDir dir;
+  dir.write("map.geojson", R"({"type": "FeatureCollection", "features": [{"type": "Feature",
+    "properties": {"name": "Pond", "kind": "lake"},
+    "geometry": {"type": "Polygon", "coordinates": [[[35.02, 32.77], [35.03, 32.77], [35.03, 32.78], [35.02, 32.77]]]}}]})");
+  std::string site = dir.write("site.json", R"({"name": "Bad", "map": "map.geojson",
+    "origin": {"lat_deg": 32.7767, "lon_deg": 35.0231},
+    "opening": {"north_m": 0, "east_m": 0, "height_m": 1000, "heading_deg": 0}})");
+  CommandResult r = runDzbrief("site check " + site);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("map.geojson: feature 0 'Pond': unknown kind \"lake\""), std::string::npos) << r.err;
+}
+
+TEST(CliSite, RenderWritesAPng) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("site render " + sourcePath("sites/elsinore.json") + " --out " + out.file("map.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(readAll(out.file("map.png")).substr(1, 3), "PNG");
+}

@@ -1,0 +1,145 @@
+// Briefing sheets and site maps: real plans rendered by Cairo, read back as
+// pixels. Images are checked by size, content and colours at known places,
+// never byte for byte.
+
+#include <gtest/gtest.h>
+
+#include <cairo.h>
+
+#include <cmath>
+#include <set>
+
+#include "planner/landing_planner.h"
+#include "render/briefing_sheet.h"
+#include "render/canvas.h"
+#include "render/site_layer.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::sourcePath;
+
+namespace {
+
+struct Image {
+  cairo_surface_t* surface = nullptr;
+  explicit Image(const std::string& png) {
+    struct Reader {
+      const std::string* data;
+      size_t pos;
+    } reader{&png, 0};
+    surface = cairo_image_surface_create_from_png_stream(
+        [](void* closure, unsigned char* out, unsigned int length) {
+          auto* r = static_cast<Reader*>(closure);
+          if (r->pos + length > r->data->size()) return CAIRO_STATUS_READ_ERROR;
+          std::copy(r->data->begin() + r->pos, r->data->begin() + r->pos + length, out);
+          r->pos += length;
+          return CAIRO_STATUS_SUCCESS;
+        },
+        &reader);
+  }
+  ~Image() { cairo_surface_destroy(surface); }
+  int width() const { return cairo_image_surface_get_width(surface); }
+  int height() const { return cairo_image_surface_get_height(surface); }
+  Rgb at(int x, int y) const {
+    const unsigned char* row = cairo_image_surface_get_data(surface) + y * cairo_image_surface_get_stride(surface);
+    uint32_t px = reinterpret_cast<const uint32_t*>(row)[x];
+    return {((px >> 16) & 255) / 255.0, ((px >> 8) & 255) / 255.0, (px & 255) / 255.0};
+  }
+  size_t distinctColours() const {
+    std::set<uint32_t> seen;
+    for (int y = 0; y < height(); y += 3)
+      for (int x = 0; x < width(); x += 3) {
+        Rgb c = at(x, y);
+        seen.insert((uint32_t(c.r * 255) << 16) | (uint32_t(c.g * 255) << 8) | uint32_t(c.b * 255));
+      }
+    return seen.size();
+  }
+};
+
+class Sheets : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+    in_.site = site_.get();
+    in_.canopy = site_->canopy;
+    in_.wind = site_->wind;
+    in_.start = site_->openingState(site_->wind);
+    in_.settings = site_->planner;
+    in_.settings.iterations = 2000;
+    in_.settings.polish_evaluations = 500;
+  }
+  std::string sheet(const PlanOutcome& o) {
+    return renderPng(kSheetWidth, kSheetHeight,
+                     [&](cairo_t* cr) { drawBriefingSheet(cr, in_, o, {"test", "2026-12-12", "test"}); });
+  }
+  std::unique_ptr<Site> site_;
+  PlanInputs in_;
+};
+
+}  // namespace
+
+TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
+  PlanOutcome o = planLanding(in_);
+  ASSERT_TRUE(o.verified) << o.reason;
+  Image img(sheet(o));
+  ASSERT_EQ(cairo_surface_status(img.surface), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(img.width(), kSheetWidth);
+  EXPECT_EQ(img.height(), kSheetHeight);
+  EXPECT_GT(img.distinctColours(), 100u);  // not blank: map, track, text, panels
+  // A point of the landing area well away from the track and from labels.
+  double best_gap = -1, bn = 0, be = 0;
+  for (double n = -180; n <= 180; n += 20)
+    for (double e = -180; e <= 180; e += 20) {
+      if (std::abs(n) < 40 && std::abs(e) < 60) continue;  // the feature labels sit at the centre
+      double gap = 1e9;
+      for (const auto& s : o.plan.samples) gap = std::min(gap, std::hypot(s.state.north - n, s.state.east - e));
+      if (gap > best_gap) {
+        best_gap = gap;
+        bn = n;
+        be = e;
+      }
+    }
+  ASSERT_GT(best_gap, 30.0);
+  double x, y;
+  sheetMapPoint(in_, o, bn, be, x, y);
+  Rgb c = img.at(static_cast<int>(x), static_cast<int>(y));
+  EXPECT_GT(c.g, c.r) << x << "," << y;  // landing-area green over the no-fly band
+  EXPECT_GT(c.g, c.b);
+  // Just inside the map's left edge, half way down: the map's background
+  // (the fit centres the content, and the boxes sit in the corners).
+  Rgb bg = img.at(26, 104 + 1036 / 2);
+  EXPECT_NEAR(bg.r, 0.96, 0.02);
+  EXPECT_NEAR(bg.b, 0.90, 0.02);
+}
+
+TEST_F(Sheets, ANoSafePlanSheetSaysSoInRed) {
+  in_.wind = WindProfile(WindVector::fromDirection(0.0, 25.0));
+  PlanOutcome o = planLanding(in_);
+  ASSERT_FALSE(o.verified);
+  Image img(sheet(o));
+  Rgb banner = img.at(1140, 120);  // inside the red banner of the right panel
+  EXPECT_GT(banner.r, 0.6);
+  EXPECT_LT(banner.g, 0.2);
+}
+
+TEST_F(Sheets, SiteRenderIsAReadableMap) {
+  Image img(renderSitePng(*site_, 800, 600));
+  EXPECT_EQ(img.width(), 800);
+  EXPECT_EQ(img.height(), 600);
+  EXPECT_GT(img.distinctColours(), 20u);
+}
+
+TEST(BandLabel, ReadsInFeetAndMetres) {
+  EXPECT_EQ(bandLabel({0, 457.2}), "SFC to 1500 ft (457 m)");
+  EXPECT_EQ(bandLabel({304.8, std::numeric_limits<double>::infinity()}), "above 1000 ft (305 m)");
+  EXPECT_EQ(bandLabel({}), "all altitudes");
+  EXPECT_EQ(bandLabel({150, 300}), "492 ft (150 m) to 984 ft (300 m)");
+}
+
+TEST(Pdf, PagesBecomeOneDocument) {
+  PdfDocument pdf(842, 595, kSheetWidth, kSheetHeight);
+  for (int i = 0; i < 2; ++i) pdf.addPage([](cairo_t* cr) { drawText(cr, 100, 100, "page", 40); });
+  std::string bytes = pdf.finish();
+  EXPECT_EQ(bytes.rfind("%PDF", 0), 0u);
+  EXPECT_NE(bytes.find("/Count 2"), std::string::npos);
+}
