@@ -227,7 +227,7 @@ TEST(CliBrief, BadFlagsAreClearErrorsAndWriteNothing) {
 }
 
 TEST(CliSite, CheckPassesTheShippedSitesAndRejectsABadOne) {
-  for (const char* site : {"sites/elsinore.json", "sites/paper-sample.json"}) {
+  for (const char* site : {"sites/elsinore.json", "sites/paper-sample.json", "sites/prairie-strip.json"}) {
     CommandResult r = runDzbrief("site check " + sourcePath(site));
     EXPECT_EQ(r.status, 0) << site << "\n" << r.err;
     EXPECT_NE(r.err.find(": OK: "), std::string::npos) << r.err;

@@ -148,3 +148,42 @@ TEST_F(PaperSample, StartsInsideAVolumeOrUnderGroundAreInputErrors) {
   in_.settings.method = "rrt";
   EXPECT_THROW(planLanding(in_), InputError);
 }
+
+// Issue #3: verified Elsinore plans for winds from 000, 090, 180 and 270 at
+// 10 kt, V = 15 m/s, L/D = 3 (the paper's real-flight canopy), deterministic
+// with seed 1 (a second seed where the first finds nothing, as dzbrief brief
+// does) and an iteration budget.
+TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  for (double from : {0.0, 90.0, 180.0, 270.0}) {
+    PlanInputs in;
+    in.site = site.get();
+    in.canopy = site->canopy;
+    in.canopy.airspeed_ms = 15.0;
+    in.canopy.glide_ratio = 3.0;
+    in.wind = WindProfile(WindVector::fromDirection(degToRad(from), knotsToMs(10)));
+    in.start = site->openingState(in.wind);
+    in.settings = site->planner;
+    in.settings.iterations = 15000;
+    in.settings.polish_evaluations = 1000;
+    PlanOutcome o = planLandingWithRetries(in, 2);
+    ASSERT_TRUE(o.verified) << "wind from " << from << ": " << o.reason;
+    EXPECT_EQ(o.volumes_checked, 4u);
+    const FlightSample& td = o.plan.samples.back();
+    EXPECT_TRUE(ConstraintSet(*site).landingAreaAt(td.state.north, td.state.east));
+  }
+}
+
+TEST(PrairieStrip, TheExampleSitePlans) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  PlanInputs in;
+  in.site = site.get();
+  in.canopy = site->canopy;
+  in.wind = site->wind;
+  in.start = site->openingState(in.wind);
+  in.settings = site->planner;
+  in.settings.iterations = 3000;
+  in.settings.polish_evaluations = 1000;
+  PlanOutcome o = planLanding(in);
+  EXPECT_TRUE(o.verified) << o.reason;
+}

@@ -148,21 +148,11 @@ int briefCommand(const std::vector<std::string>& argv) {
   auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
     for (size_t i; (i = next++) < conditions.size();) {
-      // A second attempt with the next seed when the first finds nothing.
-      for (unsigned attempt = 0; attempt < 2; ++attempt) {
-        PlanInputs in = inputs[i];
-        in.settings.seed += attempt;
-        try {
-          outcomes[i] = planLanding(in);
-        } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
-          outcomes[i] = PlanOutcome{};
-          outcomes[i].reason = e.what();
-          break;
-        }
-        if (outcomes[i].verified || outcomes[i].search.found) {
-          inputs[i] = in;
-          break;
-        }
+      try {
+        outcomes[i] = planLandingWithRetries(inputs[i], 2);  // a second seed if the first finds nothing
+      } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
+        outcomes[i] = PlanOutcome{};
+        outcomes[i].reason = e.what();
       }
       std::lock_guard<std::mutex> lock(io);
       const PlanOutcome& o = outcomes[i];

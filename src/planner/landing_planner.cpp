@@ -1,5 +1,6 @@
 #include "planner/landing_planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -9,6 +10,19 @@
 #include "planner/sst_planner.h"
 
 namespace dzbrief {
+
+PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts) {
+  const unsigned first = in.settings.seed;
+  PlanOutcome out;
+  for (unsigned a = 0; a < std::max(1u, attempts); ++a) {
+    in.settings.seed = first + a;
+    out = planLanding(in);
+    // Only a search that found nothing is worth another seed (not, e.g., too much wind).
+    const bool search_failed = !out.search.found && out.reason.rfind("no solution", 0) == 0;
+    if (!search_failed) break;
+  }
+  return out;
+}
 
 bool isKnownMethod(const std::string& name) {
   for (const char* m : kMethods)

@@ -31,4 +31,8 @@ struct PlanOutcome {
 /// has no safe plan (e.g. wind at or above the airspeed) returns verified = false.
 PlanOutcome planLanding(const PlanInputs& in);
 
+/// planLanding with seeds seed, seed + 1, ... until a search finds a solution,
+/// at most `attempts` times; `in.settings.seed` is left at the seed used.
+PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts);
+
 }  // namespace dzbrief
