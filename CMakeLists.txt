@@ -46,6 +46,7 @@ add_library(dzbrief_lib STATIC
   src/cli/plan_command.cpp
   src/cli/brief_command.cpp
   src/cli/site_command.cpp
+  src/cli/bench_command.cpp
 )
 target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
@@ -55,6 +56,10 @@ target_link_libraries(dzbrief_lib PUBLIC ${OMPL_LIBRARIES} CGAL::CGAL GDAL::GDAL
 
 add_executable(dzbrief src/cli/main.cpp)
 target_link_libraries(dzbrief PRIVATE dzbrief_lib)
+
+if(DZBRIEF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(DZBRIEF_BUILD_TESTS)
   enable_testing()

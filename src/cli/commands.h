@@ -26,5 +26,6 @@ PlanInputs inputsFromFlags(const Site& site, const Args& args);
 int planCommand(const std::vector<std::string>& argv);
 int briefCommand(const std::vector<std::string>& argv);
 int siteCommand(const std::vector<std::string>& argv);
+int benchCommand(const std::vector<std::string>& argv);
 
 }  // namespace dzbrief

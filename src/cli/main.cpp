@@ -22,6 +22,7 @@ commands:
   brief    the day's briefing sheets: dzbrief brief --site sites/elsinore.json --out DIR
   plan     plan and verify one landing: dzbrief plan --site sites/paper-sample.json --out DIR
   site     check or render a site: dzbrief site check sites/elsinore.json
+  bench    the paper's runtime and sensitivity analyses, methods side by side
 
 Run "dzbrief COMMAND --help" for a command's options.
 
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
     if (command == "plan") return planCommand(args);
     if (command == "brief") return briefCommand(args);
     if (command == "site") return siteCommand(args);
+    if (command == "bench") return benchCommand(args);
     std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
     return kExitBadInput;
   } catch (const InputError& e) {

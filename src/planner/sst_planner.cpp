@@ -288,7 +288,9 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(space);
-  fromFlight(in.start, false, start.get());
+  FlightState s0 = in.start;
+  s0.heading = wrapPi(s0.heading);  // the state space's heading bounds are (-pi, pi]
+  fromFlight(s0, false, start.get());
   pdef->addStartState(start);
   pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
