@@ -27,6 +27,7 @@ add_library(dzbrief_lib STATIC
   src/canopy/wind.cpp
   src/canopy/canopy_model.cpp
   src/canopy/flight.cpp
+  src/weather/wind_sources.cpp
   src/site/volumes.cpp
   src/site/geo_frame.cpp
   src/site/site_map.cpp

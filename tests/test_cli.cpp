@@ -10,7 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
 #include "site/geo_frame.h"
+#include "weather/wind_sources.h"
 #include "test_util.h"
 
 using dzbrief::testing::readAll;
@@ -249,4 +253,62 @@ TEST(CliSite, RenderWritesAPng) {
   CommandResult r = runDzbrief("site render " + sourcePath("sites/elsinore.json") + " --out " + out.file("map.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(readAll(out.file("map.png")).substr(1, 3), "PNG");
+}
+
+// Issue #8: a plan under a wind profile verifies, its wind columns match the
+// profile, and the KML and GPX exports hold the whole track (read with GDAL).
+TEST(CliWinds, PlanUnderAProfileWithKmlAndGpx) {
+  ScratchDir out;
+  const std::string profile = sourcePath("tests/data/winds/profile.csv");
+  CommandResult r =
+      runDzbrief("plan --site " + kSample + " --out " + out.path() + " --iterations 3000 --winds " + profile);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string header;
+  auto rows = csvRows(readAll(out.file("plan.csv")), header);
+  EXPECT_NE(header.find(",wind_north_ms,wind_east_ms"), std::string::npos);
+  dzbrief::WindProfile p = dzbrief::parseProfileCsv(readAll(profile), profile);
+  for (size_t i = 0; i < rows.size(); i += 100) {
+    dzbrief::WindVector w = p.at(rows[i][3]);
+    EXPECT_NEAR(rows[i][9], w.north, 1e-3);
+    EXPECT_NEAR(rows[i][10], w.east, 1e-3);
+  }
+  GDALAllRegister();
+  for (const char* f : {"plan.kml", "plan.gpx"}) {
+    GDALDatasetUniquePtr ds(GDALDataset::Open(out.file(f).c_str(), GDAL_OF_VECTOR));
+    ASSERT_TRUE(ds) << f;
+    OGRLayer* layer = std::string(f) == "plan.gpx" ? ds->GetLayerByName("track_points") : ds->GetLayer(0);
+    ASSERT_TRUE(layer) << f;
+    if (std::string(f) == "plan.gpx") {
+      EXPECT_EQ(layer->GetFeatureCount(), static_cast<GIntBig>(rows.size()));
+    } else {
+      ASSERT_EQ(layer->GetFeatureCount(), 1);
+      OGRFeatureUniquePtr feat(layer->GetNextFeature());
+      const OGRGeometry* g = feat->GetGeometryRef();
+      ASSERT_EQ(wkbFlatten(g->getGeometryType()), wkbLineString);
+      const OGRLineString* line = g->toLineString();
+      EXPECT_EQ(line->getNumPoints(), static_cast<int>(rows.size()));
+      EXPECT_NEAR(line->getZ(0), 1000.0, 0.01);  // MSL: field elevation 0 at the sample
+      EXPECT_NEAR(line->getZ(line->getNumPoints() - 1), 0.0, 0.01);
+    }
+  }
+}
+
+TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() + " --iterations 800 --winds " +
+                               sourcePath("tests/data/winds/open-meteo.json"));
+  EXPECT_LE(r.status, 1) << r.err;
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  EXPECT_EQ(s["conditions_total"], 4);
+  EXPECT_TRUE(fs::exists(out.file("winds-2026-12-12T10-00.png")));
+  ScratchDir out2;
+  CommandResult bad = runDzbrief("plan --site " + kSample + " --out " + out2.path() + " --winds " +
+                                 sourcePath("tests/data/winds/open-meteo.json"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("pick one with --hour"), std::string::npos) << bad.err;
+  bad = runDzbrief("plan --site " + kSample + " --out " + out2.path() + " --winds " +
+                   sourcePath("tests/data/winds/fb-winds-aloft.txt"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--station"), std::string::npos) << bad.err;
+  EXPECT_TRUE(fs::is_empty(out2.path()));
 }

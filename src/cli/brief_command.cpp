@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -29,11 +30,16 @@ Plans and verifies a landing for each wind condition and writes, atomically:
   DIR/index.png         a contact sheet of all conditions
   DIR/briefing.pdf      every sheet, one per page
   DIR/summary.json      each condition's result
+  DIR/<condition>.kml, .gpx   the verified track for Google Earth / GPS units
 
 options:
   --wind-grid FROM:TO:STEP@S1,S2,...UNIT
                         directions FROM..TO every STEP degrees, at each speed
                         (default 0:315:45@5,10kt: 8 directions x 2 speeds)
+  --winds FILE          the day's forecast instead of a grid: every hour of an
+                        Open-Meteo JSON (or one, with --hour H) becomes a
+                        sheet; also a profile CSV, an FB bulletin (--station)
+                        or a METAR
   --date YYYY-MM-DD     date printed on the sheets (default: today)
   --time SECONDS        planning budget per condition (default 5)
   --iterations N        planning budget per condition in SST iterations
@@ -122,7 +128,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   if (!site_path) throw InputError("brief: --site SITE.json is required (see dzbrief brief --help)");
   auto out = args.get("out");
   if (!out) throw InputError("brief: --out DIR is required (see dzbrief brief --help)");
-  std::vector<Condition> conditions = parseWindGrid(args.get("wind-grid").value_or("0:315:45@5,10kt"));
+  if (args.has("winds") && args.has("wind-grid")) throw InputError("give --winds FILE or --wind-grid, not both");
   std::string date = args.get("date").value_or(today());
   if (!validDate(date)) throw InputError("--date: \"" + date + "\" is not YYYY-MM-DD");
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
@@ -132,6 +138,21 @@ int briefCommand(const std::vector<std::string>& argv) {
   }
 
   auto site = loadSiteOrThrow(*site_path);
+  std::vector<Condition> conditions;
+  std::vector<WindProfile> profiles;
+  if (args.has("winds")) {
+    for (const WindCondition& w : windsFromFlags(*site, args)) {
+      std::string name = w.label;
+      for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '-';
+      conditions.push_back({"winds-" + name, w.wind.surface()});
+      profiles.push_back(w.wind);
+      if (!w.note.empty()) std::fprintf(stderr, "dzbrief: %s: note: %s\n", w.label.c_str(), w.note.c_str());
+    }
+  } else {
+    conditions = parseWindGrid(args.get("wind-grid").value_or("0:315:45@5,10kt"));
+    for (const auto& c : conditions) profiles.emplace_back(c.wind);
+  }
   PlanInputs base = inputsFromFlags(*site, args);
   if (!isKnownMethod(base.settings.method))
     throw InputError("--method: unknown method \"" + base.settings.method + "\" (use sst-smooth, sst-gate or sst)");
@@ -140,7 +161,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   std::vector<PlanInputs> inputs(conditions.size(), base);
   std::vector<PlanOutcome> outcomes(conditions.size());
   for (size_t i = 0; i < conditions.size(); ++i) {
-    inputs[i].wind = WindProfile(conditions[i].wind);
+    inputs[i].wind = profiles[i];
     inputs[i].start = site->openingState(inputs[i].wind);
   }
   std::atomic<size_t> next{0}, done{0};
@@ -177,6 +198,11 @@ int briefCommand(const std::vector<std::string>& argv) {
   for (size_t i = 0; i < conditions.size(); ++i) {
     auto draw = [&](cairo_t* cr) { drawBriefingSheet(cr, inputs[i], outcomes[i], ctx); };
     files.add((fs::path(*out) / (conditions[i].name + ".png")).string(), renderPng(kSheetWidth, kSheetHeight, draw));
+    if (outcomes[i].verified) {
+      std::string title = site->name + " " + conditions[i].name;
+      files.add((fs::path(*out) / (conditions[i].name + ".kml")).string(), planKml(outcomes[i].plan, *site, title));
+      files.add((fs::path(*out) / (conditions[i].name + ".gpx")).string(), planGpx(outcomes[i].plan, *site, title));
+    }
     pdf.addPage(draw);
     nlohmann::json r = planSummary(inputs[i], outcomes[i]);
     r.erase("schedule");

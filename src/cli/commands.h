@@ -6,6 +6,7 @@
 
 #include "cli/args.h"
 #include "planner/plan_types.h"
+#include "weather/wind_sources.h"
 
 namespace dzbrief {
 
@@ -20,8 +21,10 @@ enum ExitCode : int {
 /// Flags shared by the planning commands.
 extern const std::vector<FlagSpec> kConditionFlags;
 /// Applies --seed, --time, --iterations, --method, --speed, --glide, --start,
-/// --wind-from/--wind-speed over the site's defaults.
+/// --wind-from/--wind-speed over the site's defaults (not --winds: see windsFromFlags).
 PlanInputs inputsFromFlags(const Site& site, const Args& args);
+/// The conditions of --winds FILE (with --hour, --station); empty without it.
+std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args);
 
 int planCommand(const std::vector<std::string>& argv);
 int briefCommand(const std::vector<std::string>& argv);

@@ -11,8 +11,24 @@ namespace dzbrief {
 
 const std::vector<FlagSpec> kConditionFlags = {
     {"site"},  {"seed"},  {"time"},   {"iterations"}, {"method"},   {"wind-from"},
-    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false},
+    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false}, {"winds"}, {"hour"}, {"station"},
 };
+
+std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
+  if (!args.has("winds")) {
+    if (args.has("hour") || args.has("station")) throw InputError("--hour and --station go with --winds FILE");
+    return {};
+  }
+  if (args.has("wind-from") || args.has("wind-speed")) throw InputError("give --winds FILE or --wind-from/--wind-speed, not both");
+  WindSourceOptions o;
+  o.field_elevation_m = site.field_elevation_m;
+  o.station = args.get("station").value_or("");
+  if (auto h = args.count("hour")) {
+    if (*h > 23) throw InputError("--hour: give an hour of the day, 0-23");
+    o.hour = static_cast<int>(*h);
+  }
+  return loadWinds(*args.get("winds"), o);
+}
 
 PlanInputs inputsFromFlags(const Site& site, const Args& args) {
   PlanInputs in;
@@ -75,6 +91,11 @@ options (flags override the site file's defaults):
                            sst: the paper's plain SST (discrete bank angles)
   --wind-from DEG          wind direction, compass degrees it blows FROM
   --wind-speed VALUE       wind speed with a unit: 10kt, 5ms, 12mph, 20kmh
+  --winds FILE             wind that varies with height, from a file: a CSV
+                           with header alt_ft,from_deg,speed_kt (heights above
+                           the landing area), an Open-Meteo forecast (JSON;
+                           pick the hour with --hour H), a NOAA FB winds-aloft
+                           bulletin (with --station ID) or a METAR
   --start N,E,H,HDG        opening point: metres north and east of the site
                            origin, metres above the landing area, heading deg
   --speed V                canopy airspeed, m/s
@@ -118,6 +139,15 @@ int planCommand(const std::vector<std::string>& argv) {
 
   auto site = loadSiteOrThrow(*site_path);
   PlanInputs in = inputsFromFlags(*site, args);
+  if (args.has("winds")) {
+    std::vector<WindCondition> winds = windsFromFlags(*site, args);
+    if (winds.size() != 1)
+      throw InputError("--winds " + *args.get("winds") + ": the file has " + std::to_string(winds.size()) +
+                       " forecast hours; pick one with --hour");
+    in.wind = winds.front().wind;
+    if (!args.has("start")) in.start = site->openingState(in.wind);
+    if (!winds.front().note.empty()) std::fprintf(stderr, "dzbrief: note: %s\n", winds.front().note.c_str());
+  }
   if (!isKnownMethod(in.settings.method))
     throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   prepareOutputDir(*out);

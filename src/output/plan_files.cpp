@@ -43,6 +43,53 @@ std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const json& 
   return doc.dump(1) + "\n";
 }
 
+namespace {
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::string planKml(const VerifiedPlan& plan, const Site& site, const std::string& name) {
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n<name>" + xmlEscape(name) + "</name>\n"
+      "<Style id=\"track\"><LineStyle><color>ff0080ff</color><width>3</width></LineStyle></Style>\n"
+      "<Placemark>\n<name>" + xmlEscape(name) + "</name>\n<styleUrl>#track</styleUrl>\n"
+      "<LineString>\n<altitudeMode>absolute</altitudeMode>\n<coordinates>\n";
+  char buf[96];
+  for (const FlightSample& s : plan.samples) {
+    GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
+    std::snprintf(buf, sizeof buf, "%.9f,%.9f,%.2f\n", g.lon_deg, g.lat_deg, s.state.h + site.field_elevation_m);
+    out += buf;
+  }
+  return out + "</coordinates>\n</LineString>\n</Placemark>\n</Document>\n</kml>\n";
+}
+
+std::string planGpx(const VerifiedPlan& plan, const Site& site, const std::string& name) {
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<gpx version=\"1.1\" creator=\"dzbrief\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n<trk>\n<name>" +
+      xmlEscape(name) + "</name>\n<trkseg>\n";
+  char buf[128];
+  for (const FlightSample& s : plan.samples) {
+    GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
+    std::snprintf(buf, sizeof buf, "<trkpt lat=\"%.9f\" lon=\"%.9f\"><ele>%.2f</ele></trkpt>\n", g.lat_deg, g.lon_deg,
+                  s.state.h + site.field_elevation_m);
+    out += buf;
+  }
+  return out + "</trkseg>\n</trk>\n</gpx>\n";
+}
+
 json planSummary(const PlanInputs& in, const PlanOutcome& o) {
   const Site& site = *in.site;
   WindVector surface = in.wind.surface();
@@ -145,14 +192,17 @@ void writePlanFiles(const std::string& dir, const PlanInputs& in, const PlanOutc
   namespace fs = std::filesystem;
   const std::string csv = (fs::path(dir) / "plan.csv").string();
   const std::string geojson = (fs::path(dir) / "plan.geojson").string();
+  const std::string kml = (fs::path(dir) / "plan.kml").string();
+  const std::string gpx = (fs::path(dir) / "plan.gpx").string();
   json summary = planSummary(in, outcome);
   AtomicFileSet files;
   if (outcome.verified) {
     files.add(csv, planCsv(outcome.plan, *in.site->frame, in.wind));
     files.add(geojson, planGeoJson(outcome.plan, *in.site, summary));
+    files.add(kml, planKml(outcome.plan, *in.site, in.site->name + " landing plan"));
+    files.add(gpx, planGpx(outcome.plan, *in.site, in.site->name + " landing plan"));
   } else {
-    removeIfExists(csv);
-    removeIfExists(geojson);
+    for (const auto& f : {csv, geojson, kml, gpx}) removeIfExists(f);
   }
   files.add((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
   files.commit();

@@ -81,13 +81,27 @@ std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToF
 void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
   WindVector w = in.wind.surface();
   double x = f.x + 14, y = f.y + 14;
+  // With a profile, a table of the wind at its levels (highest first).
+  const auto& levels = in.wind.levels();
+  const size_t rows = levels.size() > 1 ? std::min<size_t>(levels.size(), 8) : 0;
+  const double box_h = 120 + (rows ? 30 + 22 * rows : 0);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-  cairo_rectangle(cr, x, y, 300, 120);
+  cairo_rectangle(cr, x, y, 300, box_h);
   cairo_fill(cr);
   setColour(cr, {0.1, 0.1, 0.1});
   cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x, y, 300, 120);
+  cairo_rectangle(cr, x, y, 300, box_h);
   cairo_stroke(cr);
+  if (rows) {
+    drawText(cr, x + 14, y + 118, "Winds by height (AGL)", 15, true);
+    for (size_t r = 0; r < rows; ++r) {
+      const WindLevel& l = levels[levels.size() - 1 - r];
+      drawText(cr, x + 14, y + 142 + 22 * r,
+               format("%5.0f ft   %03.0f\u00b0  %2.0f kt", metresToFeet(l.height_m), headingDeg(l.wind.fromRad()),
+                      msToKnots(l.wind.speed())),
+               15);
+    }
+  }
   double cx = x + 60, cy = y + 60;
   if (w.speed() > 0.05) {
     double to = w.fromRad() + kPi;  // arrow points downwind
@@ -101,7 +115,7 @@ void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
     cairo_line_to(cr, cx + dx * 20 + dy * 14, cy + dy * 20 - dx * 14);
     cairo_close_path(cr);
     cairo_fill(cr);
-    drawText(cr, x + 120, y + 14, "WIND", 16, true);
+    drawText(cr, x + 120, y + 14, levels.size() > 1 ? "SURFACE WIND" : "WIND", 16, true);
     drawText(cr, x + 120, y + 38, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
     drawText(cr, x + 120, y + 70, format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed()), 18);
   } else {
@@ -149,7 +163,7 @@ void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const Ma
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_source_rgba(cr, 1.0, 0.95, 0.2, 0.75);
-  cairo_set_line_width(cr, 20);
+  cairo_set_line_width(cr, 13);
   bool started = false;
   for (const auto& p : s)
     if (p.final_approach) {
@@ -277,7 +291,7 @@ void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double
       format("    airspeed %.0f kt (%.1f m/s), glide %.1f : 1, bank limit %.0f\u00b0\n", msToKnots(c.airspeed_ms),
              c.airspeed_ms, c.glide_ratio, radToDeg(c.max_bank_rad)) +
       "<b>Opening</b>  " + altitudeText(in.start.h) + format(" AGL, heading %03.0f\u00b0\n", headingDeg(in.start.heading)) +
-      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + format("%.0f m N, %.0f m E of the origin)\n", in.start.north + 0.0, std::round(in.start.east) + 0.0) +
+      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + format("%.0f m N, %.0f m E of the origin)\n", std::round(in.start.north) + 0.0, std::round(in.start.east) + 0.0) +
       format("<b>Flight time</b>  %.0f s (%.1f min)\n", p.flight_time_s, p.flight_time_s / 60) +
       format("<b>Maximum bank</b>  %.0f\u00b0     <b>Cost</b> \u222b\u03c6\u00b2dt = %.2f rad\u00b2s\n", radToDeg(p.max_bank_rad), p.cost) +
       format("<b>Final approach</b>  %03.0f\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
