@@ -110,6 +110,7 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o) {
       {"seed", in.settings.seed},
       {"iterations", o.search.iterations},
       {"tree_states", o.search.tree_states},
+      {"pruned_states", o.search.pruned_states},
       {"planning_time_s", o.search.planning_time_s},
       {"budget", {{"time_s", in.settings.iterations > 0 ? json(nullptr) : json(in.settings.time_s)},
                   {"iterations", in.settings.iterations > 0 ? json(in.settings.iterations) : json(nullptr)}}},

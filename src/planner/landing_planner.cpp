@@ -86,6 +86,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
   SstOptions options;
   options.gate = in.settings.method != "sst";
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
+  options.prune = options.gate;  // the paper's "sst" stays OMPL's SST as shipped
   PlanInputs sst_in = in;
   if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
   out.search = runSst(sst_in, sim, check, options);

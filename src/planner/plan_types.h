@@ -27,6 +27,7 @@ struct SearchResult {
   double cost = 0.0;   ///< cost the search assigned to it
   unsigned iterations = 0;
   size_t tree_states = 0;
+  size_t pruned_states = 0;  ///< nodes freed by pruning
   double planning_time_s = 0.0;
 };
 

@@ -247,10 +247,14 @@ class BankEffortObjective : public ob::OptimizationObjective {
 };
 
 // SST with every random stream seeded from the plan's seed and a
-// deterministic nearest-neighbour structure.
+// deterministic nearest-neighbour structure. With `prune`, solve() is our own
+// loop of the same algorithm in which a node that loses its witness is really
+// made inactive and freed once it has no children: OMPL 1.5.2 never sets the
+// flag it tests, so its tree (and memory) only grows.
 class SeededSst : public oc::SST {
  public:
-  SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m) : SST(si) {
+  SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m, bool prune)
+      : SST(si), prune_(prune) {
     rng_.setLocalSeed(streamSeed(seed, 3));
     auto key = [](Motion* const& m) {
       const double* v = values(m->state_);
@@ -260,6 +264,105 @@ class SeededSst : public oc::SST {
     witnesses_ = std::make_shared<GridNearestNeighbors<Motion*>>(key, cell_m);
   }
   size_t treeSize() const { return nn_->size(); }
+  size_t pruned() const { return pruned_; }
+
+  ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
+    if (!prune_) return SST::solve(ptc);
+    checkValidity();
+    ob::Goal* goal = pdef_->getGoal().get();
+    auto* sampleable = dynamic_cast<ob::GoalSampleableRegion*>(goal);
+    while (const ob::State* st = pis_.nextStart()) {
+      auto* m = new Motion(siC_);
+      si_->copyState(m->state_, st);
+      siC_->nullControl(m->control_);
+      m->accCost_ = opt_->identityCost();
+      nn_->add(m);
+      findClosestWitness(m);
+    }
+    if (nn_->size() == 0) return ob::PlannerStatus::INVALID_START;
+    if (!sampler_) sampler_ = si_->allocStateSampler();
+    if (!controlSampler_) controlSampler_ = siC_->allocControlSampler();
+
+    Motion* best = nullptr;  // the cheapest goal motion, while it is in the tree
+    auto* sample = new Motion(siC_);
+    while (!ptc) {
+      if (sampleable && rng_.uniform01() < goalBias_ && sampleable->canSample())
+        sampleable->sampleGoal(sample->state_);
+      else
+        sampler_->sampleUniform(sample->state_);
+      Motion* parent = selectNode(sample);
+      controlSampler_->sample(sample->control_);
+      unsigned steps = rng_.uniformInt(siC_->getMinControlDuration(), siC_->getMaxControlDuration());
+      if (siC_->propagateWhileValid(parent->state_, sample->control_, steps, sample->state_) != steps) continue;
+      ob::Cost cost = opt_->combineCosts(parent->accCost_,
+                                         opt_->motionCost(parent->state_, sample->state_));
+      Witness* witness = findClosestWitness(sample);
+      if (witness->rep_ != sample && !opt_->isCostBetterThan(cost, witness->rep_->accCost_)) continue;
+      Motion* dominated = witness->rep_ == sample ? nullptr : witness->rep_;
+      auto* m = new Motion(siC_);
+      si_->copyState(m->state_, sample->state_);
+      siC_->copyControl(m->control_, sample->control_);
+      m->steps_ = steps;
+      m->accCost_ = cost;
+      m->parent_ = parent;
+      parent->numChildren_++;
+      witness->linkRep(m);
+      nn_->add(m);
+      double distance = 0.0;
+      if (goal->isSatisfied(m->state_, &distance) && opt_->isCostBetterThan(cost, prevSolutionCost_)) {
+        keepSolution(m);
+        best = m;
+      }
+      // The dominated node leaves the search; it and its ancestors are freed
+      // as soon as nothing hangs from them (the best goal motion is kept).
+      if (dominated) {
+        dominated->inactive_ = true;
+        while (dominated && dominated->inactive_ && dominated->numChildren_ == 0 && dominated != best &&
+               dominated->parent_) {
+          Motion* up = dominated->parent_;
+          nn_->remove(dominated);
+          si_->freeState(dominated->state_);
+          siC_->freeControl(dominated->control_);
+          delete dominated;
+          ++pruned_;
+          up->numChildren_--;
+          dominated = up;
+        }
+      }
+    }
+    si_->freeState(sample->state_);
+    siC_->freeControl(sample->control_);
+    delete sample;
+    if (prevSolution_.empty()) return ob::PlannerStatus::TIMEOUT;
+    auto path = std::make_shared<oc::PathControl>(si_);
+    for (size_t i = prevSolution_.size() - 1; i >= 1; --i)
+      path->append(prevSolution_[i], prevSolutionControls_[i - 1],
+                   prevSolutionSteps_[i - 1] * siC_->getPropagationStepSize());
+    path->append(prevSolution_[0]);
+    pdef_->addSolutionPath(path, false, 0.0, getName());
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+
+ private:
+  // Copies the path to `goal_motion` (goal first), so that pruning cannot free it.
+  void keepSolution(Motion* goal_motion) {
+    for (auto* s : prevSolution_) si_->freeState(s);
+    for (auto* c : prevSolutionControls_) siC_->freeControl(c);
+    prevSolution_.clear();
+    prevSolutionControls_.clear();
+    prevSolutionSteps_.clear();
+    for (Motion* m = goal_motion; m; m = m->parent_) {
+      prevSolution_.push_back(si_->cloneState(m->state_));
+      if (m->parent_) {
+        prevSolutionControls_.push_back(siC_->cloneControl(m->control_));
+        prevSolutionSteps_.push_back(m->steps_);
+      }
+    }
+    prevSolutionCost_ = goal_motion->accCost_;
+  }
+
+  bool prune_;
+  size_t pruned_ = 0;
 };
 
 }  // namespace
@@ -295,7 +398,7 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
   pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
 
-  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m));
+  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune);
   planner->setSelectionRadius(cfg.selection_radius_m);
   planner->setPruningRadius(cfg.pruning_radius_m);
   planner->setGoalBias(options.goal_bias);
@@ -317,6 +420,7 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
   out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.iterations = polls > 0 ? polls - 1 : 0;
   out.tree_states = planner->treeSize();
+  out.pruned_states = planner->pruned();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return out;
 
   auto& path = static_cast<oc::PathControl&>(*pdef->getSolutionPath());

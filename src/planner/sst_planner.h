@@ -19,6 +19,8 @@ struct SstOptions {
   /// Share of SST's samples drawn from the final-approach gates (0: uniform
   /// samples only, as in the paper).
   double goal_bias = 0.0;
+  /// Free dominated nodes (our own solve loop); false: OMPL 1.5.2's SST::solve as shipped.
+  bool prune = false;
 };
 
 /// Runs SST on the inputs. Deterministic for a seed and an iteration limit.
