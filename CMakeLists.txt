@@ -38,6 +38,7 @@ add_library(dzbrief_lib STATIC
   src/planner/sst_planner.cpp
   src/planner/verifier.cpp
   src/planner/smoother.cpp
+  src/planner/gates.cpp
   src/planner/landing_planner.cpp
   src/output/plan_files.cpp
   src/cli/args.cpp

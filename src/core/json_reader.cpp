@@ -76,6 +76,16 @@ std::optional<unsigned> JsonObject::count(const std::string& key, bool required)
   return static_cast<unsigned>(v->get<long long>());
 }
 
+std::optional<bool> JsonObject::boolean(const std::string& key, bool required) {
+  const json* v = raw(key, required);
+  if (!v) return std::nullopt;
+  if (!v->is_boolean()) {
+    diags_->error(name(key) + " must be true or false");
+    return std::nullopt;
+  }
+  return v->get<bool>();
+}
+
 std::optional<double> JsonObject::length(const std::string& stem, bool required) {
   auto m = number(stem + "_m");
   auto ft = number(stem + "_ft");

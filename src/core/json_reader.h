@@ -25,6 +25,7 @@ class JsonObject {
   std::optional<std::string> string(const std::string& key, bool required = false);
   std::optional<double> number(const std::string& key, bool required = false);
   std::optional<unsigned> count(const std::string& key, bool required = false);
+  std::optional<bool> boolean(const std::string& key, bool required = false);
   /// A length given as key_m or key_ft (never both), in metres.
   std::optional<double> length(const std::string& stem, bool required = false);
   /// A speed given as key_ms, key_kt, key_mph or key_kmh, in m/s.

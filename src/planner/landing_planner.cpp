@@ -6,6 +6,7 @@
 
 #include "core/diagnostics.h"
 #include "core/units.h"
+#include "planner/gates.h"
 #include "planner/smoother.h"
 #include "planner/sst_planner.h"
 
@@ -85,8 +86,10 @@ PlanOutcome planLanding(const PlanInputs& in) {
   const bool smooth = in.settings.method == "sst-smooth";
   SstOptions options;
   options.gate = in.settings.method != "sst";
+  const std::vector<Gate> gates = options.gate ? findGates(sim, check) : std::vector<Gate>{};
+  options.gates = &gates;
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
-  options.prune = options.gate;  // the paper's "sst" stays OMPL's SST as shipped
+  options.prune = options.gate && in.settings.prune;  // the paper's "sst" stays OMPL's SST as shipped
   PlanInputs sst_in = in;
   if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
   out.search = runSst(sst_in, sim, check, options);
@@ -99,6 +102,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
     // Polish the SST plan, or search from a straight glide when SST found none.
     SmoothOptions so;
     so.seed = in.settings.seed;
+    so.gates = &gates;
     if (in.settings.iterations > 0) {
       so.evaluations = in.settings.polish_evaluations;
     } else {

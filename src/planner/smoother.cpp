@@ -29,7 +29,7 @@ struct Score {
   double cost = 0.0;
   double penalty = 0.0;            ///< how badly it breaks the rules (0 when safe)
   double north = 0.0, east = 0.0;  ///< touchdown
-  double handover_heading = 0.0;
+  double handover_heading = 0.0, handover_north = 0.0, handover_east = 0.0;
   double value() const { return cost + 1000.0 * penalty; }
 };
 
@@ -42,7 +42,11 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   FlightSample last;
   FlightEnd end = sim.fly(start, schedule, kVerifyStep, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
-    if (b.final_approach && !a.final_approach) out.handover_heading = b.state.heading;
+    if (b.final_approach && !a.final_approach) {
+      out.handover_heading = b.state.heading;
+      out.handover_north = b.state.north;
+      out.handover_east = b.state.east;
+    }
     if (!check.ok(a, b)) bad_time += std::max(b.t - a.t, 0.01);
     return b.t < 3600.0;
   });
@@ -126,7 +130,9 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     unsigned evals;
     Clock::time_point time;
   };
-  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop) {
+  // Without a gate the step aims the touchdown at the landing target and the
+  // hand-over heading at the final heading; with one, the hand-over at the gate.
+  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop, const Gate* gate = nullptr) {
     const size_t n = x.size();
     auto evaluate = [&](const std::vector<double>& p) {
       ++evals;
@@ -154,8 +160,7 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
                          (options.time_s <= 0 || Clock::now() < stop.time);) {
       const double before = current.value();
       // A Gauss-Newton step: the least-effort parameters that, to first order,
-      // put the touchdown on the landing target and reach the hand-over on the
-      // final heading; then backtrack until it is better (and safe, once safe).
+      // meet the aim; then backtrack until it is better (and safe, once safe).
       Eigen::MatrixXd G(3, n);
       const double h = degToRad(0.5);
       for (size_t i = 0; i < n && !outOfBudget(); ++i) {
@@ -163,14 +168,17 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
         trial[i] += trial[i] + h > max_bank ? -h : h;
         Score s = evaluate(trial);
         double dx = trial[i] - x[i];
-        G(0, i) = (s.north - current.north) / dx;
-        G(1, i) = (s.east - current.east) / dx;
+        G(0, i) = gate ? (s.handover_north - current.handover_north) / dx : (s.north - current.north) / dx;
+        G(1, i) = gate ? (s.handover_east - current.handover_east) / dx : (s.east - current.east) / dx;
         G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
       }
       if (outOfBudget()) break;
       Eigen::VectorXd xc = Eigen::Map<Eigen::VectorXd>(x.data(), n);
-      Eigen::Vector3d miss(target.y() - current.north, target.x() - current.east,
-                           wrapPi(sim.finalHeading() - current.handover_heading));
+      Eigen::Vector3d miss = gate ? Eigen::Vector3d(gate->north - current.handover_north,
+                                                    gate->east - current.handover_east,
+                                                    wrapPi(gate->heading - current.handover_heading))
+                                  : Eigen::Vector3d(target.y() - current.north, target.x() - current.east,
+                                                    wrapPi(sim.finalHeading() - current.handover_heading));
       Eigen::MatrixXd QiGt = Qinv.solve(G.transpose());
       Eigen::Matrix3d S = G * QiGt + Eigen::Matrix3d::Identity() * 1e-9;
       Eigen::VectorXd goal = QiGt * S.ldlt().solve(miss + G * xc);
@@ -246,8 +254,32 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     // 3. That result (or the plan) resampled onto knots.
     descend(knots, knotsOf(stepped.found ? stepped.schedule : initial, 0.0), share(0.5));
   }
-  // 4. Restarts around the best schedule so far.
-  while (!outOfBudget() && result.found) descend(knots, knotsOf(result.schedule, degToRad(3.0)), share(0.5));
+  // 4. Aim at safe final-approach gates: random ones while nothing is safe,
+  //    then restarts around the best schedule so far, alternately aimed at
+  //    the gate nearest its hand-over.
+  const std::vector<Gate> none;
+  const std::vector<Gate>& gates = options.gates ? *options.gates : none;
+  for (int round = 0; !outOfBudget() && (result.found || !gates.empty()); ++round) {
+    if (!result.found) {
+      const Gate& g = gates[rng() % gates.size()];
+      descend(knots, std::vector<double>(n, 0.0), share(0.25), &g);
+      continue;
+    }
+    const Gate* aim = nullptr;
+    if (round % 2 && !gates.empty()) {
+      Score s = score(sim, check, start, result.schedule);
+      double best_d = 1e300;
+      for (const Gate& g : gates) {
+        double d = std::hypot(g.north - s.handover_north, g.east - s.handover_east) +
+                   50.0 * std::abs(wrapPi(g.heading - s.handover_heading));
+        if (d < best_d) {
+          best_d = d;
+          aim = &g;
+        }
+      }
+    }
+    descend(knots, knotsOf(result.schedule, degToRad(3.0)), share(0.5), aim);
+  }
   if (!result.found && stepped.found) {
     stepped.evaluations = result.evaluations;
     stepped.smooth = false;

@@ -6,6 +6,7 @@
 // candidates that pass all checks can become the result.
 
 #include "planner/flight_check.h"
+#include "planner/gates.h"
 
 namespace dzbrief {
 
@@ -14,6 +15,8 @@ struct SmoothOptions {
   unsigned evaluations = 3000;  ///< flights to try
   double time_s = 0.0;          ///< wall-clock limit as well, when > 0
   unsigned seed = 1;
+  /// Safe final-approach gates to aim the hand-over at (may be empty).
+  const std::vector<Gate>* gates = nullptr;
 };
 
 struct SmoothResult {

@@ -191,9 +191,9 @@ class NoViolation : public ob::StateValidityChecker {
 class LandingGoal : public ob::GoalSampleableRegion {
  public:
   LandingGoal(const ob::SpaceInformationPtr& si, const ConstraintSet& constraints, const FlightSimulator& sim,
-              bool sample_gates, unsigned seed)
+              bool sample_gates, const std::vector<Gate>* gates, unsigned seed)
       : GoalSampleableRegion(si), constraints_(constraints), goal_h_(sim.rules().goal_height_m),
-        handover_(sim.rules().handover_m), sample_gates_(sample_gates) {
+        handover_(sim.rules().handover_m), sample_gates_(sample_gates), gates_(gates), sim_(sim) {
     setThreshold(1e-9);
     rng_.setLocalSeed(streamSeed(seed, 4));
     final_heading_ = sim.finalHeading();
@@ -210,17 +210,35 @@ class LandingGoal : public ob::GoalSampleableRegion {
   unsigned int maxSampleCount() const override { return sample_gates_ ? 1000000000u : 0u; }
   void sampleGoal(ob::State* s) const override {
     const auto& areas = constraints_.landingAreas();
-    const SiteFeature* lz = areas[rng_.uniformInt(0, static_cast<int>(areas.size()) - 1)];
-    const auto& b = lz->drawn.bbox();
     FlightState f;
-    for (int tries = 0; tries < 100; ++tries) {
-      f.east = rng_.uniformReal(b.xmin(), b.xmax());
-      f.north = rng_.uniformReal(b.ymin(), b.ymax());
-      if (lz->drawn.contains(f.north, f.east)) break;
+    if (gates_ && !gates_->empty()) {
+      // A safe gate, moved back along its heading to a height above it.
+      const Gate& g = (*gates_)[rng_.uniformInt(0, static_cast<int>(gates_->size()) - 1)];
+      const CanopyModel& c = sim_.canopy();
+      WindVector w = sim_.wind().at(handover_);
+      double climb = rng_.uniformReal(0.0, 150.0), t = climb / c.sinkRate(0.0);
+      f.north = g.north - t * (c.horizontalAirspeed(0.0) * std::cos(g.heading) + w.north);
+      f.east = g.east - t * (c.horizontalAirspeed(0.0) * std::sin(g.heading) + w.east);
+      f.h = handover_ + climb;
+      f.heading = g.heading;
+      fromFlight(f, false, s);
+      return;
     }
-    f.h = rng_.uniformReal(handover_, handover_ + 200.0);
-    f.north -= back_north_ * f.h;
-    f.east -= back_east_ * f.h;
+    // Prefer gates whose straight final to the touchdown point is clear.
+    for (int tries = 0; tries < 50; ++tries) {
+      const SiteFeature* lz = areas[rng_.uniformInt(0, static_cast<int>(areas.size()) - 1)];
+      const auto& b = lz->drawn.bbox();
+      Point3 touchdown;
+      for (int inside = 0; inside < 100; ++inside) {
+        touchdown = {rng_.uniformReal(b.ymin(), b.ymax()), rng_.uniformReal(b.xmin(), b.xmax()), 0.0};
+        if (lz->drawn.contains(touchdown.north, touchdown.east)) break;
+      }
+      f.h = rng_.uniformReal(handover_, handover_ + 200.0);
+      f.north = touchdown.north - back_north_ * f.h;
+      f.east = touchdown.east - back_east_ * f.h;
+      Point3 gate{f.north, f.east, f.h};
+      if (constraints_.insideWorkspace(gate) && !constraints_.volumeHit(gate, touchdown)) break;
+    }
     f.heading = final_heading_;
     fromFlight(f, false, s);
   }
@@ -229,6 +247,8 @@ class LandingGoal : public ob::GoalSampleableRegion {
   const ConstraintSet& constraints_;
   double goal_h_, handover_;
   bool sample_gates_;
+  const std::vector<Gate>* gates_;
+  const FlightSimulator& sim_;
   double final_heading_ = 0.0, back_north_ = 0.0, back_east_ = 0.0;
   mutable ompl::RNG rng_;
 };
@@ -395,7 +415,8 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
   s0.heading = wrapPi(s0.heading);  // the state space's heading bounds are (-pi, pi]
   fromFlight(s0, false, start.get());
   pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, cfg.seed));
+  pdef->setGoal(
+      std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, options.gates, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
 
   auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune);

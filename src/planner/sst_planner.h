@@ -6,6 +6,7 @@
 // checked along its sweep.
 
 #include "planner/flight_check.h"
+#include "planner/gates.h"
 #include "planner/plan_types.h"
 
 namespace dzbrief {
@@ -21,6 +22,9 @@ struct SstOptions {
   double goal_bias = 0.0;
   /// Free dominated nodes (our own solve loop); false: OMPL 1.5.2's SST::solve as shipped.
   bool prune = false;
+  /// With goal_bias: safe final-approach gates to draw the samples from (else
+  /// straight finals into the landing areas).
+  const std::vector<Gate>* gates = nullptr;
 };
 
 /// Runs SST on the inputs. Deterministic for a seed and an iteration limit.

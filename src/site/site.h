@@ -47,7 +47,8 @@ struct PlannerSettings {
   unsigned max_steps = 10;
   double selection_radius_m = 60.0;
   double pruning_radius_m = 20.0;
-  double goal_bias = 0.2;  ///< sst-gate and sst-smooth: samples drawn from final-approach gates
+  double goal_bias = 0.2;
+  bool prune = true;  ///< sst-gate and sst-smooth: free dominated SST nodes  ///< sst-gate and sst-smooth: samples drawn from final-approach gates
   unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
   double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
 };

@@ -1,0 +1,25 @@
+#pragma once
+// Final-approach gates: states at the hand-over height from which the
+// final-approach law flies a safe final into a landing area. Found by flying
+// the law from each candidate and checking every chunk, as the verifier does.
+
+#include <vector>
+
+#include "planner/flight_check.h"
+
+namespace dzbrief {
+
+struct Gate {
+  double north = 0.0, east = 0.0;  ///< at the hand-over height
+  double heading = 0.0;
+};
+
+/// Gates whose law-flown finals touch down on a grid of points `spacing_m`
+/// apart inside the landing areas, for hand-over headings within +-90 deg of
+/// the final heading in steps of `heading_step_deg`. In a wind that depends
+/// only on height, the final's displacement depends only on the heading, so
+/// one flight per heading places every candidate.
+std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m = 20.0,
+                            double heading_step_deg = 15.0);
+
+}  // namespace dzbrief
