@@ -70,6 +70,7 @@ double parseSpeed(const std::string& what, const std::string& text) {
     if (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0) {
       double v = parseNumber(what, text.substr(0, text.size() - suffix.size()));
       if (v < 0) throw InputError(what + ": \"" + text + "\" must not be negative");
+      if (v * u.to_ms > 100.0) throw InputError(what + ": \"" + text + "\" is not a plausible wind (over 100 m/s)");
       return v * u.to_ms;
     }
   }

@@ -162,8 +162,11 @@ std::optional<json> readJsonFile(const std::string& path, DiagnosticList& diags)
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
+    // what() is "[json.exception.parse_error.101] parse error at line L, column C: ...".
+    std::string what = e.what();
+    auto pos = what.find("parse error");
     std::ostringstream msg;
-    msg << "invalid JSON at byte " << e.byte << ": " << e.what();
+    msg << "invalid JSON at byte " << e.byte << ": " << (pos == std::string::npos ? what : what.substr(pos));
     diags.error(msg.str());
   } catch (const std::exception& e) {
     diags.error(std::string("invalid JSON: ") + e.what());

@@ -26,7 +26,7 @@ void readCanopy(JsonObject& o, CanopyParams& c, DiagnosticList& diags) {
   if (auto v = o.number("glide_ratio")) c.glide_ratio = *v;
   if (auto v = o.number("max_bank_deg")) c.max_bank_rad = degToRad(*v);
   o.rejectUnknownKeys();
-  if (!(c.airspeed_ms > 0.0)) diags.error("\"canopy.airspeed\" must be positive");
+  if (!(c.airspeed_ms > 0.0 && c.airspeed_ms <= 60.0)) diags.error("\"canopy.airspeed\" must be more than 0 and at most 60 m/s");
   if (!(c.glide_ratio > 0.0 && c.glide_ratio < 20.0)) diags.error("\"canopy.glide_ratio\" must be between 0 and 20");
   if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < degToRad(80.0)))
     diags.error("\"canopy.max_bank_deg\" must be between 0 and 80");
@@ -106,8 +106,10 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     out.append(diags);
     return nullptr;
   }
-  if (auto v = root.string("name", true)) site->name = *v;
-  if (site->name.empty() && root.has("name")) diags.error("\"name\" must not be empty");
+  if (auto v = root.string("name", true)) {
+    site->name = *v;
+    if (v->empty()) diags.error("\"name\" must not be empty");
+  }
   auto map = root.string("map", true);
   if (map) site->map_path = (fs::path(path).parent_path() / *map).lexically_normal().string();
 

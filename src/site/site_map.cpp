@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/file_io.h"
 #include "core/units.h"
 
 namespace dzbrief {
@@ -167,6 +168,12 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
   map.path = path;
   DiagnosticList local(path);
 
+  std::string text, why_not;
+  if (!readTextFile(path, text, why_not, 64u << 20)) {  // missing, a directory, too large
+    local.error(why_not.substr(why_not.find(": ") + 2));
+    diags.append(local);
+    return map;
+  }
   GdalQuiet quiet;
   const char* drivers[] = {"GeoJSON", nullptr};
   GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));

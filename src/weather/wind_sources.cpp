@@ -243,7 +243,9 @@ std::vector<WindCondition> loadWinds(const std::string& path, const WindSourceOp
     return {{"profile", parseProfileCsv(text, path), ""}};
   if (t.find("\nFT ") != std::string::npos || t.rfind("FT ", 0) == 0 || t.find("DATA BASED ON") != std::string::npos)
     return {{"winds aloft " + o.station, parseWindsAloft(text, path, o), ""}};
-  if (t.find("KT") != std::string::npos || t.find("MPS") != std::string::npos) return {parseMetar(text, path)};
+  if (t.find("METAR") != std::string::npos || t.find("SPECI") != std::string::npos || t.find("KT") != std::string::npos ||
+      t.find("MPS") != std::string::npos)
+    return {parseMetar(text, path)};
   fail(path, "not a wind file: expected an Open-Meteo JSON, a CSV with header alt_ft,from_deg,speed_kt, an FB "
              "winds-aloft bulletin or a METAR");
 }
