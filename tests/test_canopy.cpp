@@ -196,3 +196,45 @@ TEST(FlightSimulator, StopsExactlyAtTheHandoverHeight) {
   for (double h : heights) exact = exact || h == 160.0;
   EXPECT_TRUE(exact);
 }
+
+TEST(FlightSimulator, BankRampsMatchAnIndependentRk4) {
+  CanopyModel model(paperCanopy());
+  WindProfile wind(WindVector{-3, -3});
+  FlightSimulator sim(model, wind, FinalApproachRules{});
+  BankSchedule ramps{{0.1, 0.4, 6.0}, {0.4, -0.2, 6.0}, {-0.2, -0.2, 8.0}};
+  FlightState s0{0, 0, 1000, 0.2, 0};
+  auto samples = sim.trajectory(s0, ramps, 0.1, false);
+  // Reference: RK4 at 1 ms of eq. 2-3 with the same bank(t).
+  auto bank = [&](double t) {
+    for (const auto& seg : ramps) {
+      if (t < seg.duration_s) return seg.bank_start + (seg.bank_end - seg.bank_start) * t / seg.duration_s;
+      t -= seg.duration_s;
+    }
+    return ramps.back().bank_end;
+  };
+  double n = 0, e = 0, h = 1000, psi = 0.2, t = 0;
+  const double V = 19.2, LD = 3.0, dt = 0.001;
+  auto rates = [&](double psi_, double tt, double out[4]) {
+    double phi = bank(tt), gamma = std::atan(-1.0 / (std::cos(phi) * LD));
+    out[0] = V * std::cos(gamma) * std::cos(psi_) - 3;
+    out[1] = V * std::cos(gamma) * std::sin(psi_) - 3;
+    out[2] = V * std::sin(gamma);
+    out[3] = 9.80665 / V * std::tan(phi);
+  };
+  for (int i = 0; i < 20000; ++i, t += dt) {
+    double k1[4], k2[4], k3[4], k4[4];
+    rates(psi, t, k1);
+    rates(psi + dt / 2 * k1[3], t + dt / 2, k2);
+    rates(psi + dt / 2 * k2[3], t + dt / 2, k3);
+    rates(psi + dt * k3[3], t + dt, k4);
+    n += dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]);
+    e += dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
+    h += dt / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]);
+    psi += dt / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]);
+  }
+  const FlightSample& end = samples.back();
+  EXPECT_NEAR(end.t, 20.0, 1e-9);
+  EXPECT_NEAR(end.state.north, n, 1e-4);
+  EXPECT_NEAR(end.state.east, e, 1e-4);
+  EXPECT_NEAR(end.state.h, h, 1e-6);
+}
