@@ -28,6 +28,7 @@ add_library(dzbrief_lib STATIC
   src/canopy/canopy_model.cpp
   src/canopy/flight.cpp
   src/weather/wind_sources.cpp
+  src/flysight/track.cpp
   src/site/volumes.cpp
   src/site/geo_frame.cpp
   src/site/site_map.cpp
@@ -49,6 +50,7 @@ add_library(dzbrief_lib STATIC
   src/cli/brief_command.cpp
   src/cli/site_command.cpp
   src/cli/bench_command.cpp
+  src/cli/compare_command.cpp
 )
 target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")

@@ -312,3 +312,25 @@ TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {
   EXPECT_NE(bad.err.find("--station"), std::string::npos) << bad.err;
   EXPECT_TRUE(fs::is_empty(out2.path()));
 }
+
+TEST(CliCompare, RunsOnARealTrackAndWritesItsFiles) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("compare --track " + sourcePath("tests/data/flysight/chicago-2024-09-17_fs2_TRACK.CSV") +
+                               " --out " + out.path() + " --time 0.3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  for (const char* k : {"wind_from_deg", "wind_speed_ms", "human_cost", "algorithm_cost", "rog_final",
+                        "estimated_airspeed_ms", "estimated_glide_ratio", "canopy_phase"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_GT(s["human_cost"].get<double>(), s["algorithm_cost"].get<double>());
+  EXPECT_EQ(readAll(out.file("compare.png")).substr(1, 3), "PNG");
+  std::string header;
+  auto rows = csvRows(readAll(out.file("rog.csv")), header);
+  EXPECT_EQ(header, "tau,human_cost,algorithm_cost,rog");
+  EXPECT_EQ(rows.size(), 101u);
+  ScratchDir bad;
+  CommandResult e = runDzbrief("compare --track " + sourcePath("tests/data/winds/profile.csv") + " --out " + bad.path());
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("not a FlySight track"), std::string::npos) << e.err;
+  EXPECT_TRUE(fs::is_empty(bad.path()));
+}

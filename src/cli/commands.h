@@ -30,5 +30,6 @@ int planCommand(const std::vector<std::string>& argv);
 int briefCommand(const std::vector<std::string>& argv);
 int siteCommand(const std::vector<std::string>& argv);
 int benchCommand(const std::vector<std::string>& argv);
+int compareCommand(const std::vector<std::string>& argv);
 
 }  // namespace dzbrief

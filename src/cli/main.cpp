@@ -23,6 +23,7 @@ commands:
   plan     plan and verify one landing: dzbrief plan --site sites/paper-sample.json --out DIR
   site     check or render a site: dzbrief site check sites/elsinore.json
   bench    the paper's runtime and sensitivity analyses, methods side by side
+  compare  a FlySight canopy flight against the planner (cost and ROG)
 
 Run "dzbrief COMMAND --help" for a command's options.
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     if (command == "brief") return briefCommand(args);
     if (command == "site") return siteCommand(args);
     if (command == "bench") return benchCommand(args);
+    if (command == "compare") return compareCommand(args);
     std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
     return kExitBadInput;
   } catch (const InputError& e) {
