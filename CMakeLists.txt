@@ -10,6 +10,7 @@ endif()
 
 option(DZBRIEF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DZBRIEF_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(DZBRIEF_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 
 find_package(ompl REQUIRED)
 find_package(CGAL REQUIRED)
@@ -19,6 +20,11 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo-pdf)
+
+if(DZBRIEF_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_library(dzbrief_lib STATIC
   src/core/diagnostics.cpp

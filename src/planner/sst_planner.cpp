@@ -283,6 +283,18 @@ class SeededSst : public oc::SST {
     nn_ = std::make_shared<GridNearestNeighbors<Motion*>>(key, cell_m);
     witnesses_ = std::make_shared<GridNearestNeighbors<Motion*>>(key, cell_m);
   }
+  // OMPL 1.5.2's freeMemory deletes witnesses without freeing the state and
+  // control each one allocated; free them first.
+  ~SeededSst() override {
+    std::vector<Motion*> witnesses;
+    if (witnesses_) witnesses_->list(witnesses);
+    for (Motion* w : witnesses) {
+      if (w->state_) si_->freeState(w->state_);
+      if (w->control_) siC_->freeControl(w->control_);
+      w->state_ = nullptr;
+      w->control_ = nullptr;
+    }
+  }
   size_t treeSize() const { return nn_->size(); }
   size_t pruned() const { return pruned_; }
 
