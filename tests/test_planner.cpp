@@ -19,11 +19,7 @@ class PaperSample : public ::testing::Test {
  protected:
   void SetUp() override {
     site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_.site = site_.get();
-    in_.canopy = site_->canopy;
-    in_.wind = site_->wind;
-    in_.start = site_->openingState(site_->wind);
-    in_.settings = site_->planner;
+    in_ = PlanInputs::forSite(*site_);
     in_.settings.iterations = 3000;
   }
   std::unique_ptr<Site> site_;
@@ -176,12 +172,7 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
 
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
-  PlanInputs in;
-  in.site = site.get();
-  in.canopy = site->canopy;
-  in.wind = site->wind;
-  in.start = site->openingState(in.wind);
-  in.settings = site->planner;
+  PlanInputs in = PlanInputs::forSite(*site);
   in.settings.iterations = 3000;
   in.settings.polish_evaluations = 1000;
   PlanOutcome o = planLanding(in);

@@ -60,11 +60,7 @@ class Sheets : public ::testing::Test {
  protected:
   void SetUp() override {
     site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_.site = site_.get();
-    in_.canopy = site_->canopy;
-    in_.wind = site_->wind;
-    in_.start = site_->openingState(site_->wind);
-    in_.settings = site_->planner;
+    in_ = PlanInputs::forSite(*site_);
     in_.settings.iterations = 2000;
     in_.settings.polish_evaluations = 500;
   }

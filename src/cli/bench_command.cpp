@@ -63,6 +63,18 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] + (v[i + 1] - v[i]) * (pos - i) : v[i];
 }
 
+const Rgb colours[] = {{0.85, 0.35, 0.1}, {0.15, 0.45, 0.8}, {0.2, 0.6, 0.3}, {0.5, 0.3, 0.7}};
+
+void drawLegend(cairo_t* cr, const std::vector<std::string>& methods, double x, double y) {
+  for (size_t m = 0; m < methods.size(); ++m) {
+    setColour(cr, colours[m % 4]);
+    cairo_rectangle(cr, x + 20 + m * 200, y, 24, 16);
+    cairo_fill(cr);
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, x + 52 + m * 200, y - 2, methods[m], 15);
+  }
+}
+
 struct Cell {
   std::string method;
   double budget;
@@ -94,7 +106,6 @@ std::string boxPlot(const std::vector<Cell>& cells, const std::vector<std::strin
       drawText(cr, px - 8, Y(v) - 8, buf, 13, false, Align::kRight);
     }
     drawText(cr, 10, py + ph / 2, "cost\nrad\u00b2 s", 13);
-    const Rgb colours[] = {{0.85, 0.35, 0.1}, {0.15, 0.45, 0.8}, {0.2, 0.6, 0.3}, {0.5, 0.3, 0.7}};
     double group = pw / budgets.size(), box = group / (methods.size() + 1);
     for (size_t b = 0; b < budgets.size(); ++b) {
       char buf[32];
@@ -127,13 +138,7 @@ std::string boxPlot(const std::vector<Cell>& cells, const std::vector<std::strin
         drawText(cr, x + w / 2, py + ph + 30, buf, 12, false, Align::kCentre);
       }
     }
-    for (size_t m = 0; m < methods.size(); ++m) {
-      setColour(cr, colours[m % 4]);
-      cairo_rectangle(cr, px + 20 + m * 200, H - 40, 24, 16);
-      cairo_fill(cr);
-      setColour(cr, {0.1, 0.1, 0.1});
-      drawText(cr, px + 52 + m * 200, H - 42, methods[m], 15);
-    }
+    drawLegend(cr, methods, px, H - 40);
   });
 }
 
@@ -153,7 +158,6 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
       setColour(cr, {0.2, 0.2, 0.2});
       drawText(cr, px - 8, y - 8, std::to_string(p) + "%", 13, false, Align::kRight);
     }
-    const Rgb colours[] = {{0.85, 0.35, 0.1}, {0.15, 0.45, 0.8}, {0.2, 0.6, 0.3}, {0.5, 0.3, 0.7}};
     double group = pw / labels.size(), bar = group / (methods.size() + 1);
     for (size_t i = 0; i < labels.size(); ++i) {
       setColour(cr, {0.1, 0.1, 0.1});
@@ -165,13 +169,7 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
         cairo_fill(cr);
       }
     }
-    for (size_t m = 0; m < methods.size(); ++m) {
-      setColour(cr, colours[m % 4]);
-      cairo_rectangle(cr, px + 20 + m * 200, H - 40, 24, 16);
-      cairo_fill(cr);
-      setColour(cr, {0.1, 0.1, 0.1});
-      drawText(cr, px + 52 + m * 200, H - 42, methods[m], 15);
-    }
+    drawLegend(cr, methods, px, H - 40);
   });
 }
 
@@ -203,12 +201,7 @@ int benchCommand(const std::vector<std::string>& argv) {
   prepareOutputDir(*out);
   namespace fs = std::filesystem;
 
-  PlanInputs base;
-  base.site = site.get();
-  base.canopy = site->canopy;
-  base.wind = site->wind;
-  base.start = site->openingState(site->wind);
-  base.settings = site->planner;
+  PlanInputs base = PlanInputs::forSite(*site);
   base.settings.iterations = 0;
 
   // Runtime: cost against budget.

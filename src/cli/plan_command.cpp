@@ -31,11 +31,7 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
 }
 
 PlanInputs inputsFromFlags(const Site& site, const Args& args) {
-  PlanInputs in;
-  in.site = &site;
-  in.canopy = site.canopy;
-  in.wind = site.wind;
-  in.settings = site.planner;
+  PlanInputs in = PlanInputs::forSite(site);
   if (auto v = args.count("seed")) in.settings.seed = *v;
   if (args.has("time") && args.has("iterations")) throw InputError("give --time or --iterations, not both");
   if (auto v = args.number("time")) {

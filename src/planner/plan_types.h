@@ -18,6 +18,17 @@ struct PlanInputs {
   WindProfile wind;
   FlightState start;
   PlannerSettings settings;
+
+  /// The site's defaults: its canopy, wind, opening for that wind and planner settings.
+  static PlanInputs forSite(const Site& site) {
+    PlanInputs in;
+    in.site = &site;
+    in.canopy = site.canopy;
+    in.wind = site.wind;
+    in.start = site.openingState(site.wind);
+    in.settings = site.planner;
+    return in;
+  }
 };
 
 /// The raw result of a search, before verification.
