@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cairo.h>
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
@@ -191,6 +192,12 @@ TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
     EXPECT_TRUE(fs::exists(out.file(f))) << f;
   EXPECT_EQ(readAll(out.file("briefing.pdf")).rfind("%PDF", 0), 0u);
   EXPECT_EQ(readAll(out.file("index.png")).substr(1, 3), "PNG");
+  // Every thumbnail of the contact sheet is drawn (the map of the first is not blank white).
+  cairo_surface_t* index = cairo_image_surface_create_from_png(out.file("index.png").c_str());
+  ASSERT_EQ(cairo_surface_status(index), CAIRO_STATUS_SUCCESS);
+  const unsigned char* px = cairo_image_surface_get_data(index) + 215 * cairo_image_surface_get_stride(index) + 151 * 4;
+  EXPECT_FALSE(px[0] == 255 && px[1] == 255 && px[2] == 255);
+  cairo_surface_destroy(index);
   auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
   EXPECT_EQ(s["conditions_total"], 2);
   EXPECT_EQ(s["conditions_verified"], 2);

@@ -227,6 +227,8 @@ int briefCommand(const std::vector<std::string>& argv) {
                           cairo_translate(cr, 10 + (i % cols) * (kSheetWidth * thumb + 10),
                                           60 + (i / cols) * (kSheetHeight * thumb + 10));
                           cairo_scale(cr, thumb, thumb);
+                          cairo_rectangle(cr, 0, 0, kSheetWidth, kSheetHeight);
+                          cairo_clip(cr);  // the sheet paints its own background
                           drawBriefingSheet(cr, inputs[i], outcomes[i], ctx);
                           cairo_restore(cr);
                         }
