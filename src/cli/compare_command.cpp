@@ -191,7 +191,6 @@ int compareCommand(const std::vector<std::string>& argv) {
     double x0 = 20, y0 = 60, size = 620;
     double span = 100;
     for (size_t i = 0; i < human.t.size(); ++i) span = std::max({span, std::abs(human.north[i]), std::abs(human.east[i])});
-    for (double v : at_t) (void)v;
     if (best.verified)
       for (const auto& s : best.plan.samples) span = std::max({span, std::abs(s.state.north), std::abs(s.state.east)});
     double k = size / (2.2 * span);
@@ -255,12 +254,14 @@ int compareCommand(const std::vector<std::string>& argv) {
       cairo_stroke(cr);
     };
     plot(720, 90, 1040, 250, "ROG(t) = (c_h(t) - c_a(t)) / c_h(1)", -0.2, 1.0, {{rogs, {0.15, 0.45, 0.8}}}, taus);
-    std::vector<double> hb, ab, ht, atau;
-    for (size_t i = 0; i < human.t.size(); ++i) hb.push_back(radToDeg(human.bank[i])), ht.push_back(human.t[i] / human.t.back());
-    for (size_t i = 0; i < at_t.size(); ++i) ab.push_back(radToDeg(at_b[i])), atau.push_back(at_t[i] / at_t.back());
-    plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45, {{hb, {0.85, 0.35, 0.1}}}, ht);
-    if (!ab.empty()) plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45, {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, {});
-    (void)atau;
+    // Both bank histories resampled on normalised time.
+    std::vector<double> hb, ab;
+    for (double tau : taus) {
+      hb.push_back(radToDeg(at(human.t, human.bank, tau)));
+      if (best.verified) ab.push_back(radToDeg(at(at_t, at_b, tau)));
+    }
+    plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45,
+         {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, taus);
   });
   AtomicFileSet files;
   files.add((std::filesystem::path(*out) / "summary.json").string(), summary.dump(2) + "\n");

@@ -46,7 +46,7 @@ Track parseFlySight(const std::string& text, const std::string& file) {
   std::istringstream in(text);
   std::string line;
   std::map<std::string, size_t> col;
-  bool fs2 = false, data = false;
+  bool fs2 = false;
   size_t line_no = 0;
   double t0 = 0, day = 0, last = -1;
   auto need = {"time", "lat", "lon", "hMSL", "velN", "velE", "velD"};
@@ -71,15 +71,10 @@ Track parseFlySight(const std::string& text, const std::string& file) {
       continue;
     }
     if (fs2) {
-      if (line == "$DATA") {
-        data = true;
-        continue;
-      }
-      if (line.rfind("$GNSS,", 0) != 0) continue;
+      if (line.rfind("$GNSS,", 0) != 0) continue;  // $DATA, $VAR, other sensors
     } else if (cells[0].empty() || cells[0][0] == '(' || line[0] == ',') {
       continue;  // FlySight 1 units line
     }
-    (void)data;
     auto value = [&](const char* name, double& out) {
       size_t i = col[name];
       if (i >= cells.size()) return false;
