@@ -255,13 +255,14 @@ int compareCommand(const std::vector<std::string>& argv) {
     };
     plot(720, 90, 1040, 250, "ROG(t) = (c_h(t) - c_a(t)) / c_h(1)", -0.2, 1.0, {{rogs, {0.15, 0.45, 0.8}}}, taus);
     // Both bank histories resampled on normalised time.
-    std::vector<double> hb, ab;
-    for (double tau : taus) {
+    std::vector<double> hb, ab, fine;
+    for (int i = 0; i <= 1000; ++i) fine.push_back(i / 1000.0);
+    for (double tau : fine) {
       hb.push_back(radToDeg(at(human.t, human.bank, tau)));
       if (best.verified) ab.push_back(radToDeg(at(at_t, at_b, tau)));
     }
     plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45,
-         {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, taus);
+         {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, fine);
   });
   AtomicFileSet files;
   files.add((std::filesystem::path(*out) / "summary.json").string(), summary.dump(2) + "\n");
