@@ -18,24 +18,14 @@
 #include "weather/wind_sources.h"
 #include "test_util.h"
 
+using dzbrief::testing::CommandResult;
 using dzbrief::testing::readAll;
+using dzbrief::testing::runDzbrief;
 using dzbrief::testing::ScratchDir;
 using dzbrief::testing::sourcePath;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CommandResult {
-  int status;
-  std::string err;
-};
-
-CommandResult runDzbrief(const std::string& args) {
-  ScratchDir logs;
-  std::string cmd = std::string(DZBRIEF_EXE) + " " + args + " >" + logs.file("out") + " 2>" + logs.file("err");
-  int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readAll(logs.file("out")) + readAll(logs.file("err"))};
-}
 
 const std::string kSample = sourcePath("sites/paper-sample.json");
 

@@ -29,15 +29,15 @@ struct Case {
 std::string corpus(const std::string& name) { return sourcePath("tests/corpus/" + name); }
 
 void run(const Case& c) {
-  ScratchDir out, logs;
+  ScratchDir out;
   std::string args = c.args;
   for (size_t p; (p = args.find("OUT")) != std::string::npos;) args.replace(p, 3, out.path());
   auto t0 = std::chrono::steady_clock::now();
-  int raw = std::system((std::string(DZBRIEF_EXE) + " " + args + " >" + logs.file("o") + " 2>" + logs.file("e")).c_str());
+  dzbrief::testing::CommandResult r = dzbrief::testing::runDzbrief(args);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::string err = readAll(logs.file("o")) + readAll(logs.file("e"));
-  ASSERT_TRUE(WIFEXITED(raw)) << args << ": crashed (signal " << WTERMSIG(raw) << ")\n" << err;
-  EXPECT_EQ(WEXITSTATUS(raw), c.status) << args << "\n" << err;
+  const std::string& err = r.err;
+  ASSERT_EQ(r.signal, 0) << args << ": crashed\n" << err;
+  EXPECT_EQ(r.status, c.status) << args << "\n" << err;
   EXPECT_NE(err.find(c.message), std::string::npos) << args << "\nexpected: " << c.message << "\ngot: " << err;
   EXPECT_LT(seconds, 120.0) << args;
   // No partial output: nothing for bad input, only the summary without a plan.

@@ -66,7 +66,7 @@ class Sheets : public ::testing::Test {
   }
   std::string sheet(const PlanOutcome& o) {
     return renderPng(kSheetWidth, kSheetHeight,
-                     [&](cairo_t* cr) { drawBriefingSheet(cr, in_, o, {"test", "2026-12-12", "test"}); });
+                     [&](cairo_t* cr) { drawBriefingSheet(cr, in_, o, {"2026-12-12", "test"}); });
   }
   std::unique_ptr<Site> site_;
   PlanInputs in_;

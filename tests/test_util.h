@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the tests: scratch folders and files.
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -40,5 +41,23 @@ inline std::string readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
+
+#ifdef DZBRIEF_EXE
+/// The dzbrief executable run with `args`: its exit status (-1 if it died
+/// from a signal), the signal, and everything it printed (stdout, then stderr).
+struct CommandResult {
+  int status;
+  int signal;
+  std::string err;
+};
+
+inline CommandResult runDzbrief(const std::string& args) {
+  ScratchDir logs;
+  std::string cmd = std::string(DZBRIEF_EXE) + " " + args + " >" + logs.file("out") + " 2>" + logs.file("err");
+  int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, WIFSIGNALED(raw) ? WTERMSIG(raw) : 0,
+          readAll(logs.file("out")) + readAll(logs.file("err"))};
+}
+#endif
 
 }  // namespace dzbrief::testing

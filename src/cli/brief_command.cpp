@@ -154,8 +154,6 @@ int briefCommand(const std::vector<std::string>& argv) {
     for (const auto& c : conditions) profiles.emplace_back(c.wind);
   }
   PlanInputs base = inputsFromFlags(*site, args);
-  if (!isKnownMethod(base.settings.method))
-    throw InputError("--method: unknown method \"" + base.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   prepareOutputDir(*out);
 
   std::vector<PlanInputs> inputs(conditions.size(), base);
@@ -190,7 +188,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   namespace fs = std::filesystem;
-  SheetContext ctx{"", date, DZBRIEF_VERSION};
+  SheetContext ctx{date, DZBRIEF_VERSION};
   AtomicFileSet files;
   PdfDocument pdf(842, 595, kSheetWidth, kSheetHeight);  // A4 landscape, points
   nlohmann::json results = nlohmann::json::array();

@@ -44,6 +44,8 @@ PlanInputs inputsFromFlags(const Site& site, const Args& args) {
     in.settings.iterations = *v;
   }
   if (auto v = args.get("method")) in.settings.method = *v;
+  if (!isKnownMethod(in.settings.method))
+    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   if (auto v = args.number("speed")) {
     if (!(*v > 0.0 && *v < 60.0)) throw InputError("--speed: the airspeed must be between 0 and 60 m/s");
     in.canopy.airspeed_ms = *v;
@@ -144,8 +146,6 @@ int planCommand(const std::vector<std::string>& argv) {
     if (!args.has("start")) in.start = site->openingState(in.wind);
     if (!winds.front().note.empty()) std::fprintf(stderr, "dzbrief: note: %s\n", winds.front().note.c_str());
   }
-  if (!isKnownMethod(in.settings.method))
-    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   prepareOutputDir(*out);
   PlanOutcome outcome = planLanding(in);
   writePlanFiles(*out, in, outcome);

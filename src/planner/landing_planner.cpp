@@ -19,8 +19,7 @@ PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts) {
     in.settings.seed = first + a;
     out = planLanding(in);
     // Only a search that found nothing is worth another seed (not, e.g., too much wind).
-    const bool search_failed = !out.search.found && out.reason.rfind("no solution", 0) == 0;
-    if (!search_failed) break;
+    if (out.search.found || !out.searched) break;
   }
   return out;
 }
@@ -92,6 +91,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
   options.prune = options.gate && in.settings.prune;  // the paper's "sst" stays OMPL's SST as shipped
   PlanInputs sst_in = in;
   if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
+  out.searched = true;
   out.search = runSst(sst_in, sim, check, options);
   if (out.search.found) {
     out.plan = verifyPlan(sim, check, in.start, out.search.schedule);

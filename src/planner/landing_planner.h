@@ -19,6 +19,7 @@ bool isKnownMethod(const std::string& name);
 struct PlanOutcome {
   bool verified = false;
   std::string reason;  ///< why there is no safe plan
+  bool searched = false;  ///< the search ran (no precondition ruled the condition out)
   SearchResult search;
   double sst_cost = 0.0;            ///< cost of the verified SST plan before polishing
   unsigned polish_evaluations = 0;  ///< flights the smoother tried

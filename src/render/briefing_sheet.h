@@ -16,7 +16,6 @@ constexpr int kSheetWidth = 1754;
 constexpr int kSheetHeight = 1240;
 
 struct SheetContext {
-  std::string title;      ///< e.g. the condition's name
   std::string date;       ///< YYYY-MM-DD
   std::string version;
 };

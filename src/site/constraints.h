@@ -18,10 +18,6 @@ class ConstraintSet {
   /// The no-fly feature the straight segment a-b touches, or nullptr.
   const SiteFeature* volumeHit(const Point3& a, const Point3& b) const;
   bool insideWorkspace(const Point3& p) const;
-  /// Is the swept segment inside the workspace and clear of every volume?
-  bool segmentClear(const Point3& a, const Point3& b) const {
-    return insideWorkspace(b) && insideWorkspace(a) && !volumeHit(a, b);
-  }
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;
   /// The centroid (x = east, y = north) of the landing area nearest to a point.

@@ -32,7 +32,6 @@ class LocalFrame {
   GeoPoint toGeo(LocalPoint p) const;
   /// WGS84 lon/lat in traditional GIS (x = lon, y = lat) order.
   const OGRSpatialReference& geographic() const { return *wgs84_; }
-  const OGRSpatialReference& local() const { return *local_; }
   /// Transform from WGS84 lon/lat to local east/north (x = east, y = north).
   OGRCoordinateTransformation& forward() const { return *forward_; }
 

@@ -114,8 +114,6 @@ Point2 Area::centroid() const {
   return Point2(cx / total, cy / total);
 }
 
-size_t Area::vertexCount() const { return edges_.size(); }
-
 namespace {
 bool finite(const Point3& p) { return std::isfinite(p.north) && std::isfinite(p.east) && std::isfinite(p.h); }
 }  // namespace

@@ -48,7 +48,6 @@ class Area {
   const CGAL::Bbox_2& bbox() const { return bbox_; }
   double area_m2() const;
   Point2 centroid() const;
-  size_t vertexCount() const;
 
  private:
   struct Edge {
