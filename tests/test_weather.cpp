@@ -150,6 +150,7 @@ TEST(OpenMeteo, BadInput) {
                 .find("unknown speed unit"),
             std::string::npos);
   EXPECT_NE(errorOf("{\"hourly\": ").find("invalid JSON"), std::string::npos);
+  EXPECT_NE(errorOf("{\"hourly\": 33e625}").find("invalid JSON"), std::string::npos);  // out_of_range, from the fuzzer
   WindSourceOptions o;
   o.hour = 23;
   EXPECT_NE(errorOf(R"({"hourly": {"time": ["2026-12-12T10:00"], "wind_speed_10m": [1], "wind_direction_10m": [3]}})", o)

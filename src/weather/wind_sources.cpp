@@ -155,6 +155,8 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     fail(file, "invalid JSON at byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {  // e.g. a number too large for a double (found by fuzzing)
+    fail(file, std::string("invalid JSON: ") + e.what());
   }
   if (!doc.is_object() || !doc.contains("hourly") || !doc["hourly"].is_object())
     fail(file, "not an Open-Meteo response: no \"hourly\" object");
