@@ -126,6 +126,27 @@ TEST(Site, PaperSampleLoadsExactly) {
   EXPECT_FALSE(c.insideWorkspace({1500.1, 0, 500}));
 }
 
+TEST(Site, NearestPointInLandingAreaKeepsTheMargin) {
+  DiagnosticList diags;
+  auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);
+  ASSERT_TRUE(site);
+  ConstraintSet c(*site);  // the landing area is the square with corners at +-200 m
+  auto near = [&](double n, double e, double margin, double want_n, double want_e) {
+    Point2 q = c.nearestPointInLandingArea(n, e, margin);
+    EXPECT_NEAR(q.y(), want_n, 0.02) << n << ", " << e;
+    EXPECT_NEAR(q.x(), want_e, 0.02) << n << ", " << e;
+  };
+  near(50, -30, 1, 50, -30);      // deep inside: the point itself
+  near(199.5, 10, 1, 199, 10);    // inside, too near the north edge: pulled in
+  near(260, 10, 1, 199, 10);      // outside: the nearest point, then the margin
+  near(10, -500, 5, 10, -195);    // outside to the west
+  near(300, 300, 1, 199.3, 199.3);  // off a corner: along the line to the corner
+  // Non-finite input never returns a point outside the area.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Point2 q = c.nearestPointInLandingArea(nan, 0, 1);
+  EXPECT_TRUE(c.landingAreaAt(q.y(), q.x()));
+}
+
 TEST(Site, AValidSmallSiteLoadsWithHolesAndMultiPolygons) {
   std::string holed = feature(R"("name": "Ring", "kind": "no_fly", "ceiling_ft": 1000)",
                               "[" + ring(300, 300, 700, 700).substr(1, ring(300, 300, 700, 700).size() - 2) + ", " +

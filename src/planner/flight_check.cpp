@@ -17,24 +17,49 @@ std::string at(const FlightSample& s) {
 Point3 point(const FlightSample& s) { return {s.state.north, s.state.east, s.state.h}; }
 }  // namespace
 
-std::string FlightCheck::violation(const FlightSample& from, const FlightSample& to) const {
+FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const FlightSample& to,
+                                            const FlightSample** where, const SiteFeature** volume) const {
+  if (where) *where = &to;
   const double max_bank = sim_.canopy().maxBank() + 1e-9;
-  if (!(std::abs(to.bank) <= max_bank) || !(std::abs(from.bank) <= max_bank))
-    return "bank exceeds the canopy limit" + at(to);
-  if (!constraints_.insideWorkspace(point(to))) return "leaves the workspace" + at(to);
-  if (const SiteFeature* f = constraints_.volumeHit(point(from), point(to)))
-    return "enters no-fly volume " + std::to_string(f->index) + " '" + f->name + "'" + at(to);
+  if (!(std::abs(to.bank) <= max_bank) || !(std::abs(from.bank) <= max_bank)) return Rule::kBank;
+  if (!constraints_.insideWorkspace(point(to))) return Rule::kWorkspace;
+  if (const SiteFeature* f = constraints_.volumeHit(point(from), point(to))) {
+    if (volume) *volume = f;
+    return Rule::kVolume;
+  }
   const FinalApproachRules& rules = sim_.rules();
   for (const FlightSample* s : {&from, &to}) {
     if (s->state.h >= rules.final_m) continue;
-    if (std::abs(s->bank) > rules.bank_tolerance_rad + 1e-12)
-      return "banks more than the final-approach tolerance below the final height" + at(*s);
+    if (where) *where = s;
+    if (std::abs(s->bank) > rules.bank_tolerance_rad + 1e-12) return Rule::kFinalBank;
     if (std::abs(wrapPi(sim_.finalHeading() - s->state.heading)) > rules.heading_tolerance_rad + 1e-12)
-      return "is not on the final heading below the final height" + at(*s);
+      return Rule::kFinalHeading;
   }
-  if (to.state.h <= 0.0 && !constraints_.landingAreaAt(to.state.north, to.state.east))
-    return "touches down outside the landing area" + at(to);
-  return {};
+  if (where) *where = &to;
+  if (to.state.h <= 0.0 && !constraints_.landingAreaAt(to.state.north, to.state.east)) return Rule::kOutsideLanding;
+  return Rule::kNone;
+}
+
+std::string FlightCheck::violation(const FlightSample& from, const FlightSample& to) const {
+  const FlightSample* where = &to;
+  const SiteFeature* volume = nullptr;
+  switch (firstBroken(from, to, &where, &volume)) {
+    case Rule::kNone:
+      return {};
+    case Rule::kBank:
+      return "bank exceeds the canopy limit" + at(*where);
+    case Rule::kWorkspace:
+      return "leaves the workspace" + at(*where);
+    case Rule::kVolume:
+      return "enters no-fly volume " + std::to_string(volume->index) + " '" + volume->name + "'" + at(*where);
+    case Rule::kFinalBank:
+      return "banks more than the final-approach tolerance below the final height" + at(*where);
+    case Rule::kFinalHeading:
+      return "is not on the final heading below the final height" + at(*where);
+    case Rule::kOutsideLanding:
+      return "touches down outside the landing area" + at(*where);
+  }
+  return "unknown rule";
 }
 
 }  // namespace dzbrief

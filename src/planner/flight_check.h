@@ -16,11 +16,17 @@ class FlightCheck {
 
   /// Empty if the chunk from-to is safe; otherwise what it breaks.
   std::string violation(const FlightSample& from, const FlightSample& to) const;
-  bool ok(const FlightSample& from, const FlightSample& to) const { return violation(from, to).empty(); }
+  /// The same rules without building a message (the search's hot path).
+  bool ok(const FlightSample& from, const FlightSample& to) const { return firstBroken(from, to) == Rule::kNone; }
 
   const ConstraintSet& constraints() const { return constraints_; }
 
  private:
+  enum class Rule { kNone, kBank, kWorkspace, kVolume, kFinalBank, kFinalHeading, kOutsideLanding };
+  /// The first rule the chunk breaks, and the sample it breaks it at.
+  Rule firstBroken(const FlightSample& from, const FlightSample& to, const FlightSample** where = nullptr,
+                   const SiteFeature** volume = nullptr) const;
+
   const ConstraintSet& constraints_;
   const FlightSimulator& sim_;
 };

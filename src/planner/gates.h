@@ -19,7 +19,9 @@ struct Gate {
 /// the final heading in steps of `heading_step_deg`. In a wind that depends
 /// only on height, the final's displacement depends only on the heading, so
 /// one flight per heading places every candidate.
+/// The spacing widens on large areas so that each has at most about
+/// `max_points` touchdown points.
 std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m = 20.0,
-                            double heading_step_deg = 15.0);
+                            double heading_step_deg = 15.0, size_t max_points = 150);
 
 }  // namespace dzbrief

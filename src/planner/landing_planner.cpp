@@ -36,9 +36,13 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0, double
   std::snprintf(buf, sizeof buf, format, a, b, c, d);
   return buf;
 }
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 }  // namespace
 
 PlanOutcome planLanding(const PlanInputs& in) {
+  const auto t_start = std::chrono::steady_clock::now();
   if (!isKnownMethod(in.settings.method))
     throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   const Site& site = *in.site;
@@ -89,8 +93,13 @@ PlanOutcome planLanding(const PlanInputs& in) {
   options.gates = &gates;
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
   options.prune = options.gate && in.settings.prune;  // the paper's "sst" stays OMPL's SST as shipped
+  // The budget covers finding the gates too.
+  const double gates_s = secondsSince(t_start);
   PlanInputs sst_in = in;
-  if (smooth && in.settings.iterations == 0) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
+  if (in.settings.iterations == 0) {
+    sst_in.settings.time_s = std::max(0.0, in.settings.time_s - gates_s);
+    if (smooth) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
+  }
   out.searched = true;
   out.search = runSst(sst_in, sim, check, options);
   if (out.search.found) {
@@ -107,11 +116,9 @@ PlanOutcome planLanding(const PlanInputs& in) {
       so.evaluations = in.settings.polish_evaluations;
     } else {
       so.evaluations = 100000000;
-      so.time_s = std::max(0.05, in.settings.time_s - out.search.planning_time_s);
+      so.time_s = std::max(0.05, in.settings.time_s - secondsSince(t_start));
     }
-    auto t0 = std::chrono::steady_clock::now();
     SmoothResult polished = smoothSchedule(sim, check, in.start, out.verified ? out.search.schedule : BankSchedule{}, so);
-    out.search.planning_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.polish_evaluations = polished.evaluations;
     if (polished.found && (!out.verified || polished.cost < out.plan.cost)) {
       VerifiedPlan p = verifyPlan(sim, check, in.start, polished.schedule);
@@ -122,6 +129,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
       }
     }
   }
+  out.search.planning_time_s = secondsSince(t_start);
   if (!out.search.found)
     out.reason = "no solution reaching the landing area was found within the budget";
   else if (!out.verified)

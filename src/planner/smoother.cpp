@@ -15,6 +15,13 @@ namespace dzbrief {
 
 namespace {
 
+// How far inside the landing area's edge a free touchdown is aimed.
+constexpr double kAimMargin_m = 1.0;
+// Chunk and integration step of the search's flights, s.
+constexpr double kSearchStep = 0.5;
+// Safe candidates kept for the final dense verification.
+constexpr size_t kCandidatesKept = 24;
+
 // The bank a schedule commands at time t (holding the last value).
 double bankAt(const BankSchedule& s, double t) {
   for (const auto& seg : s) {
@@ -37,10 +44,11 @@ struct Score {
 // rules and the miss distance, so that unsafe candidates are graded too.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
             const BankSchedule& schedule) {
+  // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
   double bad_time = 0.0;
   FlightSample last;
-  FlightEnd end = sim.fly(start, schedule, kVerifyStep, true, [&](const FlightSample& a, const FlightSample& b) {
+  FlightEnd end = sim.fly(start, schedule, kSearchStep, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
     if (b.final_approach && !a.final_approach) {
       out.handover_heading = b.state.heading;
@@ -108,8 +116,11 @@ Parametrization piecesOf(const BankSchedule& initial) {
 
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options) {
+  const FlightSimulator search_sim(sim.canopy(), sim.wind(), sim.rules(), kSearchStep);
   SmoothResult result;  // the best smooth schedule
   SmoothResult stepped;  // the best piecewise-constant one, used only if no smooth one is safe
+  // Each one's successive improvements, for the final dense verification.
+  std::vector<BankSchedule> smooth_candidates, stepped_candidates;
   const double max_bank = sim.canopy().maxBank() * 0.999;
   std::mt19937_64 rng(0x5EEDull * 1000003ull + options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -137,11 +148,14 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     auto evaluate = [&](const std::vector<double>& p) {
       ++evals;
       BankSchedule s = param.schedule(p);
-      Score sc = score(sim, check, start, s);
+      Score sc = score(search_sim, check, start, s);
       SmoothResult& best = param.smooth ? result : stepped;
       if (sc.safe && (!best.found || sc.cost < best.cost)) {
         best.found = true;
         best.cost = sc.cost;
+        auto& kept = param.smooth ? smooth_candidates : stepped_candidates;
+        if (kept.size() == kCandidatesKept) kept.erase(kept.begin());
+        kept.push_back(s);
         best.schedule = std::move(s);
       }
       return sc;
@@ -173,15 +187,34 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
         G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
       }
       if (outOfBudget()) break;
-      Eigen::VectorXd xc = Eigen::Map<Eigen::VectorXd>(x.data(), n);
-      Eigen::Vector3d miss = gate ? Eigen::Vector3d(gate->north - current.handover_north,
-                                                    gate->east - current.handover_east,
-                                                    wrapPi(gate->heading - current.handover_heading))
-                                  : Eigen::Vector3d(target.y() - current.north, target.x() - current.east,
-                                                    wrapPi(sim.finalHeading() - current.handover_heading));
-      Eigen::MatrixXd QiGt = Qinv.solve(G.transpose());
-      Eigen::Matrix3d S = G * QiGt + Eigen::Matrix3d::Identity() * 1e-9;
-      Eigen::VectorXd goal = QiGt * S.ldlt().solve(miss + G * xc);
+      const Eigen::VectorXd xc = Eigen::Map<Eigen::VectorXd>(x.data(), n);
+      // The least-effort parameters meeting G p = G x + miss.
+      auto leastEffort = [&](const Eigen::MatrixXd& rows, const Eigen::VectorXd& miss) -> Eigen::VectorXd {
+        const Eigen::MatrixXd QiGt = Qinv.solve(rows.transpose());
+        const Eigen::MatrixXd S =
+            rows * QiGt + Eigen::MatrixXd::Identity(rows.rows(), rows.rows()) * 1e-9;
+        return QiGt * S.ldlt().solve(miss + rows * xc);
+      };
+      Eigen::VectorXd goal;
+      if (gate) {
+        goal = leastEffort(G, Eigen::Vector3d(gate->north - current.handover_north,
+                                              gate->east - current.handover_east,
+                                              wrapPi(gate->heading - current.handover_heading)));
+      } else {
+        const double heading_miss = wrapPi(sim.finalHeading() - current.handover_heading);
+        Point2 aim = target;
+        if (current.safe) {
+          // A free touchdown: only the heading is held, unless the predicted
+          // touchdown leaves the landing area; then aim at its nearest point inside.
+          goal = leastEffort(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
+          const Eigen::Vector2d moved = G.topRows(2) * (goal - xc);
+          aim = check.constraints().nearestPointInLandingArea(current.north + moved[0], current.east + moved[1],
+                                                              kAimMargin_m);
+        }
+        if (!current.safe || aim.y() != current.north + (G.row(0) * (goal - xc))(0) ||
+            aim.x() != current.east + (G.row(1) * (goal - xc))(0))
+          goal = leastEffort(G, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
+      }
       bool moved = false;
       for (double alpha = 1.0; alpha > 0.01 && !outOfBudget(); alpha *= 0.5) {
         for (size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
@@ -267,7 +300,7 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     }
     const Gate* aim = nullptr;
     if (round % 2 && !gates.empty()) {
-      Score s = score(sim, check, start, result.schedule);
+      Score s = score(search_sim, check, start, result.schedule);
       double best_d = 1e300;
       for (const Gate& g : gates) {
         double d = std::hypot(g.north - s.handover_north, g.east - s.handover_east) +
@@ -280,12 +313,25 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     }
     descend(knots, knotsOf(result.schedule, degToRad(3.0)), share(0.5), aim);
   }
-  if (!result.found && stepped.found) {
-    stepped.evaluations = result.evaluations;
-    stepped.smooth = false;
-    return stepped;
-  }
-  return result;
+  // The cheapest candidate that passes the dense check, smooth ones first.
+  auto verified = [&](SmoothResult& r, const std::vector<BankSchedule>& kept) {
+    r.found = false;
+    for (auto it = kept.rbegin(); it != kept.rend(); ++it) {
+      VerifiedPlan p = verifyPlan(sim, check, start, *it);
+      if (p.verified) {
+        r.found = true;
+        r.cost = p.cost;
+        r.schedule = *it;
+        return true;
+      }
+    }
+    return false;
+  };
+  if (verified(result, smooth_candidates)) return result;
+  stepped.evaluations = result.evaluations;
+  stepped.smooth = false;
+  verified(stepped, stepped_candidates);
+  return stepped;
 }
 
 }  // namespace dzbrief

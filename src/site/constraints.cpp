@@ -2,6 +2,7 @@
 
 #include <CGAL/squared_distance_2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +42,54 @@ Point2 ConstraintSet::landingTargetNear(double north, double east) const {
     if (d < best_d) {
       best_d = d;
       best = c;
+    }
+  }
+  return best;
+}
+
+namespace {
+// Distance from p to the nearest edge (outer or hole) of an area, and that edge's nearest point.
+std::pair<double, Point2> nearestEdgePoint(const Area& area, const Point2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  Point2 at = p;
+  auto visit = [&](const Polygon2& ring) {
+    for (auto e = ring.edges_begin(); e != ring.edges_end(); ++e) {
+      const double d = CGAL::squared_distance(p, *e);
+      if (d < best) {
+        best = d;
+        const Segment2& s = *e;
+        const double len2 = s.squared_length();
+        double t = len2 > 0 ? ((p - s.source()) * (s.target() - s.source())) / len2 : 0.0;
+        at = s.source() + std::clamp(t, 0.0, 1.0) * (s.target() - s.source());
+      }
+    }
+  };
+  for (const auto& part : area.parts()) {
+    visit(part.outer_boundary());
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h) visit(*h);
+  }
+  return {std::sqrt(best), at};
+}
+}  // namespace
+
+Point2 ConstraintSet::nearestPointInLandingArea(double north, double east, double margin_m) const {
+  const Point2 p(east, north);
+  Point2 best = landingTargetNear(north, east);
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const auto* f : landing_) {
+    const bool inside = f->drawn.contains(north, east);
+    auto [d, edge] = nearestEdgePoint(f->drawn, p);
+    if (inside && d >= margin_m) return p;
+    // Step `margin_m` inwards from the nearest edge point, along the line to p.
+    const double len = std::hypot(p.x() - edge.x(), p.y() - edge.y());
+    if (len < 1e-9) continue;
+    const double sign = inside ? 1.0 : -1.0;
+    const Point2 q(edge.x() + sign * margin_m * (p.x() - edge.x()) / len,
+                   edge.y() + sign * margin_m * (p.y() - edge.y()) / len);
+    const double moved = std::hypot(q.x() - p.x(), q.y() - p.y());
+    if (f->drawn.contains(q.y(), q.x()) && moved < best_d) {
+      best_d = moved;
+      best = q;
     }
   }
   return best;

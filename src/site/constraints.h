@@ -22,6 +22,11 @@ class ConstraintSet {
   const SiteFeature* landingAreaAt(double north, double east) const;
   /// The centroid (x = east, y = north) of the landing area nearest to a point.
   Point2 landingTargetNear(double north, double east) const;
+  /// The point nearest to (north, east) that lies inside a landing area and at
+  /// least `margin_m` from its edges (x = east, y = north); the point itself
+  /// when it already is. Falls back to the nearest centroid for areas too
+  /// narrow for the margin.
+  Point2 nearestPointInLandingArea(double north, double east, double margin_m) const;
   /// Horizontal distance to the nearest landing area (0 inside).
   double distanceToLandingArea(double north, double east) const;
 
