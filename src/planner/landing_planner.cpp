@@ -93,6 +93,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
   options.gates = &gates;
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
   options.prune = options.gate && in.settings.prune;  // the paper's "sst" stays OMPL's SST as shipped
+  options.max_witnesses = in.settings.max_witnesses;
   // The budget covers finding the gates too.
   const double gates_s = secondsSince(t_start);
   PlanInputs sst_in = in;

@@ -39,6 +39,7 @@ struct SearchResult {
   unsigned iterations = 0;
   size_t tree_states = 0;
   size_t pruned_states = 0;  ///< nodes freed by pruning
+  size_t witnesses = 0;      ///< SST's witness set at the end
   double planning_time_s = 0.0;
 };
 

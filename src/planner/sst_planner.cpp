@@ -273,8 +273,8 @@ class BankEffortObjective : public ob::OptimizationObjective {
 // flag it tests, so its tree (and memory) only grows.
 class SeededSst : public oc::SST {
  public:
-  SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m, bool prune)
-      : SST(si), prune_(prune) {
+  SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m, bool prune, size_t max_witnesses)
+      : SST(si), prune_(prune), max_witnesses_(max_witnesses) {
     rng_.setLocalSeed(streamSeed(seed, 3));
     auto key = [](Motion* const& m) {
       const double* v = values(m->state_);
@@ -297,6 +297,7 @@ class SeededSst : public oc::SST {
   }
   size_t treeSize() const { return nn_->size(); }
   size_t pruned() const { return pruned_; }
+  size_t witnessCount() const { return witnesses_->size(); }
 
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     if (!prune_) return SST::solve(ptc);
@@ -328,7 +329,7 @@ class SeededSst : public oc::SST {
       if (siC_->propagateWhileValid(parent->state_, sample->control_, steps, sample->state_) != steps) continue;
       ob::Cost cost = opt_->combineCosts(parent->accCost_,
                                          opt_->motionCost(parent->state_, sample->state_));
-      Witness* witness = findClosestWitness(sample);
+      Witness* witness = closestWitness(sample);
       if (witness->rep_ != sample && !opt_->isCostBetterThan(cost, witness->rep_->accCost_)) continue;
       Motion* dominated = witness->rep_ == sample ? nullptr : witness->rep_;
       auto* m = new Motion(siC_);
@@ -376,6 +377,12 @@ class SeededSst : public oc::SST {
   }
 
  private:
+  // OMPL's witness lookup, except that a full witness set gets no new member.
+  Witness* closestWitness(Motion* node) {
+    if (max_witnesses_ == 0 || witnesses_->size() < max_witnesses_) return findClosestWitness(node);
+    return static_cast<Witness*>(witnesses_->nearest(node));
+  }
+
   // Copies the path to `goal_motion` (goal first), so that pruning cannot free it.
   void keepSolution(Motion* goal_motion) {
     for (auto* s : prevSolution_) si_->freeState(s);
@@ -394,6 +401,7 @@ class SeededSst : public oc::SST {
   }
 
   bool prune_;
+  size_t max_witnesses_;
   size_t pruned_ = 0;
 };
 
@@ -431,7 +439,8 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
       std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, options.gates, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
 
-  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune);
+  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune,
+                                               options.max_witnesses);
   planner->setSelectionRadius(cfg.selection_radius_m);
   planner->setPruningRadius(cfg.pruning_radius_m);
   planner->setGoalBias(options.goal_bias);
@@ -454,6 +463,7 @@ SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const Flig
   out.iterations = polls > 0 ? polls - 1 : 0;
   out.tree_states = planner->treeSize();
   out.pruned_states = planner->pruned();
+  out.witnesses = planner->witnessCount();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return out;
 
   auto& path = static_cast<oc::PathControl&>(*pdef->getSolutionPath());

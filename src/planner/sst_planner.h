@@ -22,6 +22,8 @@ struct SstOptions {
   double goal_bias = 0.0;
   /// Free dominated nodes (our own solve loop); false: OMPL 1.5.2's SST::solve as shipped.
   bool prune = false;
+  /// With prune: cap on the witness set (0: none).
+  size_t max_witnesses = 0;
   /// With goal_bias: safe final-approach gates to draw the samples from (else
   /// straight finals into the landing areas).
   const std::vector<Gate>* gates = nullptr;

@@ -213,6 +213,7 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (auto v = p->number("polish_share")) s.polish_share = *v;
     if (auto v = p->number("goal_bias")) s.goal_bias = *v;
     if (auto v = p->boolean("prune")) s.prune = *v;
+    if (auto v = p->count("max_witnesses")) s.max_witnesses = *v;
     p->rejectUnknownKeys();
     if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
     if (!(s.goal_bias >= 0.0 && s.goal_bias < 1.0)) diags.error("\"planner.goal_bias\" must be in [0, 1)");

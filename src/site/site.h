@@ -48,7 +48,11 @@ struct PlannerSettings {
   double selection_radius_m = 60.0;
   double pruning_radius_m = 20.0;
   double goal_bias = 0.2;
-  bool prune = true;  ///< sst-gate and sst-smooth: free dominated SST nodes  ///< sst-gate and sst-smooth: samples drawn from final-approach gates
+  bool prune = true;  ///< sst-gate and sst-smooth: free dominated SST nodes
+  /// sst-gate and sst-smooth: at most this many SST witnesses (0: no limit).
+  /// Once reached, new samples compete with the nearest witness's node, so
+  /// the tree and the memory stop growing.
+  unsigned max_witnesses = 20000;
   unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
   double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
 };
