@@ -85,6 +85,19 @@ TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
   EXPECT_LT(handover_step, degToRad(10.0));
 }
 
+TEST_F(PaperSample, TheWitnessCapBoundsTheTreeAndStillPlans) {
+  in_.settings.method = "sst-gate";
+  in_.settings.iterations = 6000;
+  PlanOutcome uncapped = planLanding(in_);
+  in_.settings.max_witnesses = 300;
+  PlanOutcome capped = planLanding(in_);
+  ASSERT_TRUE(capped.verified) << capped.reason;
+  EXPECT_EQ(capped.search.witnesses, 300u);
+  EXPECT_GT(uncapped.search.witnesses, 1000u);
+  // Each witness holds one active node; only ancestors of active nodes survive pruning.
+  EXPECT_LT(capped.search.tree_states, uncapped.search.tree_states / 2);
+}
+
 TEST_F(PaperSample, ASeedGivesTheSamePlan) {
   PlanOutcome a = planLanding(in_);
   PlanOutcome b = planLanding(in_);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include <Eigen/Dense>
@@ -143,7 +144,8 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
   };
   // Without a gate the step aims the touchdown at the landing target and the
   // hand-over heading at the final heading; with one, the hand-over at the gate.
-  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop, const Gate* gate = nullptr) {
+  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop,
+                     const Gate* gate = nullptr) -> std::pair<std::vector<double>, Score> {
     const size_t n = x.size();
     auto evaluate = [&](const std::vector<double>& p) {
       ++evals;
@@ -250,6 +252,7 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
       }
       stalls = current.value() < before - 1e-4 ? 0 : stalls + 1;
     }
+    return {x, current};
   };
   // A stop after a fraction of what remains of the budget.
   auto share = [&](double f) {
@@ -276,8 +279,25 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     return k;
   };
 
-  // 1. A straight glide, bent by the descent into a smooth pattern.
-  descend(knots, std::vector<double>(n, 0.0), share(initial.empty() ? 0.5 : 0.3));
+  // 1. Three coarse patterns (a straight glide, left then right, right then
+  //    left), each bent by the descent; the best refined on the fine knots.
+  {
+    const double coarse_spacing = 4 * spacing;
+    const size_t nc = static_cast<size_t>(std::ceil((std::max(horizon, 0.0) + coarse_spacing) / coarse_spacing)) + 1;
+    const Parametrization coarse = knotsEvery(coarse_spacing, nc);
+    std::vector<double> best_x;
+    double best_value = std::numeric_limits<double>::infinity();
+    for (double first_turn : {0.0, 1.0, -1.0}) {
+      std::vector<double> x(nc, 0.0);
+      for (size_t i = 0; i + 1 < nc; ++i) x[i] = first_turn * degToRad(6.0) * (2 * i < nc ? 1.0 : -1.0);
+      auto [xe, sc] = descend(coarse, x, share(initial.empty() ? 0.15 : 0.08));
+      if (sc.value() < best_value) {
+        best_value = sc.value();
+        best_x = xe;
+      }
+    }
+    descend(knots, knotsOf(coarse.schedule(best_x), 0.0), share(initial.empty() ? 0.4 : 0.25));
+  }
   if (!initial.empty()) {
     // 2. The given plan's own pieces: it starts safe, and shrinking its turns
     //    keeps it safe while the cost falls.
