@@ -112,6 +112,20 @@ TEST_F(PaperSample, ASeedGivesTheSamePlan) {
   EXPECT_NE(a.plan.cost, c.plan.cost);
 }
 
+TEST_F(PaperSample, ParallelSearchesAreDeterministicAndNeverWorse) {
+  in_.settings.iterations = 1500;
+  in_.settings.polish_evaluations = 1500;
+  PlanOutcome one = planLanding(in_);
+  in_.settings.threads = 2;
+  PlanOutcome a = planLanding(in_);
+  PlanOutcome b = planLanding(in_);
+  ASSERT_TRUE(one.verified && a.verified && b.verified);
+  EXPECT_EQ(a.plan.cost, b.plan.cost);
+  EXPECT_EQ(a.search_seed, b.search_seed);
+  EXPECT_LE(a.plan.cost, one.plan.cost);  // search 0 is the single-thread search itself
+  EXPECT_TRUE(a.search_seed == in_.settings.seed || a.search_seed == in_.settings.seed + kSeedStride);
+}
+
 TEST_F(PaperSample, VerifierRejectsFlyingThroughTheBand) {
   in_.start = {-400, 0, 320, 0.0, 0};  // straight north: over the area at about 240 m
   VerifiedPlan p = fly(in_, {{0.0, 0.0, 200.0}});

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "cli/commands.h"
 #include "core/diagnostics.h"
@@ -35,6 +36,8 @@ options:
   --runs N              seeds per budget (default 20)
   --sensitivity-time S  budget for each sensitivity run (default 1)
   --skip-sensitivity    runtime analysis only
+  --threads N           parallel searches per plan, for every method
+                        (default: the CPU count; see dzbrief plan --help)
 Micro-benchmarks (propagation, collision checks, nearest neighbours) are the
 Google Benchmark binary build/bench/dzbrief_micro.
 )";
@@ -177,7 +180,7 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
 
 int benchCommand(const std::vector<std::string>& argv) {
   Args args(argv, {{"site"}, {"out"}, {"methods"}, {"budgets"}, {"runs"}, {"sensitivity-time"},
-                   {"skip-sensitivity", false}, {"help", false}});
+                   {"skip-sensitivity", false}, {"threads"}, {"help", false}});
   if (args.has("help")) {
     std::fputs(kBenchHelp, stdout);
     return kExitOk;
@@ -198,11 +201,15 @@ int benchCommand(const std::vector<std::string>& argv) {
   if (runs < 1 || runs > 1000) throw InputError("--runs: must be from 1 to 1000");
   double sens_time = args.number("sensitivity-time").value_or(1.0);
   if (!(sens_time > 0 && sens_time <= 600)) throw InputError("--sensitivity-time: must be in (0, 600] seconds");
+  unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
   prepareOutputDir(*out);
+  std::fprintf(stderr, "bench: %u search thread%s per plan, every method alike\n", threads, threads == 1 ? "" : "s");
   namespace fs = std::filesystem;
 
   PlanInputs base = PlanInputs::forSite(*site);
   base.settings.iterations = 0;
+  base.settings.threads = threads;
 
   // Runtime: cost against budget.
   std::vector<Cell> cells;

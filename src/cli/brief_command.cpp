@@ -44,6 +44,8 @@ options:
   --time SECONDS        planning budget per condition (default 5)
   --iterations N        planning budget per condition in SST iterations
   --jobs N              conditions planned in parallel (default: the CPU count)
+  --threads N           searches per condition (default: the CPU count
+                        divided among the jobs)
   --seed N  --method NAME  --speed V  --glide LD   as for dzbrief plan
                         (a condition with no solution is tried once more
                         with the next seed)
@@ -154,6 +156,10 @@ int briefCommand(const std::vector<std::string>& argv) {
     for (const auto& c : conditions) profiles.emplace_back(c.wind);
   }
   PlanInputs base = inputsFromFlags(*site, args);
+  // The cores are shared between conditions first, then between the searches of each.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (!args.has("threads"))
+    base.settings.threads = std::max<unsigned>(1, cores / std::max<size_t>(1, std::min<size_t>(jobs, conditions.size())));
   prepareOutputDir(*out);
 
   std::vector<PlanInputs> inputs(conditions.size(), base);

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "cli/commands.h"
 #include "core/diagnostics.h"
@@ -11,7 +13,7 @@ namespace dzbrief {
 
 const std::vector<FlagSpec> kConditionFlags = {
     {"site"},  {"seed"},  {"time"},   {"iterations"}, {"method"},   {"wind-from"},
-    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false}, {"winds"}, {"hour"}, {"station"},
+    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false}, {"winds"}, {"hour"}, {"station"}, {"threads"},
 };
 
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
@@ -42,6 +44,11 @@ PlanInputs inputsFromFlags(const Site& site, const Args& args) {
   if (auto v = args.count("iterations")) {
     if (*v == 0) throw InputError("--iterations: must be at least 1");
     in.settings.iterations = *v;
+  }
+  in.settings.threads = std::max(1u, std::thread::hardware_concurrency());
+  if (auto v = args.count("threads")) {
+    if (*v < 1 || *v > 64) throw InputError("--threads: must be from 1 to 64");
+    in.settings.threads = *v;
   }
   if (auto v = args.get("method")) in.settings.method = *v;
   if (!isKnownMethod(in.settings.method))
@@ -96,6 +103,10 @@ options (flags override the site file's defaults):
                            bulletin (with --station ID) or a METAR
   --start N,E,H,HDG        opening point: metres north and east of the site
                            origin, metres above the landing area, heading deg
+  --threads N              independent searches run in parallel, each with
+                           the whole budget (search i uses seed + 100000 i);
+                           the cheapest verified plan wins (default: the CPU
+                           count)
   --speed V                canopy airspeed, m/s
   --glide LD               canopy glide ratio
 

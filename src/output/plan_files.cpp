@@ -108,6 +108,8 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o) {
       {"verified", o.verified},
       {"method", in.settings.method},
       {"seed", in.settings.seed},
+      {"threads", in.settings.threads},
+      {"search_seed", o.search_seed},
       {"iterations", o.search.iterations},
       {"tree_states", o.search.tree_states},
       {"pruned_states", o.search.pruned_states},

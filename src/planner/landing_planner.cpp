@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <thread>
 
 #include "core/diagnostics.h"
 #include "core/units.h"
@@ -39,9 +41,8 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0, double
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-}  // namespace
 
-PlanOutcome planLanding(const PlanInputs& in) {
+PlanOutcome planOnce(const PlanInputs& in) {
   const auto t_start = std::chrono::steady_clock::now();
   if (!isKnownMethod(in.settings.method))
     throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
@@ -64,6 +65,7 @@ PlanOutcome planLanding(const PlanInputs& in) {
                                            s.h, site.final_approach.handover_m));
 
   PlanOutcome out;
+  out.search_seed = in.settings.seed;
   out.volumes_checked = constraints.volumeCount();
   const double airspeed = canopy.horizontalAirspeed(0.0);
   const double wind = in.wind.maxSpeed();
@@ -135,6 +137,39 @@ PlanOutcome planLanding(const PlanInputs& in) {
     out.reason = "no solution reaching the landing area was found within the budget";
   else if (!out.verified)
     out.reason = "the planner's solution failed dense verification: " + out.plan.failure;
+  return out;
+}
+
+}  // namespace
+
+PlanOutcome planLanding(const PlanInputs& in) {
+  const unsigned threads = std::clamp(in.settings.threads, 1u, 64u);
+  if (threads == 1) return planOnce(in);
+  std::vector<PlanOutcome> outcomes(threads);
+  std::vector<std::exception_ptr> errors(threads);
+  auto run = [&](unsigned i) {
+    try {
+      PlanInputs mine = in;
+      mine.settings.threads = 1;
+      mine.settings.seed = in.settings.seed + i * kSeedStride;
+      outcomes[i] = planOnce(mine);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(run, i);
+  run(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);  // bad input fails every search alike
+  size_t best = 0;  // the first search's outcome, unless another verified a cheaper plan
+  for (size_t i = 1; i < outcomes.size(); ++i)
+    if (outcomes[i].verified && (!outcomes[best].verified || outcomes[i].plan.cost < outcomes[best].plan.cost))
+      best = i;
+  PlanOutcome out = std::move(outcomes[best]);
+  out.search.planning_time_s = secondsSince(t0);
   return out;
 }
 

@@ -25,11 +25,18 @@ struct PlanOutcome {
   unsigned polish_evaluations = 0;  ///< flights the smoother tried
   VerifiedPlan plan;
   size_t volumes_checked = 0;
+  unsigned search_seed = 0;  ///< seed of the search whose plan this is (see settings.threads)
 };
+
+/// Seed offset between the parallel searches of one plan.
+constexpr unsigned kSeedStride = 100000;
 
 /// Throws InputError when the inputs themselves are wrong (a start outside the
 /// workspace or inside a volume, an unknown method). A condition that simply
 /// has no safe plan (e.g. wind at or above the airspeed) returns verified = false.
+/// With settings.threads > 1, that many searches run in parallel (each with the
+/// whole budget) and the cheapest verified plan wins; deterministic for a seed
+/// and an iteration limit all the same.
 PlanOutcome planLanding(const PlanInputs& in);
 
 /// planLanding with seeds seed, seed + 1, ... until a search finds a solution,

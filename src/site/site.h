@@ -55,6 +55,9 @@ struct PlannerSettings {
   unsigned max_witnesses = 20000;
   unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
   double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
+  /// Independent searches run in parallel, search i with seed + i * kSeedStride;
+  /// the cheapest verified plan wins. Set from the command line, not the site.
+  unsigned threads = 1;
 };
 
 struct Site {
