@@ -1,7 +1,8 @@
 #pragma once
 // Final-approach gates: states at the hand-over height from which the
 // final-approach law flies a safe final into a landing area. Found by flying
-// the law from each candidate and checking every chunk, as the verifier does.
+// the law once per heading and checking that final, moved to each candidate,
+// chunk by chunk with the verifier's rules. Gates only guide the search.
 
 #include <vector>
 

@@ -205,16 +205,16 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
       } else {
         const double heading_miss = wrapPi(sim.finalHeading() - current.handover_heading);
         Point2 aim = target;
+        bool free_touchdown = false;
         if (current.safe) {
           // A free touchdown: only the heading is held, unless the predicted
           // touchdown leaves the landing area; then aim at its nearest point inside.
           goal = leastEffort(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
-          const Eigen::Vector2d moved = G.topRows(2) * (goal - xc);
-          aim = check.constraints().nearestPointInLandingArea(current.north + moved[0], current.east + moved[1],
-                                                              kAimMargin_m);
+          const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
+          aim = check.constraints().nearestPointInLandingArea(td[0], td[1], kAimMargin_m);
+          free_touchdown = aim.y() == td[0] && aim.x() == td[1];  // returned unchanged when well inside
         }
-        if (!current.safe || aim.y() != current.north + (G.row(0) * (goal - xc))(0) ||
-            aim.x() != current.east + (G.row(1) * (goal - xc))(0))
+        if (!free_touchdown)
           goal = leastEffort(G, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
       }
       bool moved = false;
