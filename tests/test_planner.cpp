@@ -126,6 +126,22 @@ TEST_F(PaperSample, ParallelSearchesAreDeterministicAndNeverWorse) {
   EXPECT_TRUE(a.search_seed == in_.settings.seed || a.search_seed == in_.settings.seed + kSeedStride);
 }
 
+TEST_F(PaperSample, TheTouchdownMarginIsPlannedForAndEnforced) {
+  PlanOutcome free = planLanding(in_);
+  ASSERT_TRUE(free.verified) << free.reason;
+  const FlightState& td = free.plan.samples.back().state;
+  const double edge = 200.0 - std::max(std::abs(td.north), std::abs(td.east));  // the square's nearest edge
+  ASSERT_LT(edge, 25.0) << "the cheapest touchdown lies near an edge";
+  site_->final_approach.touchdown_margin_m = 30.0;
+  VerifiedPlan same = fly(in_, free.search.schedule);
+  EXPECT_FALSE(same.verified);
+  EXPECT_NE(same.failure.find("within 30 m of its edge"), std::string::npos) << same.failure;
+  PlanOutcome kept = planLanding(in_);
+  ASSERT_TRUE(kept.verified) << kept.reason;
+  const FlightState& k = kept.plan.samples.back().state;
+  EXPECT_GE(200.0 - std::max(std::abs(k.north), std::abs(k.east)), 30.0);
+}
+
 TEST_F(PaperSample, VerifierRejectsFlyingThroughTheBand) {
   in_.start = {-400, 0, 320, 0.0, 0};  // straight north: over the area at about 240 m
   VerifiedPlan p = fly(in_, {{0.0, 0.0, 200.0}});

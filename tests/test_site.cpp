@@ -147,6 +147,25 @@ TEST(Site, NearestPointInLandingAreaKeepsTheMargin) {
   EXPECT_TRUE(c.landingAreaAt(q.y(), q.x()));
 }
 
+TEST(Site, TouchdownMissCountsTheEdgeMargin) {
+  DiagnosticList diags;
+  auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);
+  ASSERT_TRUE(site);
+  {
+    ConstraintSet c(*site);  // no margin: anywhere in the square
+    EXPECT_DOUBLE_EQ(c.touchdownMiss(199.5, 0), 0.0);
+    EXPECT_NEAR(c.touchdownMiss(230, 0), 30.0, 0.02);
+  }
+  site->final_approach.touchdown_margin_m = 10;
+  ConstraintSet c(*site);
+  EXPECT_DOUBLE_EQ(c.touchdownMiss(150, -20), 0.0);
+  EXPECT_NEAR(c.touchdownMiss(195, 0), 5.0, 0.02);   // inside, 5 m from the north edge
+  EXPECT_NEAR(c.touchdownMiss(0, -210), 20.0, 0.02);  // outside: the distance plus the margin
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(c.touchdownMiss(nan, 0) == 0.0);
+  EXPECT_FALSE(c.touchdownMiss(0, std::numeric_limits<double>::infinity()) == 0.0);
+}
+
 TEST(Site, AValidSmallSiteLoadsWithHolesAndMultiPolygons) {
   std::string holed = feature(R"("name": "Ring", "kind": "no_fly", "ceiling_ft": 1000)",
                               "[" + ring(300, 300, 700, 700).substr(1, ring(300, 300, 700, 700).size() - 2) + ", " +

@@ -36,7 +36,8 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
       return Rule::kFinalHeading;
   }
   if (where) *where = &to;
-  if (to.state.h <= 0.0 && !constraints_.landingAreaAt(to.state.north, to.state.east)) return Rule::kOutsideLanding;
+  if (to.state.h <= 0.0 && constraints_.touchdownMiss(to.state.north, to.state.east) > 0.0)
+    return Rule::kOutsideLanding;
   return Rule::kNone;
 }
 
@@ -57,7 +58,12 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
     case Rule::kFinalHeading:
       return "is not on the final heading below the final height" + at(*where);
     case Rule::kOutsideLanding:
-      return "touches down outside the landing area" + at(*where);
+      return (sim_.rules().touchdown_margin_m > 0
+                  ? "touches down outside the landing area or within " +
+                        std::to_string(static_cast<int>(std::lround(sim_.rules().touchdown_margin_m))) +
+                        " m of its edge"
+                  : std::string("touches down outside the landing area")) +
+             at(*where);
   }
   return "unknown rule";
 }

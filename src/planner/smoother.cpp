@@ -60,7 +60,7 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
     return b.t < 3600.0;
   });
   double miss = end == FlightEnd::kTouchdown
-                    ? check.constraints().distanceToLandingArea(last.state.north, last.state.east)
+                    ? check.constraints().touchdownMiss(last.state.north, last.state.east)
                     : 1e4;
   out.cost = last.state.cost;
   out.north = last.state.north;
@@ -211,7 +211,8 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
           // touchdown leaves the landing area; then aim at its nearest point inside.
           goal = leastEffort(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
           const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
-          aim = check.constraints().nearestPointInLandingArea(td[0], td[1], kAimMargin_m);
+          aim = check.constraints().nearestPointInLandingArea(td[0], td[1],
+                                                              kAimMargin_m + sim.rules().touchdown_margin_m);
           free_touchdown = aim.y() == td[0] && aim.x() == td[1];  // returned unchanged when well inside
         }
         if (!free_touchdown)

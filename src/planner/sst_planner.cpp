@@ -205,7 +205,7 @@ class LandingGoal : public ob::GoalSampleableRegion {
   }
   double distanceGoal(const ob::State* s) const override {
     const double* v = values(s);
-    return constraints_.distanceToLandingArea(v[kNorth], v[kEast]) + std::max(0.0, v[kH] - goal_h_);
+    return constraints_.touchdownMiss(v[kNorth], v[kEast]) + std::max(0.0, v[kH] - goal_h_);
   }
   unsigned int maxSampleCount() const override { return sample_gates_ ? 1000000000u : 0u; }
   void sampleGoal(ob::State* s) const override {

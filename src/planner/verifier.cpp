@@ -37,7 +37,7 @@ VerifiedPlan verifyPlan(const FlightSimulator& sim, const FlightCheck& check, co
     return out;
   }
   const FlightSample& last = out.samples.back();
-  if (!check.constraints().landingAreaAt(last.state.north, last.state.east)) {
+  if (check.constraints().touchdownMiss(last.state.north, last.state.east) > 0.0) {
     out.failure = "the flight does not end in the landing area";
     return out;
   }

@@ -47,44 +47,50 @@ MapFrame sheetFrame(const PlanInputs& in, const PlanOutcome& o) {
   return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
 }
 
-// A boxed label beside a map point, flipped to the left near the map's right
-// edge and moved down past labels already placed.
-struct Box {
-  double x, y, w, h;
-  bool overlaps(const Box& o) const { return x < o.x + o.w && o.x < x + w && y < o.y + o.h && o.y < y + h; }
-};
-
-void label(cairo_t* cr, const MapFrame& f, double x, double y, const std::string& text, std::vector<Box>& placed,
-           double size = 14) {
-  cairo_save(cr);
-  double w = text.size() * size * 0.6 + 10;
-  double left = x + w + 12 > f.x + f.w ? x - w - 12 : x + 8;
-  for (int tries = 0; tries < 8; ++tries) {
-    Box b{left, y - size * 0.75, w, size * 1.5};
-    bool clear = true;
-    for (const auto& p : placed) clear = clear && !b.overlaps(p);
-    if (clear) break;
-    y += size * 1.6;
+// A boxed label beside a map point: right, left, above or below it, or a
+// little further away, wherever it hides the least.
+void label(cairo_t* cr, double x, double y, const std::string& text, LabelPlacer& placer, double size = 14) {
+  const double w = text.size() * size * 0.6 + 10, h = size * 1.5, gap = 12;
+  std::vector<PageBox> candidates;
+  for (double shift : {0.0, 1.2, -1.2, 2.4, -2.4}) {
+    const double dy = shift * h;
+    candidates.push_back({x + gap, y - h / 2 + dy, w, h});
+    candidates.push_back({x - gap - w, y - h / 2 + dy, w, h});
+    if (shift == 0.0) {
+      candidates.push_back({x - w / 2, y - gap - h, w, h});
+      candidates.push_back({x - w / 2, y + gap, w, h});
+    }
   }
-  placed.push_back({left, y - size * 0.75, w, size * 1.5});
+  const PageBox b = placer.place(candidates);
+  cairo_save(cr);
   cairo_new_path(cr);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
-  cairo_rectangle(cr, left, y - size * 0.75, w, size * 1.5);
+  cairo_rectangle(cr, b.x, b.y, b.w, b.h);
   cairo_fill(cr);
   setColour(cr, {0.05, 0.05, 0.05});
-  drawText(cr, left + 5, y - size * 0.65, text, size, true);
+  drawText(cr, b.x + 5, b.y + size * 0.1, text, size, true);
   cairo_restore(cr);
 }
 
 std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToFeet(h), h); }
+
+// With a profile, the wind box lists up to 8 of its levels.
+size_t windTableRows(const PlanInputs& in) {
+  const size_t n = in.wind.levels().size();
+  return n > 1 ? std::min<size_t>(n, 8) : 0;
+}
+double windBoxHeight(const PlanInputs& in) {
+  const size_t rows = windTableRows(in);
+  return 120 + (rows ? 30 + 22 * rows : 0);
+}
 
 void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
   WindVector w = in.wind.surface();
   double x = f.x + 14, y = f.y + 14;
   // With a profile, a table of the wind at its levels (highest first).
   const auto& levels = in.wind.levels();
-  const size_t rows = levels.size() > 1 ? std::min<size_t>(levels.size(), 8) : 0;
-  const double box_h = 120 + (rows ? 30 + 22 * rows : 0);
+  const size_t rows = windTableRows(in);
+  const double box_h = windBoxHeight(in);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
   cairo_rectangle(cr, x, y, 300, box_h);
   cairo_fill(cr);
@@ -156,7 +162,7 @@ void drawLegend(cairo_t* cr, const MapFrame& f, double top_h) {
   drawText(cr, x + 252, y + 140, "0 ft", 13, false, Align::kRight);
 }
 
-void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const MapFrame& f) {
+void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const MapFrame& f, LabelPlacer& placer) {
   const auto& s = o.plan.samples;
   const FinalApproachRules& rules = in.site->final_approach;
   // Halo under the final approach, then a white casing, then the coloured track.
@@ -193,39 +199,48 @@ void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const Ma
       cairo_arc(cr, f.px(s[i].state.east), f.py(s[i].state.north), 4.5, 0, 2 * kPi);
       cairo_fill(cr);
     }
-  // Altitude labels: opening, every 1000 ft, hand-over, final, touchdown.
-  std::vector<Box> placed;
-  auto mark = [&](const FlightSample& p, const std::string& text, Rgb c) {
-    double x = f.px(p.state.east), y = f.py(p.state.north);
-    setColour(cr, c);
+  // Altitude marks: opening, every 1000 ft, hand-over, final, touchdown.
+  struct Mark {
+    const FlightSample* at;
+    std::string text;
+    Rgb colour;
+  };
+  std::vector<Mark> marks;
+  marks.push_back({&s.back(), "TOUCHDOWN", {0.8, 0.1, 0.1}});
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i - 1].state.h >= rules.final_m && s[i].state.h < rules.final_m) {
+      marks.push_back({&s[i],
+                       format("FINAL %03.0f\u00b0  ", headingDeg(rules.finalHeading(in.wind.surface()))) +
+                           altitudeText(rules.final_m),
+                       {0.93, 0.42, 0.08}});
+      break;
+    }
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i].final_approach && !s[i - 1].final_approach) {
+      marks.push_back({&s[i], "HAND-OVER " + altitudeText(rules.handover_m), {0.9, 0.6, 0.0}});
+      break;
+    }
+  marks.push_back({&s.front(), "OPEN " + altitudeText(s.front().state.h), {0.22, 0.12, 0.50}});
+  for (double ft = 1000; feetToMetres(ft) < top - 60; ft += 1000)
+    for (size_t i = 1; i < s.size(); ++i)
+      if (s[i - 1].state.h > feetToMetres(ft) && s[i].state.h <= feetToMetres(ft)) {
+        marks.push_back({&s[i], altitudeText(feetToMetres(ft)), altitudeColour(feetToMetres(ft) / top)});
+        break;
+      }
+  // Labels keep off the track, the marks and each other; the most important first.
+  for (size_t i = 0; i < s.size(); i += 3) placer.avoid(f.px(s[i].state.east), f.py(s[i].state.north));
+  for (const Mark& m : marks) placer.occupy({f.px(m.at->state.east) - 9, f.py(m.at->state.north) - 9, 18, 18});
+  for (const Mark& m : marks) {
+    const double x = f.px(m.at->state.east), y = f.py(m.at->state.north);
+    setColour(cr, m.colour);
     cairo_new_path(cr);
     cairo_arc(cr, x, y, 8, 0, 2 * kPi);
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_set_line_width(cr, 2);
     cairo_stroke(cr);
-    label(cr, f, x, y, text, placed);
-  };
-  mark(s.front(), "OPEN " + altitudeText(s.front().state.h), {0.22, 0.12, 0.50});
-  for (double ft = 1000; feetToMetres(ft) < top - 60; ft += 1000)
-    for (size_t i = 1; i < s.size(); ++i)
-      if (s[i - 1].state.h > feetToMetres(ft) && s[i].state.h <= feetToMetres(ft)) {
-        mark(s[i], altitudeText(feetToMetres(ft)), altitudeColour(feetToMetres(ft) / top));
-        break;
-      }
-  for (size_t i = 1; i < s.size(); ++i)
-    if (s[i].final_approach && !s[i - 1].final_approach) {
-      mark(s[i], "HAND-OVER " + altitudeText(rules.handover_m), {0.9, 0.6, 0.0});
-      break;
-    }
-  for (size_t i = 1; i < s.size(); ++i)
-    if (s[i - 1].state.h >= rules.final_m && s[i].state.h < rules.final_m) {
-      mark(s[i], format("FINAL %03.0f\u00b0  ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
-                     altitudeText(rules.final_m),
-           {0.93, 0.42, 0.08});
-      break;
-    }
-  mark(s.back(), "TOUCHDOWN", {0.8, 0.1, 0.1});
+  }
+  for (const Mark& m : marks) label(cr, f.px(m.at->state.east), f.py(m.at->state.north), m.text, placer);
 }
 
 struct Series {
@@ -300,6 +315,9 @@ void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double
       format("ground speed %.0f kt (%.1f m/s)\n", msToKnots(p.final_ground_speed_ms), p.final_ground_speed_ms) +
       format("<b>Hand-over</b> at %.0f ft: from there fly straight at the final heading, wings level by %.0f ft",
              metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
+  if (const double margin = in.site->final_approach.touchdown_margin_m; margin > 0)
+    text += format("\n<b>Touchdown</b> at least %.0f ft (%.0f m) inside the landing area's edge", metresToFeet(margin),
+                   margin);
   setColour(cr, {0.1, 0.1, 0.1});
   drawText(cr, x, y, "Plan summary", 18, true);
   drawText(cr, x, y + 30, text, 15, false, Align::kLeft, w, true);
@@ -341,8 +359,15 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   drawText(cr, kSheetWidth - 20, 22, o.verified ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
 
   MapFrame f = sheetFrame(in, o);
-  drawSiteLayer(cr, f, site);
-  if (o.verified) drawTrack(cr, in, o, f);
+  drawSiteLayer(cr, f, site, false);
+  // Labels keep clear of the map furniture drawn over the map below.
+  LabelPlacer placer(f);
+  placer.occupy({f.x + 14, f.y + 14, 300, windBoxHeight(in)});
+  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
+  placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar
+  placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});               // legend
+  if (o.verified) drawTrack(cr, in, o, f, placer);
+  drawFeatureLabels(cr, f, site, placer);
   drawWindBox(cr, in, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);

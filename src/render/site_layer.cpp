@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "core/units.h"
@@ -75,7 +76,7 @@ void siteExtent(const Site& site, double out[4]) {
   }
 }
 
-void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site) {
+void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site, bool with_labels) {
   cairo_save(cr);
   cairo_rectangle(cr, f.x, f.y, f.w, f.h);
   cairo_clip(cr);
@@ -106,47 +107,78 @@ void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site) {
       cairo_set_line_width(cr, 2.0);
       cairo_stroke(cr);
     }
-  // Labels inside each feature, placed away from the landing areas and from
-  // labels already drawn (long runways otherwise label over the landing area).
-  std::vector<Point2> taken;
-  for (const auto& feat : site.map.features)
-    if (feat.kind == FeatureKind::kLandingArea) taken.push_back(feat.drawn.centroid());
-  for (const auto& feat : site.map.features) {
-    Point2 c = feat.drawn.centroid();
-    if (feat.kind == FeatureKind::kNoFly) {
-      const Polygon2& outer = feat.drawn.parts().front().outer_boundary();
-      Point2 best = c;
-      double best_gap = -1;
-      for (int k = 0; k <= 8; ++k)
-        for (auto v = outer.vertices_begin(); v != outer.vertices_end(); ++v) {
-          Point2 q(c.x() + (v->x() - c.x()) * k / 10.0, c.y() + (v->y() - c.y()) * k / 10.0);
-          if (!feat.drawn.contains(q.y(), q.x())) continue;
-          double gap = 1e300;
-          for (const auto& t : taken) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
-          if (gap > best_gap + 1.0) {
-            best_gap = gap;
-            best = q;
-          }
-        }
-      c = best;
-      taken.push_back(c);
-    }
-    double x = f.px(c.x()), y = f.py(c.y());
-    std::string label = feat.name + "\n" + (feat.kind == FeatureKind::kLandingArea ? "LANDING AREA" : "NO FLY " + bandLabel(feat.band));
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
-    double size = std::clamp(f.w / 90.0, 10.0, 15.0);
-    double width = size * 17;
-    cairo_rectangle(cr, x - width / 2, y - size * 1.4, width, size * 2.8);
-    cairo_fill(cr);
-    setColour(cr, {0.1, 0.1, 0.1});
-    drawText(cr, x - width / 2, y - size * 1.3, label, size, feat.kind == FeatureKind::kLandingArea, Align::kCentre,
-             width);
-  }
   cairo_restore(cr);
+  if (with_labels) {
+    LabelPlacer placer(f);
+    drawFeatureLabels(cr, f, site, placer);
+  }
   setColour(cr, {0.2, 0.2, 0.2});
   cairo_set_line_width(cr, 1.5);
   cairo_rectangle(cr, f.x, f.y, f.w, f.h);
   cairo_stroke(cr);
+}
+
+PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
+  PageBox best;
+  double best_penalty = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const PageBox& c = candidates[i];
+    double penalty = 0.5 * static_cast<double>(i);
+    if (c.x < frame_.x || c.y < frame_.y || c.x + c.w > frame_.x + frame_.w || c.y + c.h > frame_.y + frame_.h)
+      penalty += 1e6;
+    for (const PageBox& b : boxes_)
+      if (c.overlaps(b)) penalty += 1e4;
+    for (const Mark& m : points_)
+      if (c.contains(m.x, m.y)) penalty += 20;
+    if (penalty < best_penalty) {
+      best_penalty = penalty;
+      best = c;
+    }
+  }
+  boxes_.push_back(best);
+  return best;
+}
+
+void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
+  const double size = std::clamp(f.w / 90.0, 10.0, 15.0);
+  const double width = size * 17, height = size * 2.8;
+  // Candidate centres inside the feature, spread between its centroid and
+  // its vertices; no-fly labels prefer points far from the landing areas
+  // (long runways otherwise label over the landing area).
+  std::vector<Point2> landing;
+  for (const auto& feat : site.map.features)
+    if (feat.kind == FeatureKind::kLandingArea) landing.push_back(feat.drawn.centroid());
+  auto boxAt = [&](const Point2& c) { return PageBox{f.px(c.x()) - width / 2, f.py(c.y()) - height / 2, width, height}; };
+  cairo_save(cr);
+  for (int pass = 0; pass < 2; ++pass)  // landing areas first: their labels matter most
+    for (const auto& feat : site.map.features) {
+      const bool is_landing = feat.kind == FeatureKind::kLandingArea;
+      if (is_landing != (pass == 0)) continue;
+      const Point2 c = feat.drawn.centroid();
+      std::vector<std::pair<double, Point2>> points{{is_landing ? 1e300 : 0.0, c}};
+      for (const auto& part : feat.drawn.parts())
+        for (auto v = part.outer_boundary().vertices_begin(); v != part.outer_boundary().vertices_end(); ++v)
+          for (int k = 1; k <= 8; ++k) {
+            Point2 q(c.x() + (v->x() - c.x()) * k / 10.0, c.y() + (v->y() - c.y()) * k / 10.0);
+            if (!feat.drawn.contains(q.y(), q.x())) continue;
+            double gap = 1e300;
+            if (!is_landing)
+              for (const auto& t : landing) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
+            points.push_back({is_landing ? -k : gap, q});
+          }
+      std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<PageBox> candidates;
+      for (const auto& p : points) candidates.push_back(boxAt(p.second));
+      const PageBox b = placer.place(candidates);
+      const std::string label =
+          feat.name + "\n" + (is_landing ? "LANDING AREA" : "NO FLY " + bandLabel(feat.band));
+      cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+      cairo_rectangle(cr, b.x, b.y, b.w, b.h);
+      cairo_fill(cr);
+      setColour(cr, {0.1, 0.1, 0.1});
+      drawText(cr, b.x, b.y + size * 0.1, label, size, is_landing, Align::kCentre, width);
+    }
+  cairo_restore(cr);
 }
 
 void drawNorthArrow(cairo_t* cr, double x, double y, double size) {

@@ -6,6 +6,7 @@
 #include <cairo.h>
 
 #include <string>
+#include <vector>
 
 #include "render/canvas.h"
 #include "site/site.h"
@@ -25,6 +26,33 @@ struct MapFrame {
   double py(double north) const { return y + h / 2 - (north - centre_north) * px_per_m; }
 };
 
+/// A rectangle on the page, pixels.
+struct PageBox {
+  double x = 0, y = 0, w = 0, h = 0;
+  bool overlaps(const PageBox& o) const { return x < o.x + o.w && o.x < x + w && y < o.y + o.h && o.y < y + h; }
+  bool contains(double px, double py) const { return px >= x && px <= x + w && py >= y && py <= y + h; }
+};
+
+/// Chooses where labels go on a map: never off the map or over another label
+/// or map furniture when a candidate avoids it, and over as few of the marks
+/// to keep visible (the track) as possible.
+class LabelPlacer {
+ public:
+  explicit LabelPlacer(const MapFrame& frame) : frame_(frame) {}
+  void avoid(double x, double y) { points_.push_back({x, y}); }
+  void occupy(const PageBox& b) { boxes_.push_back(b); }
+  /// The best candidate (earlier ones win ties), which is then occupied.
+  PageBox place(const std::vector<PageBox>& candidates);
+
+ private:
+  struct Mark {
+    double x, y;
+  };
+  MapFrame frame_;
+  std::vector<Mark> points_;
+  std::vector<PageBox> boxes_;
+};
+
 /// "SFC-1500 ft (457 m)", "above 1000 ft (305 m)", "all altitudes".
 std::string bandLabel(const AltitudeBand& band);
 
@@ -34,7 +62,10 @@ void siteExtent(const Site& site, double out[4]);
 /// Fill colours: landing area, ground-up volumes, bands starting aloft.
 extern const Rgb kLandingColour, kGroundVolumeColour, kAloftVolumeColour;
 
-void drawSiteLayer(cairo_t* cr, const MapFrame& frame, const Site& site);
+/// The volumes and landing areas; with_labels: their labels too (see drawFeatureLabels).
+void drawSiteLayer(cairo_t* cr, const MapFrame& frame, const Site& site, bool with_labels = true);
+/// Each feature's name and band, inside the feature where the placer allows.
+void drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, LabelPlacer& placer);
 void drawNorthArrow(cairo_t* cr, double x, double y, double size);
 void drawScaleBar(cairo_t* cr, const MapFrame& frame, double x, double y);
 

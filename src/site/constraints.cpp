@@ -95,6 +95,18 @@ Point2 ConstraintSet::nearestPointInLandingArea(double north, double east, doubl
   return best;
 }
 
+double ConstraintSet::touchdownMiss(double north, double east) const {
+  const double margin = site_.final_approach.touchdown_margin_m;
+  if (!(margin > 0.0)) return distanceToLandingArea(north, east);
+  if (!std::isfinite(north) || !std::isfinite(east)) return std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto* f : landing_) {
+    const double edge = nearestEdgePoint(f->drawn, Point2(east, north)).first;
+    best = std::min(best, f->drawn.contains(north, east) ? std::max(0.0, margin - edge) : edge + margin);
+  }
+  return best;
+}
+
 double ConstraintSet::distanceToLandingArea(double north, double east) const {
   if (landingAreaAt(north, east)) return 0.0;
   Point2 p(east, north);

@@ -27,6 +27,9 @@ class ConstraintSet {
   /// when it already is. Falls back to the nearest centroid for areas too
   /// narrow for the margin.
   Point2 nearestPointInLandingArea(double north, double east, double margin_m) const;
+  /// How far (metres) a touchdown point is from an acceptable one: 0 inside a
+  /// landing area and at least the site's touchdown margin from its edge.
+  double touchdownMiss(double north, double east) const;
   /// Horizontal distance to the nearest landing area (0 inside).
   double distanceToLandingArea(double north, double east) const;
 

@@ -185,6 +185,7 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (auto v = f->number("heading_tolerance_deg")) r.heading_tolerance_rad = degToRad(*v);
     if (auto v = f->number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
     if (auto v = f->length("goal_height")) r.goal_height_m = *v;
+    if (auto v = f->length("touchdown_margin")) r.touchdown_margin_m = *v;
     if (auto v = f->number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
     if (f->has("landing_headings_deg")) {
       if (auto list = f->numbers("landing_headings_deg"))
@@ -196,6 +197,8 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
       diags.error("\"final_approach\": final must be positive and not above handover");
     if (!(r.gain > 0.0 && r.gain <= 5.0)) diags.error("\"final_approach.gain\" must be between 0 and 5");
     if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
+    if (!(r.touchdown_margin_m >= 0.0 && r.touchdown_margin_m <= 500.0))
+      diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
   }
 
   if (auto p = root.object("planner")) {
