@@ -63,6 +63,15 @@ void label(cairo_t* cr, double x, double y, const std::string& text, LabelPlacer
   }
   const PageBox b = placer.place(candidates);
   cairo_save(cr);
+  // A leader line when the label had to move away from its point.
+  const double nx = std::clamp(x, b.x, b.x + b.w), ny = std::clamp(y, b.y, b.y + b.h);
+  if (std::hypot(nx - x, ny - y) > gap + 4) {
+    setColour(cr, {0.15, 0.15, 0.15});
+    cairo_set_line_width(cr, 1.5);
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, nx, ny);
+    cairo_stroke(cr);
+  }
   cairo_new_path(cr);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
   cairo_rectangle(cr, b.x, b.y, b.w, b.h);
@@ -362,6 +371,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   drawSiteLayer(cr, f, site, false);
   // Labels keep clear of the map furniture drawn over the map below.
   LabelPlacer placer(f);
+  avoidFeatureEdges(placer, f, site);
   placer.occupy({f.x + 14, f.y + 14, 300, windBoxHeight(in)});
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar

@@ -110,6 +110,7 @@ void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site, bool with_l
   cairo_restore(cr);
   if (with_labels) {
     LabelPlacer placer(f);
+    avoidFeatureEdges(placer, f, site);
     drawFeatureLabels(cr, f, site, placer);
   }
   setColour(cr, {0.2, 0.2, 0.2});
@@ -137,6 +138,17 @@ PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
   }
   boxes_.push_back(best);
   return best;
+}
+
+void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& f, const Site& site) {
+  for (const auto& feat : site.map.features)
+    for (const auto& part : feat.drawn.parts())
+      for (auto e = part.outer_boundary().edges_begin(); e != part.outer_boundary().edges_end(); ++e) {
+        const double x0 = f.px(e->source().x()), y0 = f.py(e->source().y());
+        const double x1 = f.px(e->target().x()), y1 = f.py(e->target().y());
+        const int steps = 1 + static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 6.0);
+        for (int i = 0; i < steps; ++i) placer.avoid(x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps);
+      }
 }
 
 void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
@@ -169,7 +181,26 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
       std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       std::vector<PageBox> candidates;
       for (const auto& p : points) candidates.push_back(boxAt(p.second));
+      const auto& bb = feat.drawn.bbox();
+      const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
+      if (is_landing) {
+        // A small landing area is labelled beside it (with a leader) rather than over the final approach.
+        const double cx = f.px(c.x()) - width / 2, cy = f.py(c.y()) - height / 2;
+        for (double d : {8.0, 40.0}) {
+          candidates.push_back({right + d, cy, width, height});
+          candidates.push_back({left - d - width, cy, width, height});
+          candidates.push_back({cx, top - d - height, width, height});
+          candidates.push_back({cx, bottom + d, width, height});
+        }
+      }
       const PageBox b = placer.place(candidates);
+      if (is_landing && (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top)) {
+        setColour(cr, {0.1, 0.3, 0.1});
+        cairo_set_line_width(cr, 1.5);
+        cairo_move_to(cr, std::clamp(f.px(c.x()), b.x, b.x + b.w), std::clamp(f.py(c.y()), b.y, b.y + b.h));
+        cairo_line_to(cr, f.px(c.x()), f.py(c.y()));
+        cairo_stroke(cr);
+      }
       const std::string label =
           feat.name + "\n" + (is_landing ? "LANDING AREA" : "NO FLY " + bandLabel(feat.band));
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);

@@ -64,6 +64,8 @@ extern const Rgb kLandingColour, kGroundVolumeColour, kAloftVolumeColour;
 
 /// The volumes and landing areas; with_labels: their labels too (see drawFeatureLabels).
 void drawSiteLayer(cairo_t* cr, const MapFrame& frame, const Site& site, bool with_labels = true);
+/// Asks the placer to keep labels off the features' outlines.
+void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& frame, const Site& site);
 /// Each feature's name and band, inside the feature where the placer allows.
 void drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, LabelPlacer& placer);
 void drawNorthArrow(cairo_t* cr, double x, double y, double size);
