@@ -142,8 +142,9 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
     unsigned evals;
     Clock::time_point time;
   };
-  // Without a gate the step aims the touchdown at the landing target and the
-  // hand-over heading at the final heading; with one, the hand-over at the gate.
+  // Without a gate the step aims the hand-over heading at the final heading and
+  // the touchdown at the landing target, or, once safe, anywhere in the landing
+  // area; with a gate, the hand-over at the gate.
   auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop,
                      const Gate* gate = nullptr) -> std::pair<std::vector<double>, Score> {
     const size_t n = x.size();

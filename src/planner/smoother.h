@@ -2,8 +2,9 @@
 // Polishes a plan into a smooth one of lower cost: the pilot's bank becomes
 // piecewise linear between knots a few seconds apart, and a (1+1) evolution
 // strategy moves the knots to lower the integral of bank^2 while every
-// candidate is flown to touchdown and checked against every rule. Only
-// candidates that pass all checks can become the result.
+// candidate is flown to touchdown (in 0.5 s steps) and checked against every
+// rule. The result is the cheapest safe candidate that also passes the dense
+// 0.1 s verification.
 
 #include "planner/flight_check.h"
 #include "planner/gates.h"
