@@ -134,6 +134,8 @@ TEST(Cli, BadFlagsAndValuesAreClearErrors) {
       {base + "--start -1000,0,-20,0", "below the ground"},
       {base + "--method rrt", "unknown method \"rrt\""},
       {base + "--speed -1", "--speed: the airspeed must be"},
+      {base + "--threads 0", "--threads: must be from 1 to 64"},
+      {base + "--threads many", "--threads: \"many\" is not a whole number"},
       {"plan --out " + out.path(), "--site SITE.json is required"},
       {"plan --site " + kSample, "--out DIR is required"},
       {"plan --site /nonexistent/site.json --out " + out.path(), "/nonexistent/site.json: cannot read"},
@@ -217,6 +219,7 @@ TEST(CliBrief, BadFlagsAreClearErrorsAndWriteNothing) {
       {base + "--wind-grid 0:90:45@5", "speeds need a unit"},
       {base + "--date 2026-13-01", "--date: \"2026-13-01\" is not YYYY-MM-DD"},
       {base + "--jobs 0", "--jobs: must be from 1 to 256"},
+      {base + "--threads 65", "--threads: must be from 1 to 64"},
       {base + "--wind-from 90", "unknown option --wind-from"},
   };
   for (const auto& c : cases) {
