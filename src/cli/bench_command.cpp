@@ -25,7 +25,7 @@ Runs, for each method, in one run:
   runtime      cost against planning budget, RUNS seeds per budget
                -> DIR/runtime.csv, DIR/runtime.png (box plot)
   sensitivity  success rate against wind speed (0-10 m/s) and direction and
-               against the opening heading, at V = 15 m/s, L/D = 3
+               against the opening heading and start point, at V = 15 m/s, L/D = 3
                -> DIR/sensitivity.csv, DIR/sensitivity.png
 and prints solved counts and median costs per method and budget, with the
 ratio of each method to the first.
@@ -147,11 +147,11 @@ std::string boxPlot(const std::vector<Cell>& cells, const std::vector<std::strin
 
 std::string barChart(const std::string& title, const std::vector<std::string>& labels,
                      const std::vector<std::vector<double>>& rates, const std::vector<std::string>& methods) {
-  const int W = 1200, H = 500;
+  const int W = std::max<int>(1200, 90 * static_cast<int>(labels.size()) + 110), H = 520;
   return renderPng(W, H, [&](cairo_t* cr) {
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, 20, 10, title, 22, true);
-    double px = 80, py = 60, pw = W - 110, ph = H - 150;
+    double px = 80, py = 60, pw = W - 110, ph = H - 170;
     for (int p = 0; p <= 100; p += 25) {
       double y = py + ph - p / 100.0 * ph;
       cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
@@ -164,7 +164,7 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
     double group = pw / labels.size(), bar = group / (methods.size() + 1);
     for (size_t i = 0; i < labels.size(); ++i) {
       setColour(cr, {0.1, 0.1, 0.1});
-      drawText(cr, px + group * (i + 0.5), py + ph + 8, labels[i], 13, false, Align::kCentre);
+      drawText(cr, px + group * i, py + ph + 8, labels[i], 13, false, Align::kCentre, group);
       for (size_t m = 0; m < methods.size(); ++m) {
         double r = rates[m][i];
         setColour(cr, colours[m % 4]);
@@ -256,6 +256,10 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::vector<std::string> speed_labels, heading_labels;
     std::vector<std::vector<double>> speed_rates(methods.size()), heading_rates(methods.size());
     const double dirs[] = {0, 90, 180, 270};
+    const double starts[][2] = {{-1500, 500}, {-1000, -1000}, {1000, 1000}, {0, 1400}};
+    // The same runs, grouped by wind direction and by start point too.
+    std::vector<std::vector<int>> by_dir(methods.size(), std::vector<int>(4)), by_start(by_dir);
+    int speeds = 0;
     for (double ws = 0; ws <= 10.0 + 1e-9; ws += 2.0) {
       speed_labels.push_back(std::to_string(static_cast<int>(ws)) + " m/s");
       for (size_t m = 0; m < methods.size(); ++m) {
@@ -267,6 +271,7 @@ int benchCommand(const std::vector<std::string>& argv) {
           in.wind = WindProfile(WindVector::fromDirection(degToRad(dirs[d]), ws));
           PlanOutcome o = planLanding(in);
           ok += o.verified;
+          by_dir[m][d] += o.verified;
           char row[160];
           std::snprintf(row, sizeof row, "%s,wind_from_%03.0f_ms,%g,%zu,%d,%.6f\n", methods[m].c_str(), dirs[d], ws,
                         d + 1, o.verified ? 1 : 0, o.verified ? o.plan.cost : NAN);
@@ -274,12 +279,12 @@ int benchCommand(const std::vector<std::string>& argv) {
         }
         speed_rates[m].push_back(ok / 4.0);
       }
+      ++speeds;
     }
     for (double hdg = 0; hdg < 360; hdg += 90) {
-      heading_labels.push_back("heading " + std::to_string(static_cast<int>(hdg)));
+      heading_labels.push_back("opening\nheading " + std::to_string(static_cast<int>(hdg)) + "\u00b0");
       for (size_t m = 0; m < methods.size(); ++m) {
         int ok = 0;
-        const double starts[][2] = {{-1500, 500}, {-1000, -1000}, {1000, 1000}, {0, 1400}};
         for (int p = 0; p < 4; ++p) {
           PlanInputs in = s;
           in.settings.method = methods[m];
@@ -288,6 +293,7 @@ int benchCommand(const std::vector<std::string>& argv) {
           in.start = {starts[p][0], starts[p][1], 1000.0, degToRad(hdg), 0.0};
           PlanOutcome o = planLanding(in);
           ok += o.verified;
+          by_start[m][p] += o.verified;
           char row[160];
           std::snprintf(row, sizeof row, "%s,start_%.0f_%.0f_heading,%g,%d,%d,%.6f\n", methods[m].c_str(), starts[p][0],
                         starts[p][1], hdg, p + 1, o.verified ? 1 : 0, o.verified ? o.plan.cost : NAN);
@@ -302,16 +308,31 @@ int benchCommand(const std::vector<std::string>& argv) {
       for (double r : speed_rates[m]) std::printf(" %4.0f%%", 100 * r);
       std::printf("   (0, 2, 4, 6, 8, 10 m/s)\n");
     }
+    std::printf("by wind direction (%d speeds each)\n", speeds);
+    for (size_t m = 0; m < methods.size(); ++m) {
+      std::printf("%-12s", methods[m].c_str());
+      for (int n : by_dir[m]) std::printf(" %4.0f%%", 100.0 * n / speeds);
+      std::printf("   (from 000, 090, 180, 270)\n");
+    }
     std::vector<std::string> labels = speed_labels;
     labels.insert(labels.end(), heading_labels.begin(), heading_labels.end());
+    for (double d : dirs) {
+      char text[48];
+      std::snprintf(text, sizeof text, "wind from\n%03.0f\u00b0", d);
+      labels.push_back(text);
+    }
+    for (const auto& st : starts)
+      labels.push_back("start\n" + std::to_string(static_cast<int>(st[0])) + " N\n" + std::to_string(static_cast<int>(st[1])) + " E");
     std::vector<std::vector<double>> rates(methods.size());
     for (size_t m = 0; m < methods.size(); ++m) {
       rates[m] = speed_rates[m];
       rates[m].insert(rates[m].end(), heading_rates[m].begin(), heading_rates[m].end());
+      for (int n : by_dir[m]) rates[m].push_back(static_cast<double>(n) / speeds);
+      for (int n : by_start[m]) rates[m].push_back(n / 4.0);
     }
     files.add((fs::path(*out) / "sensitivity.csv").string(), scsv);
     files.add((fs::path(*out) / "sensitivity.png").string(),
-              barChart("Success rate: wind speed (4 directions each), opening heading (4 start points each)", labels,
+              barChart("Success rate by wind speed and direction, opening heading and start point", labels,
                        rates, methods));
   }
   files.commit();
