@@ -259,7 +259,6 @@ int benchCommand(const std::vector<std::string>& argv) {
     const double starts[][2] = {{-1500, 500}, {-1000, -1000}, {1000, 1000}, {0, 1400}};
     // The same runs, grouped by wind direction and by start point too.
     std::vector<std::vector<int>> by_dir(methods.size(), std::vector<int>(4)), by_start(by_dir);
-    int speeds = 0;
     for (double ws = 0; ws <= 10.0 + 1e-9; ws += 2.0) {
       speed_labels.push_back(std::to_string(static_cast<int>(ws)) + " m/s");
       for (size_t m = 0; m < methods.size(); ++m) {
@@ -279,8 +278,8 @@ int benchCommand(const std::vector<std::string>& argv) {
         }
         speed_rates[m].push_back(ok / 4.0);
       }
-      ++speeds;
     }
+    const double speeds = static_cast<double>(speed_labels.size());
     for (double hdg = 0; hdg < 360; hdg += 90) {
       heading_labels.push_back("opening\nheading " + std::to_string(static_cast<int>(hdg)) + "\u00b0");
       for (size_t m = 0; m < methods.size(); ++m) {
@@ -308,7 +307,7 @@ int benchCommand(const std::vector<std::string>& argv) {
       for (double r : speed_rates[m]) std::printf(" %4.0f%%", 100 * r);
       std::printf("   (0, 2, 4, 6, 8, 10 m/s)\n");
     }
-    std::printf("by wind direction (%d speeds each)\n", speeds);
+    std::printf("by wind direction (%.0f speeds each)\n", speeds);
     for (size_t m = 0; m < methods.size(); ++m) {
       std::printf("%-12s", methods[m].c_str());
       for (int n : by_dir[m]) std::printf(" %4.0f%%", 100.0 * n / speeds);
@@ -327,7 +326,7 @@ int benchCommand(const std::vector<std::string>& argv) {
     for (size_t m = 0; m < methods.size(); ++m) {
       rates[m] = speed_rates[m];
       rates[m].insert(rates[m].end(), heading_rates[m].begin(), heading_rates[m].end());
-      for (int n : by_dir[m]) rates[m].push_back(static_cast<double>(n) / speeds);
+      for (int n : by_dir[m]) rates[m].push_back(n / speeds);
       for (int n : by_start[m]) rates[m].push_back(n / 4.0);
     }
     files.add((fs::path(*out) / "sensitivity.csv").string(), scsv);

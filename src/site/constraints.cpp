@@ -96,26 +96,16 @@ Point2 ConstraintSet::nearestPointInLandingArea(double north, double east, doubl
 }
 
 double ConstraintSet::touchdownMiss(double north, double east) const {
-  const double margin = site_.final_approach.touchdown_margin_m;
-  if (!(margin > 0.0)) return distanceToLandingArea(north, east);
   if (!std::isfinite(north) || !std::isfinite(east)) return std::numeric_limits<double>::infinity();
+  const double margin = site_.final_approach.touchdown_margin_m;
   double best = std::numeric_limits<double>::infinity();
   for (const auto* f : landing_) {
+    const bool inside = f->drawn.contains(north, east);
+    if (inside && !(margin > 0.0)) return 0.0;  // the common case needs no edge distances
     const double edge = nearestEdgePoint(f->drawn, Point2(east, north)).first;
-    best = std::min(best, f->drawn.contains(north, east) ? std::max(0.0, margin - edge) : edge + margin);
+    best = std::min(best, inside ? std::max(0.0, margin - edge) : edge + margin);
   }
   return best;
-}
-
-double ConstraintSet::distanceToLandingArea(double north, double east) const {
-  if (landingAreaAt(north, east)) return 0.0;
-  Point2 p(east, north);
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto* f : landing_)
-    for (const auto& part : f->drawn.parts())
-      for (auto e = part.outer_boundary().edges_begin(); e != part.outer_boundary().edges_end(); ++e)
-        best = std::min(best, CGAL::squared_distance(p, *e));
-  return std::sqrt(best);
 }
 
 }  // namespace dzbrief

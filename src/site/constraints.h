@@ -28,10 +28,9 @@ class ConstraintSet {
   /// narrow for the margin.
   Point2 nearestPointInLandingArea(double north, double east, double margin_m) const;
   /// How far (metres) a touchdown point is from an acceptable one: 0 inside a
-  /// landing area and at least the site's touchdown margin from its edge.
+  /// landing area and at least the site's touchdown margin from its edge
+  /// (with no margin: the distance to the nearest landing area).
   double touchdownMiss(double north, double east) const;
-  /// Horizontal distance to the nearest landing area (0 inside).
-  double distanceToLandingArea(double north, double east) const;
 
   size_t volumeCount() const { return volumes_.size(); }
   const std::vector<const SiteFeature*>& landingAreas() const { return landing_; }
