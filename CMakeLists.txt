@@ -18,6 +18,9 @@ find_package(GDAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(date REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CURL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo-pdf)
 
@@ -30,10 +33,13 @@ add_library(dzbrief_lib STATIC
   src/core/diagnostics.cpp
   src/core/file_io.cpp
   src/core/json_reader.cpp
+  src/core/time.cpp
+  src/core/output_folder.cpp
   src/canopy/wind.cpp
   src/canopy/canopy_model.cpp
   src/canopy/flight.cpp
   src/weather/wind_sources.cpp
+  src/weather/forecast_fetch.cpp
   src/flysight/track.cpp
   src/site/volumes.cpp
   src/site/geo_frame.cpp
@@ -62,7 +68,8 @@ target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
 target_compile_options(dzbrief_lib PRIVATE -Wall -Wextra)
 target_link_libraries(dzbrief_lib PUBLIC ${OMPL_LIBRARIES} CGAL::CGAL GDAL::GDAL Eigen3::Eigen
-                      nlohmann_json::nlohmann_json Threads::Threads PkgConfig::PANGOCAIRO)
+                      nlohmann_json::nlohmann_json Threads::Threads PkgConfig::PANGOCAIRO
+                      date::date-tz fmt::fmt CURL::libcurl)
 
 add_executable(dzbrief src/cli/main.cpp)
 target_link_libraries(dzbrief PRIVATE dzbrief_lib)

@@ -7,6 +7,7 @@ add_library(dzbrief_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/src/core/diagnostics.cpp
   ${PROJECT_SOURCE_DIR}/src/core/file_io.cpp
   ${PROJECT_SOURCE_DIR}/src/core/json_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/time.cpp
   ${PROJECT_SOURCE_DIR}/src/canopy/wind.cpp
   ${PROJECT_SOURCE_DIR}/src/canopy/canopy_model.cpp
   ${PROJECT_SOURCE_DIR}/src/canopy/flight.cpp
@@ -19,7 +20,8 @@ add_library(dzbrief_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/src/site/site.cpp)
 target_include_directories(dzbrief_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(dzbrief_fuzz_lib PUBLIC ${FUZZ_FLAGS})
-target_link_libraries(dzbrief_fuzz_lib PUBLIC CGAL::CGAL GDAL::GDAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(dzbrief_fuzz_lib PUBLIC CGAL::CGAL GDAL::GDAL Eigen3::Eigen nlohmann_json::nlohmann_json
+                      date::date-tz fmt::fmt)
 foreach(target site winds flysight)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE dzbrief_fuzz_lib)

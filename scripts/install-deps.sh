@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libcgal-dev libgdal-dev gdal-bin
   libcairo2-dev libpango1.0-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev nlohmann-json3-dev
+  libhowardhinnant-date-dev tzdata libfmt-dev libcurl4-openssl-dev libcli11-dev
   clang libclang-rt-14-dev
 )
 missing=()

@@ -217,7 +217,8 @@ TEST(CliBrief, BadFlagsAreClearErrorsAndWriteNothing) {
       {base + "--wind-grid north", "--wind-grid: \"north\" must look like"},
       {base + "--wind-grid 0:90:0@5kt", "STEP > 0"},
       {base + "--wind-grid 0:90:45@5", "speeds need a unit"},
-      {base + "--date 2026-13-01", "--date: \"2026-13-01\" is not YYYY-MM-DD"},
+      {base + "--date 2026-13-01", "--date: \"2026-13-01\" is not a calendar date YYYY-MM-DD"},
+      {base + "--date 2026-02-30", "--date: \"2026-02-30\" is not a calendar date YYYY-MM-DD"},
       {base + "--jobs 0", "--jobs: must be from 1 to 256"},
       {base + "--threads 65", "--threads: must be from 1 to 64"},
       {base + "--wind-from 90", "unknown option --wind-from"},
@@ -266,7 +267,7 @@ TEST(CliWinds, PlanUnderAProfileWithKmlAndGpx) {
   std::string header;
   auto rows = csvRows(readAll(out.file("plan.csv")), header);
   EXPECT_NE(header.find(",wind_north_ms,wind_east_ms"), std::string::npos);
-  dzbrief::WindProfile p = dzbrief::parseProfileCsv(readAll(profile), profile);
+  dzbrief::WindProfile p = dzbrief::parseProfileCsv(readAll(profile), profile).wind;
   for (size_t i = 0; i < rows.size(); i += 100) {
     dzbrief::WindVector w = p.at(rows[i][3]);
     EXPECT_NEAR(rows[i][9], w.north, 1e-3);
@@ -297,10 +298,12 @@ TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {
   ScratchDir out;
   CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() + " --iterations 800 --winds " +
                                sourcePath("tests/data/winds/open-meteo.json"));
-  EXPECT_LE(r.status, 1) << r.err;
+  EXPECT_EQ(r.status, 0) << r.err;
   auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
   EXPECT_EQ(s["conditions_total"], 4);
-  EXPECT_TRUE(fs::exists(out.file("winds-2026-12-12T10-00.png")));
+  EXPECT_EQ(s["conditions_verified"], 4);
+  // Named by source and valid time in the site's zone (the sample is in Israel: 18:00Z is 20:00 there).
+  EXPECT_TRUE(fs::exists(out.file("open-meteo-2026-12-12-2000.png")));
   ScratchDir out2;
   CommandResult bad = runDzbrief("plan --site " + kSample + " --out " + out2.path() + " --winds " +
                                  sourcePath("tests/data/winds/open-meteo.json"));

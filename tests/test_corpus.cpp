@@ -42,7 +42,9 @@ void run(const Case& c) {
   EXPECT_LT(seconds, 120.0) << args;
   // No partial output: nothing for bad input, only the summary without a plan.
   std::vector<std::string> written;
-  for (const auto& e : fs::directory_iterator(out.path())) written.push_back(e.path().filename().string());
+  // The folder's manifest (hidden) is dzbrief's bookkeeping, not output.
+  for (const auto& e : fs::directory_iterator(out.path()))
+    if (e.path().filename() != ".dzbrief-manifest.json") written.push_back(e.path().filename().string());
   if (c.status == 2) EXPECT_TRUE(written.empty()) << args << " wrote " << (written.empty() ? "" : written[0]);
   if (c.status == 1 && args.rfind("plan", 0) == 0)
     EXPECT_EQ(written, std::vector<std::string>{"summary.json"}) << args;
@@ -75,7 +77,7 @@ TEST(Corpus, WindFilesAndValues) {
   const std::string site = sourcePath("sites/paper-sample.json");
   const Case cases[] = {
       {"plan --site " + site + " --out OUT --winds " + corpus("short-row-winds.csv"), 2, "short-row-winds.csv: line 2: expected 3 values"},
-      {"plan --site " + site + " --out OUT --winds " + corpus("no-group-metar.txt"), 2, "no METAR wind group"},
+      {"plan --site " + site + " --out OUT --winds " + corpus("no-group-metar.txt"), 2, "no wind group (dddffKT"},
       {"plan --site " + site + " --out OUT --winds " + sourcePath("tests/corpus"), 2, "is a directory"},
       {"plan --site " + site + " --out OUT --winds " + corpus("empty-site.json"), 2, "the file is empty"},
       {"plan --site " + site + " --out OUT --iterations 100 --winds " + corpus("too-strong-winds.csv"), 1, "at or above the canopy's airspeed"},

@@ -132,10 +132,17 @@ TEST(BandLabel, ReadsInFeetAndMetres) {
   EXPECT_EQ(bandLabel({150, 300}), "492 ft (150 m) to 984 ft (300 m)");
 }
 
-TEST(Pdf, PagesBecomeOneDocument) {
-  PdfDocument pdf(842, 595, kSheetWidth, kSheetHeight);
-  for (int i = 0; i < 2; ++i) pdf.addPage([](cairo_t* cr) { drawText(cr, 100, 100, "page", 40); });
-  std::string bytes = pdf.finish();
+TEST(Pdf, PagesBecomeOneReproducibleDocument) {
+  auto make = [] {
+    PdfDocument pdf(842, 595, kSheetWidth, "Title & <site>", "2026-12-14");
+    for (int i = 0; i < 2; ++i)
+      pdf.addPage([](cairo_t* cr) { drawText(cr, 100, 100, "page", 40); }, "wind-00" + std::to_string(i));
+    return pdf.finish();
+  };
+  std::string bytes = make();
   EXPECT_EQ(bytes.rfind("%PDF", 0), 0u);
   EXPECT_NE(bytes.find("/Count 2"), std::string::npos);
+  EXPECT_NE(bytes.find("(wind-001)"), std::string::npos);  // the outline names each page
+  EXPECT_NE(bytes.find("20261214120000"), std::string::npos);  // the briefing's date, not the clock's
+  EXPECT_EQ(make(), bytes);
 }

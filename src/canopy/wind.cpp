@@ -11,7 +11,7 @@ namespace dzbrief {
 double WindVector::speed() const { return std::hypot(north, east); }
 
 double WindVector::fromRad() const {
-  if (speed() == 0.0) return 0.0;
+  if (speed() == 0.0) return 0.0;  // exactly zero: atan2 would give a sign-dependent angle
   return wrapTwoPi(std::atan2(-east, -north));
 }
 
@@ -51,6 +51,20 @@ double WindProfile::maxSpeed() const {
   double m = 0.0;
   for (const auto& l : levels_) m = std::max(m, l.wind.speed());
   return m;
+}
+
+double WindProfile::maxSpeedBetween(double lo, double hi) const {
+  double m = std::max(at(lo).speed(), at(hi).speed());
+  for (const auto& l : levels_)
+    if (l.height_m > lo && l.height_m < hi) m = std::max(m, l.wind.speed());
+  return m;
+}
+
+std::vector<WindLevel> WindProfile::levelsBetween(double lo, double hi) const {
+  std::vector<WindLevel> out;
+  for (const auto& l : levels_)
+    if (l.height_m >= lo && l.height_m <= hi) out.push_back(l);
+  return out;
 }
 
 WindVector WindProfile::driftOverLinearDescent(double h0, double h1, double duration_s) const {

@@ -1,9 +1,14 @@
 #pragma once
 // Horizontal wind as a function of height above the landing area.
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace dzbrief {
+
+/// Below this speed (m/s) a wind has no usable direction and counts as calm.
+constexpr double kCalmWindMs = 0.05;
 
 /// A horizontal wind vector: the direction the air moves *to*, in m/s.
 struct WindVector {
@@ -39,6 +44,11 @@ class WindProfile {
   const std::vector<WindLevel>& levels() const { return levels_; }
   /// Largest wind speed at any level.
   double maxSpeed() const;
+  /// Largest wind speed between two heights (exact: the speed of a linearly
+  /// interpolated vector peaks at a level or at an end of the range).
+  double maxSpeedBetween(double lo_m, double hi_m) const;
+  /// The levels from lo_m to hi_m inclusive, lowest first.
+  std::vector<WindLevel> levelsBetween(double lo_m, double hi_m) const;
 
   /// Exact integral of the wind over a descent whose height changes linearly
   /// in time from h0 to h1 over duration_s: the drift it causes, in metres.
@@ -46,6 +56,20 @@ class WindProfile {
 
  private:
   std::vector<WindLevel> levels_{WindLevel{0.0, {}}};  // sorted by height
+};
+
+/// What the surface wind may do beyond its mean vector: gusts and a direction
+/// that varies. The penetration and crosswind checks use the worst of them.
+struct SurfaceWindSpread {
+  double gust_ms = 0.0;  ///< peak gust speed (0: none reported)
+  /// The direction is unknown (METAR VRB); the mean vector is then calm and
+  /// `variable_speed_ms` is the reported speed.
+  bool any_direction = false;
+  double variable_speed_ms = 0.0;
+  /// The direction varies between these compass bearings (METAR dddVddd), radians, clockwise from first to second.
+  std::optional<std::pair<double, double>> from_range_rad;
+
+  bool empty() const { return gust_ms <= 0.0 && !any_direction && !from_range_rad; }
 };
 
 }  // namespace dzbrief

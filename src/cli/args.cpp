@@ -30,7 +30,7 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<FlagSpec>& sp
     for (const auto& s : specs)
       if (s.name == name) spec = &s;
     if (!spec) throw InputError("unknown option --" + name + " (see --help)");
-    if (values_.count(name)) throw InputError("--" + name + " is given twice");
+    if (values_.count(name) && !spec->repeatable) throw InputError("--" + name + " is given twice");
     if (spec->takes_value && !inline_value) {
       if (i + 1 >= argv.size() || argv[i + 1].rfind("--", 0) == 0)
         throw InputError("--" + name + " needs a value");
@@ -39,14 +39,19 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<FlagSpec>& sp
       throw InputError("--" + name + " takes no value");
     }
     if (spec->takes_value && value.empty()) throw InputError("--" + name + " needs a value");
-    values_[name] = value;
+    values_[name].push_back(value);
   }
 }
 
 std::optional<std::string> Args::get(const std::string& name) const {
   auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
-  return it->second;
+  return it->second.back();
+}
+
+std::vector<std::string> Args::all(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 double parseNumber(const std::string& what, const std::string& text) {

@@ -1,5 +1,6 @@
 #pragma once
-// Command-line flags: --name VALUE or --name=VALUE, each at most once.
+// Command-line flags: --name VALUE or --name=VALUE, each at most once unless
+// declared repeatable.
 // Every parse error is an InputError naming the flag.
 
 #include <map>
@@ -12,6 +13,7 @@ namespace dzbrief {
 struct FlagSpec {
   std::string name;  ///< without the leading "--"
   bool takes_value = true;
+  bool repeatable = false;  ///< may be given more than once (see Args::all)
 };
 
 class Args {
@@ -21,6 +23,8 @@ class Args {
 
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   std::optional<std::string> get(const std::string& name) const;
+  /// Every value of a repeatable flag, in the order given.
+  std::vector<std::string> all(const std::string& name) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
   std::optional<double> number(const std::string& name) const;
@@ -32,7 +36,7 @@ class Args {
   std::optional<std::vector<double>> numbers(const std::string& name, size_t n) const;
 
  private:
-  std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
 };
 

@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
+#include "core/output_folder.h"
 #include "core/units.h"
 #include "planner/landing_planner.h"
 #include "render/canvas.h"
@@ -203,7 +204,7 @@ int benchCommand(const std::vector<std::string>& argv) {
   if (!(sens_time > 0 && sens_time <= 600)) throw InputError("--sensitivity-time: must be in (0, 600] seconds");
   unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
   if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
-  prepareOutputDir(*out);
+  OutputFolder folder(*out, "bench");
   std::fprintf(stderr, "bench: %u search thread%s per plan, every method alike\n", threads, threads == 1 ? "" : "s");
   namespace fs = std::filesystem;
 
@@ -242,9 +243,9 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::printf("%-12s %7.1fs %5zu/%-3u %12.3f %13.3fx\n", c.method.c_str(), c.budget, c.costs.size(), c.runs,
                 median(c.costs), median(c.costs) / median(ref->costs));
   }
-  AtomicFileSet files;
-  files.add((fs::path(*out) / "runtime.csv").string(), csv);
-  files.add((fs::path(*out) / "runtime.png").string(), boxPlot(cells, methods, budgets));
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("runtime.csv", csv);
+  files.emplace_back("runtime.png", boxPlot(cells, methods, budgets));
 
   if (!args.has("skip-sensitivity")) {
     // Sensitivity: V = 15 m/s, L/D = 3 as in the paper's Sec. V-C.
@@ -329,12 +330,12 @@ int benchCommand(const std::vector<std::string>& argv) {
       for (int n : by_dir[m]) rates[m].push_back(n / speeds);
       for (int n : by_start[m]) rates[m].push_back(n / 4.0);
     }
-    files.add((fs::path(*out) / "sensitivity.csv").string(), scsv);
-    files.add((fs::path(*out) / "sensitivity.png").string(),
+    files.emplace_back("sensitivity.csv", scsv);
+    files.emplace_back("sensitivity.png",
               barChart("Success rate by wind speed and direction, opening heading and start point", labels,
                        rates, methods));
   }
-  files.commit();
+  folder.commit(std::move(files));
   std::fprintf(stderr, "bench: results in %s\n", out->c_str());
   return kExitOk;
 }

@@ -13,6 +13,8 @@
 #include "cli/commands.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
+#include "core/output_folder.h"
+#include "core/time.h"
 #include "core/units.h"
 #include "output/plan_files.h"
 #include "planner/landing_planner.h"
@@ -29,23 +31,37 @@ Plans and verifies a landing for each wind condition and writes, atomically:
   DIR/<condition>.png   one briefing sheet per condition (A4 landscape, 150 dpi)
   DIR/index.png         a contact sheet of all conditions
   DIR/briefing.pdf      every sheet, one per page
-  DIR/summary.json      each condition's result
+  DIR/summary.json      each condition's result and wind source
   DIR/<condition>.kml, .gpx   the verified track for Google Earth / GPS units
+DIR may hold other files: brief removes only what an earlier brief wrote there
+(listed in DIR/.dzbrief-manifest.json) and never touches anything else.
 
 options:
+  --site SITE.json      the site file (required)
+  --out DIR             the output folder (required; created if needed)
   --wind-grid FROM:TO:STEP@S1,S2,...UNIT
                         directions FROM..TO every STEP degrees, at each speed
                         (default 0:315:45@5,10kt: 8 directions x 2 speeds)
-  --winds FILE          the day's forecast instead of a grid: every hour of an
-                        Open-Meteo JSON (or one, with --hour H) becomes a
-                        sheet; also a profile CSV, an FB bulletin (--station)
-                        or a METAR
-  --date YYYY-MM-DD     date printed on the sheets (default: today)
+  --winds FILE          the day's winds instead of a grid; may be given twice:
+                        a METAR for the surface plus an FB bulletin
+                        (--station ID) or an Open-Meteo forecast aloft. Each
+                        forecast hour becomes a sheet. Also a profile CSV.
+  --forecast            download an Open-Meteo forecast for the site instead
+                        of (or as well as a METAR in) --winds
+                        ($DZBRIEF_OPEN_METEO_URL changes the server)
+  --model NAME          the Open-Meteo model for --forecast (default: best match)
+  --station ID          the FB bulletin's station, e.g. ONT
+  --from T  --to T      only forecast times from T to T, YYYY-MM-DDTHH:MM in
+                        the site's time zone
+  --hour H              only H:00 on --date (or the forecast's first day)
+  --date YYYY-MM-DD     date printed on grid sheets (default: today in the
+                        site's time zone; forecast sheets print their own)
   --time SECONDS        planning budget per condition (default 5)
   --iterations N        planning budget per condition in SST iterations
+                        (the same sheets on every machine)
   --jobs N              conditions planned in parallel (default: the CPU count)
-  --threads N           searches per condition (default: the CPU count
-                        divided among the jobs)
+  --threads N           independent searches per condition (default 1; the
+                        plan does not depend on the machine's core count)
   --seed N  --method NAME  --speed V  --glide LD   as for dzbrief plan
                         (a condition with no solution is tried once more
                         with the next seed)
@@ -53,8 +69,9 @@ options:
 exit status:
   0  every condition has a verified plan
   1  some conditions have no safe plan (their sheets say so)
-  2  bad input
+  2  bad input (nothing is written, and an earlier brief's files are removed)
   3  internal error
+  4  the machine: disk full, no permission, DIR in use by another run
 )";
 
 struct Condition {
@@ -99,27 +116,13 @@ std::vector<Condition> parseWindGrid(const std::string& spec) {
   return out;
 }
 
-std::string today() {
-  std::time_t t = std::time(nullptr);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::localtime(&t));
-  return buf;
-}
-
-bool validDate(const std::string& d) {
-  int y, m, day;
-  char extra;
-  return d.size() == 10 && std::sscanf(d.c_str(), "%4d-%2d-%2d%c", &y, &m, &day, &extra) == 3 && m >= 1 && m <= 12 &&
-         day >= 1 && day <= 31;
-}
-
 }  // namespace
 
 int briefCommand(const std::vector<std::string>& argv) {
   std::vector<FlagSpec> flags;
   for (const auto& f : kConditionFlags)
     if (f.name != "wind-from" && f.name != "wind-speed" && f.name != "start") flags.push_back(f);
-  for (const char* f : {"out", "wind-grid", "date", "jobs"}) flags.push_back({f});
+  for (const char* f : {"out", "wind-grid", "jobs"}) flags.push_back({f});
   Args args(argv, flags);
   if (args.has("help")) {
     std::fputs(kBriefHelp, stdout);
@@ -130,9 +133,11 @@ int briefCommand(const std::vector<std::string>& argv) {
   if (!site_path) throw InputError("brief: --site SITE.json is required (see dzbrief brief --help)");
   auto out = args.get("out");
   if (!out) throw InputError("brief: --out DIR is required (see dzbrief brief --help)");
-  if (args.has("winds") && args.has("wind-grid")) throw InputError("give --winds FILE or --wind-grid, not both");
-  std::string date = args.get("date").value_or(today());
-  if (!validDate(date)) throw InputError("--date: \"" + date + "\" is not YYYY-MM-DD");
+  // First, so that any failure below retracts an earlier brief's files.
+  OutputFolder folder(*out, "brief");
+  if ((args.has("winds") || args.has("forecast")) && args.has("wind-grid"))
+    throw InputError("give --winds/--forecast or --wind-grid, not both");
+  dateFromFlags(args);  // an impossible --date is refused before any work
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   if (auto j = args.count("jobs")) {
     if (*j < 1 || *j > 256) throw InputError("--jobs: must be from 1 to 256");
@@ -140,39 +145,39 @@ int briefCommand(const std::vector<std::string>& argv) {
   }
 
   auto site = loadSiteOrThrow(*site_path);
-  std::vector<Condition> conditions;
-  std::vector<WindProfile> profiles;
-  if (args.has("winds")) {
-    for (const WindCondition& w : windsFromFlags(*site, args)) {
-      std::string name = w.label;
-      for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '-';
-      conditions.push_back({"winds-" + name, w.wind.surface()});
-      profiles.push_back(w.wind);
-      if (!w.note.empty()) std::fprintf(stderr, "dzbrief: %s: note: %s\n", w.label.c_str(), w.note.c_str());
+  const std::string date = args.get("date").value_or(dateInZone(nowUtc(), site->time_zone));
+  std::vector<WindCondition> winds = windsFromFlags(*site, args);
+  std::vector<std::string> names;
+  if (winds.empty()) {
+    for (const Condition& c : parseWindGrid(args.get("wind-grid").value_or("0:315:45@5,10kt"))) {
+      winds.push_back(windConditionOfProfile(WindProfile(c.wind), "wind grid (a what-if, not a forecast)"));
+      names.push_back(c.name);
     }
   } else {
-    conditions = parseWindGrid(args.get("wind-grid").value_or("0:315:45@5,10kt"));
-    for (const auto& c : conditions) profiles.emplace_back(c.wind);
+    for (const WindCondition& w : winds) {
+      std::string name = w.label;
+      for (int k = 2; std::count(names.begin(), names.end(), name); ++k) name = w.label + "-" + std::to_string(k);
+      names.push_back(name);
+      for (const auto& warning : w.warnings) std::fprintf(stderr, "dzbrief: %s: wind: %s\n", name.c_str(), warning.c_str());
+    }
   }
   PlanInputs base = inputsFromFlags(*site, args);
-  // The cores are shared between conditions first, then between the searches of each.
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  if (!args.has("threads"))
-    base.settings.threads = std::max<unsigned>(1, cores / std::max<size_t>(1, std::min<size_t>(jobs, conditions.size())));
-  prepareOutputDir(*out);
+  // A fixed number of searches per condition (not the core count), so the
+  // same brief gives the same sheets on every machine.
+  if (!args.has("threads")) base.settings.threads = 1;
 
-  std::vector<PlanInputs> inputs(conditions.size(), base);
-  std::vector<PlanOutcome> outcomes(conditions.size());
-  for (size_t i = 0; i < conditions.size(); ++i) {
-    inputs[i].wind = profiles[i];
+  std::vector<PlanInputs> inputs(winds.size(), base);
+  std::vector<PlanOutcome> outcomes(winds.size());
+  for (size_t i = 0; i < winds.size(); ++i) {
+    inputs[i].wind = winds[i].wind;
+    inputs[i].surface_spread = winds[i].spread;
     inputs[i].start = site->openingState(inputs[i].wind);
   }
   std::atomic<size_t> next{0}, done{0};
   std::mutex io;
   auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
-    for (size_t i; (i = next++) < conditions.size();) {
+    for (size_t i; (i = next++) < winds.size();) {
       try {
         outcomes[i] = planLandingWithRetries(inputs[i], 2);  // a second seed if the first finds nothing
       } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
@@ -181,7 +186,7 @@ int briefCommand(const std::vector<std::string>& argv) {
       }
       std::lock_guard<std::mutex> lock(io);
       const PlanOutcome& o = outcomes[i];
-      std::fprintf(stderr, "[%zu/%zu] %s: %s\n", ++done, conditions.size(), conditions[i].name.c_str(),
+      std::fprintf(stderr, "[%zu/%zu] %s: %s\n", ++done, winds.size(), names[i].c_str(),
                    o.verified ? ("verified, cost " + std::to_string(o.plan.cost).substr(0, 5) + ", flight " +
                                  std::to_string(static_cast<int>(o.plan.flight_time_s)) + " s")
                                     .c_str()
@@ -189,67 +194,72 @@ int briefCommand(const std::vector<std::string>& argv) {
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned j = 0; j < std::min<size_t>(jobs, conditions.size()); ++j) pool.emplace_back(worker);
+  for (unsigned j = 0; j < std::min<size_t>(jobs, winds.size()); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  namespace fs = std::filesystem;
-  SheetContext ctx{date, DZBRIEF_VERSION};
-  AtomicFileSet files;
-  PdfDocument pdf(842, 595, kSheetWidth, kSheetHeight);  // A4 landscape, points
+  std::vector<SheetContext> contexts(winds.size());
+  for (size_t i = 0; i < winds.size(); ++i)
+    contexts[i] = {winds[i].valid_utc ? dateInZone(*winds[i].valid_utc, site->time_zone) : date, DZBRIEF_VERSION,
+                   &winds[i], site->time_zone};
+  std::vector<std::pair<std::string, std::string>> files;
+  PdfDocument pdf(842, 595, kSheetWidth, site->name + " landing patterns", contexts.front().date);
   nlohmann::json results = nlohmann::json::array();
   size_t failed = 0;
-  for (size_t i = 0; i < conditions.size(); ++i) {
-    auto draw = [&](cairo_t* cr) { drawBriefingSheet(cr, inputs[i], outcomes[i], ctx); };
-    files.add((fs::path(*out) / (conditions[i].name + ".png")).string(), renderPng(kSheetWidth, kSheetHeight, draw));
+  for (size_t i = 0; i < winds.size(); ++i) {
+    auto draw = [&](cairo_t* cr) { drawBriefingSheet(cr, inputs[i], outcomes[i], contexts[i]); };
+    files.emplace_back(names[i] + ".png", renderPng(kSheetWidth, kSheetHeight, draw));
     if (outcomes[i].verified) {
-      std::string title = site->name + " " + conditions[i].name;
-      files.add((fs::path(*out) / (conditions[i].name + ".kml")).string(), planKml(outcomes[i].plan, *site, title));
-      files.add((fs::path(*out) / (conditions[i].name + ".gpx")).string(), planGpx(outcomes[i].plan, *site, title));
+      std::string title = site->name + " " + names[i];
+      files.emplace_back(names[i] + ".kml", planKml(outcomes[i].plan, *site, title));
+      files.emplace_back(names[i] + ".gpx", planGpx(outcomes[i].plan, *site, title));
     }
-    pdf.addPage(draw);
-    nlohmann::json r = planSummary(inputs[i], outcomes[i]);
+    pdf.addPage(draw, names[i]);
+    nlohmann::json r = planSummary(inputs[i], outcomes[i], winds[i]);
     r.erase("schedule");
-    r["condition"] = conditions[i].name;
-    r["sheet"] = conditions[i].name + ".png";
+    r["condition"] = names[i];
+    r["sheet"] = names[i] + ".png";
+    r["date"] = contexts[i].date;
     results.push_back(r);
     failed += !outcomes[i].verified;
   }
   // Contact sheet: four sheets a row at a quarter size.
-  const int cols = 4, rows = static_cast<int>((conditions.size() + cols - 1) / cols);
+  const int cols = 4, rows = static_cast<int>((winds.size() + cols - 1) / cols);
   const double thumb = 0.25;
-  files.add((fs::path(*out) / "index.png").string(),
+  files.emplace_back("index.png",
             renderPng(static_cast<int>(kSheetWidth * thumb * cols) + 50, static_cast<int>(kSheetHeight * thumb * rows) + 10 * rows + 70,
                       [&](cairo_t* cr) {
                         setColour(cr, {0.1, 0.1, 0.1});
-                        drawText(cr, 10, 10, site->name + " \u2014 " + date + ": " +
-                                                 std::to_string(conditions.size() - failed) + " of " +
-                                                 std::to_string(conditions.size()) + " conditions have a verified plan",
+                        drawText(cr, 10, 10, site->name + " \u2014 " + contexts.front().date + ": " +
+                                                 std::to_string(winds.size() - failed) + " of " +
+                                                 std::to_string(winds.size()) + " conditions have a verified plan",
                                  26, true);
-                        for (size_t i = 0; i < conditions.size(); ++i) {
+                        for (size_t i = 0; i < winds.size(); ++i) {
                           cairo_save(cr);
                           cairo_translate(cr, 10 + (i % cols) * (kSheetWidth * thumb + 10),
                                           60 + (i / cols) * (kSheetHeight * thumb + 10));
                           cairo_scale(cr, thumb, thumb);
                           cairo_rectangle(cr, 0, 0, kSheetWidth, kSheetHeight);
                           cairo_clip(cr);  // the sheet paints its own background
-                          drawBriefingSheet(cr, inputs[i], outcomes[i], ctx);
+                          drawBriefingSheet(cr, inputs[i], outcomes[i], contexts[i]);
                           cairo_restore(cr);
                         }
                       }));
-  files.add((fs::path(*out) / "briefing.pdf").string(), pdf.finish());
+  files.emplace_back("briefing.pdf", pdf.finish());
   nlohmann::json summary = {{"dzbrief_version", DZBRIEF_VERSION},
                             {"site", site->file},
-                            {"date", date},
-                            {"conditions_total", conditions.size()},
-                            {"conditions_verified", conditions.size() - failed},
+                            {"date", contexts.front().date},
+                            {"time_zone", site->time_zone},
+                            {"conditions_total", winds.size()},
+                            {"conditions_verified", winds.size() - failed},
                             {"wall_time_s", wall},
                             {"jobs", jobs},
+                            {"searches_per_condition", base.settings.threads},
                             {"conditions", results}};
-  files.add((fs::path(*out) / "summary.json").string(), summary.dump(2) + "\n");
-  files.commit();
-  std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", conditions.size() - failed,
-               conditions.size(), wall, out->c_str());
+  files.emplace_back("summary.json", summary.dump(2) + "\n");
+  folder.commit(std::move(files));
+  std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", winds.size() - failed,
+               winds.size(), wall, out->c_str());
   return failed == 0 ? kExitOk : kExitNoSafePlan;
 }
 

@@ -1,10 +1,13 @@
 #pragma once
 // The dzbrief subcommands. Each returns the process exit status.
 
+#include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/args.h"
+#include "core/time.h"
 #include "planner/plan_types.h"
 #include "weather/wind_sources.h"
 
@@ -15,7 +18,8 @@ enum ExitCode : int {
   kExitOk = 0,          ///< a verified plan (or every sheet) was written
   kExitNoSafePlan = 1,  ///< no safe plan for the (or some) condition
   kExitBadInput = 2,    ///< bad flags, site files, maps or other input
-  kExitInternal = 3,    ///< a bug or an unexpected system failure
+  kExitInternal = 3,    ///< a bug
+  kExitEnvironment = 4, ///< the machine: a full disk, no permission, an output folder locked by another run
 };
 
 /// Flags shared by the planning commands.
@@ -23,8 +27,13 @@ extern const std::vector<FlagSpec> kConditionFlags;
 /// Applies --seed, --time, --iterations, --method, --speed, --glide, --start,
 /// --wind-from/--wind-speed over the site's defaults (not --winds: see windsFromFlags).
 PlanInputs inputsFromFlags(const Site& site, const Args& args);
-/// The conditions of --winds FILE (with --hour, --station); empty without it.
+/// The conditions of --winds FILE (repeatable) and --forecast, combined, with
+/// --station, --date, --hour, --from and --to applied; empty without either.
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args);
+/// A wind that is not from a forecast (a grid point, flags, the site default).
+WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source);
+/// --date as a calendar day; throws InputError on an impossible date.
+std::optional<UtcDay> dateFromFlags(const Args& args);
 
 int planCommand(const std::vector<std::string>& argv);
 int briefCommand(const std::vector<std::string>& argv);

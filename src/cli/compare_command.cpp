@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
+#include "core/output_folder.h"
 #include "core/units.h"
 #include "flysight/track.h"
 #include "planner/landing_planner.h"
@@ -100,7 +101,7 @@ int compareCommand(const std::vector<std::string>& argv) {
     site = squareSite(human, *track_path);
     start = {human.north.front(), human.east.front(), human.h.front(), human.heading.front(), 0};
   }
-  prepareOutputDir(*out);
+  OutputFolder folder(*out, "compare");
 
   PlanInputs in;
   in.site = site.get();
@@ -264,11 +265,7 @@ int compareCommand(const std::vector<std::string>& argv) {
     plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45,
          {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, fine);
   });
-  AtomicFileSet files;
-  files.add((std::filesystem::path(*out) / "summary.json").string(), summary.dump(2) + "\n");
-  files.add((std::filesystem::path(*out) / "rog.csv").string(), csv);
-  files.add((std::filesystem::path(*out) / "compare.png").string(), png);
-  files.commit();
+  folder.commit({{"summary.json", summary.dump(2) + "\n"}, {"rog.csv", csv}, {"compare.png", png}});
   std::fprintf(stderr, "dzbrief: wind from %03.0f at %.1f m/s; human cost %.3f; planner %s; ROG %s\n",
                headingDeg(w.fromRad()), w.speed(), human_cost,
                best.verified ? std::to_string(best.plan.cost).c_str() : "none",

@@ -27,7 +27,8 @@ commands:
 
 Run "dzbrief COMMAND --help" for a command's options.
 
-exit status: 0 success, 1 no safe plan, 2 bad input, 3 internal error
+exit status: 0 success, 1 no safe plan, 2 bad input, 3 internal error,
+             4 the machine (disk full, no permission, output folder in use)
 )";
 
 }  // namespace
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "dzbrief: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const EnvironmentError& e) {
+    std::fprintf(stderr, "dzbrief: error: %s\n", e.what());
+    return kExitEnvironment;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dzbrief: internal error: %s\n", e.what());
     return kExitInternal;

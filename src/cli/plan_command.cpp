@@ -2,6 +2,10 @@
 #include <cstdio>
 #include <thread>
 
+#include "core/output_folder.h"
+#include "core/time.h"
+#include "weather/forecast_fetch.h"
+
 #include "cli/commands.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
@@ -12,24 +16,97 @@
 namespace dzbrief {
 
 const std::vector<FlagSpec> kConditionFlags = {
-    {"site"},  {"seed"},  {"time"},   {"iterations"}, {"method"},   {"wind-from"},
-    {"wind-speed"}, {"start"}, {"speed"}, {"glide"},  {"help", false}, {"winds"}, {"hour"}, {"station"}, {"threads"},
+    {"site"},    {"seed"},   {"time"},  {"iterations"}, {"method"},  {"wind-from"},     {"wind-speed"},
+    {"start"},   {"speed"},  {"glide"}, {"help", false}, {"winds", true, true}, {"forecast", false},
+    {"model"},   {"hour"},   {"from"},  {"to"},          {"date"},    {"station"},       {"threads"},
 };
 
+std::optional<UtcDay> dateFromFlags(const Args& args) {
+  auto d = args.get("date");
+  if (!d) return std::nullopt;
+  auto day = parseDate(*d);
+  if (!day) throw InputError("--date: \"" + *d + "\" is not a calendar date YYYY-MM-DD");
+  return day;
+}
+
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
-  if (!args.has("winds")) {
-    if (args.has("hour") || args.has("station")) throw InputError("--hour and --station go with --winds FILE");
+  const std::vector<std::string> files = args.all("winds");
+  const bool forecast = args.has("forecast");
+  if (files.empty() && !forecast) {
+    for (const char* f : {"hour", "from", "to", "station", "model"})
+      if (args.has(f)) throw InputError(std::string("--") + f + " goes with --winds FILE or --forecast");
     return {};
   }
-  if (args.has("wind-from") || args.has("wind-speed")) throw InputError("give --winds FILE or --wind-from/--wind-speed, not both");
+  if (args.has("wind-from") || args.has("wind-speed"))
+    throw InputError("give --winds/--forecast or --wind-from/--wind-speed, not both");
+  if (args.has("model") && !forecast) throw InputError("--model goes with --forecast");
   WindSourceOptions o;
   o.field_elevation_m = site.field_elevation_m;
   o.station = args.get("station").value_or("");
-  if (auto h = args.count("hour")) {
-    if (*h > 23) throw InputError("--hour: give an hour of the day, 0-23");
-    o.hour = static_cast<int>(*h);
+  o.time_zone = site.time_zone;
+  const auto date = dateFromFlags(args);
+  o.reference_utc = date ? UtcTime(*date + std::chrono::hours(12)) : nowUtc();
+  std::vector<std::vector<WindCondition>> sources;
+  std::vector<std::string> names = files;
+  for (const std::string& f : files) sources.push_back(loadWinds(f, o));
+  if (forecast) {
+    ForecastRequest r;
+    GeoPoint g = site.frame->toGeo(site.landingTarget());
+    r.lat_deg = g.lat_deg;
+    r.lon_deg = g.lon_deg;
+    r.time_zone = site.time_zone;
+    r.model = args.get("model").value_or("");
+    r.base_url = defaultForecastUrl();
+    sources.push_back(parseOpenMeteo(fetchForecast(r), "the forecast downloaded from " + r.base_url, o));
+    names.push_back("--forecast");
   }
-  return loadWinds(*args.get("winds"), o);
+  std::vector<WindCondition> winds = combineWinds(sources, names);
+
+  std::optional<UtcTime> from, to;
+  auto localTime = [&](const char* flag) -> std::optional<UtcTime> {
+    auto v = args.get(flag);
+    if (!v) return std::nullopt;
+    auto t = parseLocalDateTime(*v, site.time_zone);
+    if (!t)
+      throw InputError(std::string("--") + flag + ": \"" + *v + "\" is not a date and time YYYY-MM-DDTHH:MM that exists in " +
+                       site.time_zone);
+    return t;
+  };
+  from = localTime("from");
+  to = localTime("to");
+  if (auto h = args.count("hour")) {
+    if (from || to) throw InputError("give --hour or --from/--to, not both");
+    if (*h > 23) throw InputError("--hour: give an hour of the day, 0-23");
+    // On --date, or else on the first day the winds cover, in the site's time zone.
+    std::string day;
+    if (date) {
+      day = *args.get("date");
+    } else {
+      for (const auto& w : winds)
+        if (w.valid_utc && (day.empty() || dateInZone(*w.valid_utc, site.time_zone) < day))
+          day = dateInZone(*w.valid_utc, site.time_zone);
+      if (day.empty()) throw InputError("--hour: the winds have no valid time to pick an hour from");
+    }
+    char hh[8];
+    std::snprintf(hh, sizeof hh, "T%02u:00", *h);
+    from = to = parseLocalDateTime(day + hh, site.time_zone);
+    if (!from) throw InputError("--hour: " + day + hh + " does not exist in " + site.time_zone);
+  }
+  if (from && to && *to < *from) throw InputError("--from must not be after --to");
+  return selectValidTimes(std::move(winds), from, to, site.time_zone);
+}
+
+WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source) {
+  WindCondition c;
+  c.wind = wind;
+  c.source = source;
+  c.surface_measured = true;
+  const WindVector w = wind.surface();
+  char name[64];
+  std::snprintf(name, sizeof name, "wind-%03.0f-%02.0fkt", w.speed() > kCalmWindMs ? headingDeg(w.fromRad()) : 0.0,
+                msToKnots(w.speed()));
+  c.label = name;
+  return c;
 }
 
 PlanInputs inputsFromFlags(const Site& site, const Args& args) {
@@ -45,7 +122,8 @@ PlanInputs inputsFromFlags(const Site& site, const Args& args) {
     if (*v == 0) throw InputError("--iterations: must be at least 1");
     in.settings.iterations = *v;
   }
-  in.settings.threads = std::max(1u, std::thread::hardware_concurrency());
+  // A fixed number of searches, not the core count: the same plan on every machine.
+  in.settings.threads = kDefaultSearches;
   if (auto v = args.count("threads")) {
     if (*v < 1 || *v > 64) throw InputError("--threads: must be from 1 to 64");
     in.settings.threads = *v;
@@ -145,21 +223,25 @@ int planCommand(const std::vector<std::string>& argv) {
   if (!site_path) throw InputError("plan: --site SITE.json is required (see dzbrief plan --help)");
   auto out = args.get("out");
   if (!out) throw InputError("plan: --out DIR is required (see dzbrief plan --help)");
+  // First, so that any failure below retracts this command's earlier output.
+  OutputFolder folder(*out, "plan");
 
   auto site = loadSiteOrThrow(*site_path);
   PlanInputs in = inputsFromFlags(*site, args);
-  if (args.has("winds")) {
-    std::vector<WindCondition> winds = windsFromFlags(*site, args);
+  WindCondition wind = windConditionOfProfile(
+      in.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)" : "the site file's default wind");
+  if (std::vector<WindCondition> winds = windsFromFlags(*site, args); !winds.empty()) {
     if (winds.size() != 1)
-      throw InputError("--winds " + *args.get("winds") + ": the file has " + std::to_string(winds.size()) +
-                       " forecast hours; pick one with --hour");
-    in.wind = winds.front().wind;
+      throw InputError("the winds hold " + std::to_string(winds.size()) +
+                       " forecast hours; pick one with --hour H or --from/--to (brief makes a sheet for each)");
+    wind = winds.front();
+    in.wind = wind.wind;
+    in.surface_spread = wind.spread;
     if (!args.has("start")) in.start = site->openingState(in.wind);
-    if (!winds.front().note.empty()) std::fprintf(stderr, "dzbrief: note: %s\n", winds.front().note.c_str());
+    for (const auto& w : wind.warnings) std::fprintf(stderr, "dzbrief: wind: %s\n", w.c_str());
   }
-  prepareOutputDir(*out);
   PlanOutcome outcome = planLanding(in);
-  writePlanFiles(*out, in, outcome);
+  writePlanFiles(folder, in, outcome, wind);
   printOutcome(in, outcome);
   return outcome.verified ? kExitOk : kExitNoSafePlan;
 }

@@ -47,4 +47,11 @@ class InputError : public std::runtime_error {
   DiagnosticList diagnostics_;
 };
 
+/// Thrown when the machine, not the input, stops a command: a full disk, a
+/// folder without permission, an output folder locked by another run.
+class EnvironmentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace dzbrief

@@ -1,5 +1,6 @@
 #include "core/file_io.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -17,8 +18,19 @@ namespace dzbrief {
 namespace fs = std::filesystem;
 
 bool readTextFile(const std::string& path, std::string& out, std::string& error, size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is then
+  // checked on the open descriptor itself, so nothing can swap the file in between.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    error = path + ": cannot read: " + std::strerror(errno);
+    return false;
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
   struct stat st;
-  if (::stat(path.c_str(), &st) != 0) {
+  if (::fstat(fd, &st) != 0) {
     error = path + ": cannot read: " + std::strerror(errno);
     return false;
   }
@@ -26,34 +38,31 @@ bool readTextFile(const std::string& path, std::string& out, std::string& error,
     error = path + ": is a directory, not a file";
     return false;
   }
-  if (static_cast<size_t>(st.st_size) > max_bytes) {
-    error = path + ": is too large (" + std::to_string(st.st_size) + " bytes)";
+  if (!S_ISREG(st.st_mode)) {
+    error = path + ": is not a regular file (a device, FIFO or socket): give a file saved on disk";
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    error = path + ": read error";
-    return false;
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  // The size is capped while reading: a reported size can be wrong (procfs, a growing file).
+  out.clear();
+  char buf[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      error = path + ": read error: " + std::strerror(errno);
+      return false;
+    }
+    if (n == 0) break;
+    if (out.size() + static_cast<size_t>(n) > max_bytes) {
+      error = path + ": is too large (more than " + std::to_string(max_bytes >> 20) + " MiB)";
+      out.clear();
+      return false;
+    }
+    out.append(buf, static_cast<size_t>(n));
   }
   return true;
-}
-
-void prepareOutputDir(const std::string& dir) {
-  if (dir.empty()) throw InputError("--out: an output directory is required");
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError("--out " + dir + ": exists and is not a directory");
-  if (!fs::exists(dir, ec)) {
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError("--out " + dir + ": cannot create the directory: " + ec.message());
-  }
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError("--out " + dir + ": the directory is not writable: " + std::strerror(errno));
 }
 
 AtomicFileSet::~AtomicFileSet() {
@@ -70,25 +79,20 @@ void AtomicFileSet::commit() {
     fs::path target(p.path);
     std::string temp = (target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
     FILE* f = std::fopen(temp.c_str(), "wb");
-    if (!f) throw std::runtime_error(p.path + ": cannot write: " + std::strerror(errno));
+    if (!f) throw EnvironmentError(p.path + ": cannot write: " + std::strerror(errno));
     p.temp = temp;
     bool ok = std::fwrite(p.contents.data(), 1, p.contents.size(), f) == p.contents.size();
     ok = (std::fflush(f) == 0) && ok;
     ok = (::fsync(fileno(f)) == 0) && ok;
     ok = (std::fclose(f) == 0) && ok;
-    if (!ok) throw std::runtime_error(p.path + ": write failed: " + std::strerror(errno));
+    if (!ok) throw EnvironmentError(p.path + ": write failed: " + std::strerror(errno));
   }
   for (auto& p : pending_) {
     if (std::rename(p.temp.c_str(), p.path.c_str()) != 0)
-      throw std::runtime_error(p.path + ": cannot rename into place: " + std::strerror(errno));
+      throw EnvironmentError(p.path + ": cannot rename into place: " + std::strerror(errno));
     p.temp.clear();
   }
   pending_.clear();
-}
-
-void removeIfExists(const std::string& path) {
-  std::error_code ec;
-  fs::remove(path, ec);
 }
 
 }  // namespace dzbrief

@@ -1,9 +1,11 @@
 #include "output/plan_files.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/file_io.h"
+#include "core/time.h"
 #include "core/units.h"
 
 #ifndef DZBRIEF_VERSION
@@ -16,15 +18,24 @@ using nlohmann::json;
 
 std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind) {
   std::string out = "t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,cost,wind_north_ms,wind_east_ms\n";
+  // Times print in milliseconds. A sample that falls within half a
+  // millisecond of the one before (an event on a regular step) replaces it,
+  // so t_s strictly increases as printed and the event (e.g. touchdown) is kept.
+  std::vector<std::pair<long long, std::string>> rows;
   char row[320];
   for (const FlightSample& s : plan.samples) {
+    const long long ms = std::llround(s.t * 1000.0);
     GeoPoint g = frame.toGeo({s.state.north, s.state.east});
     WindVector w = wind.at(s.state.h);
-    std::snprintf(row, sizeof row, "%.2f,%.3f,%.3f,%.3f,%.3f,%.4f,%.9f,%.9f,%.6f,%.3f,%.3f\n", s.t, s.state.north,
+    std::snprintf(row, sizeof row, "%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.9f,%.9f,%.6f,%.3f,%.3f\n", ms / 1000.0, s.state.north,
                   s.state.east, s.state.h, headingDeg(s.state.heading), radToDeg(s.bank), g.lat_deg, g.lon_deg,
                   s.state.cost, w.north, w.east);
-    out += row;
+    if (!rows.empty() && rows.back().first >= ms)
+      rows.back().second = row;
+    else
+      rows.emplace_back(ms, row);
   }
+  for (const auto& r : rows) out += r.second;
   return out;
 }
 
@@ -90,13 +101,30 @@ std::string planGpx(const VerifiedPlan& plan, const Site& site, const std::strin
   return out + "</trkseg>\n</trk>\n</gpx>\n";
 }
 
-json planSummary(const PlanInputs& in, const PlanOutcome& o) {
+json windSourceSummary(const WindCondition& w, const std::string& zone) {
+  json s = {{"source", w.source},
+            {"label", w.label},
+            {"surface_measured", w.surface_measured},
+            {"valid_utc", w.valid_utc ? json(formatInZone(*w.valid_utc, "UTC", "%Y-%m-%dT%H:%M:%SZ")) : json(nullptr)},
+            {"valid_local", w.valid_utc ? json(formatInZone(*w.valid_utc, zone, "%Y-%m-%dT%H:%M:%S%z")) : json(nullptr)},
+            {"time_zone", zone},
+            {"gust_kt", w.spread.gust_ms > 0 ? json(msToKnots(w.spread.gust_ms)) : json(nullptr)},
+            {"variable_direction", w.spread.any_direction},
+            {"warnings", w.warnings}};
+  if (w.spread.from_range_rad)
+    s["direction_range_deg"] = {headingDeg(w.spread.from_range_rad->first), headingDeg(w.spread.from_range_rad->second)};
+  return s;
+}
+
+json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition& wind) {
   const Site& site = *in.site;
   WindVector surface = in.wind.surface();
   GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
   json wind_levels = json::array();
   for (const auto& l : in.wind.levels())
     wind_levels.push_back({{"height_m", l.height_m},
+                           {"height_ft", metresToFeet(l.height_m)},
+                           {"in_descent", l.height_m <= in.start.h},
                            {"from_deg", headingDeg(l.wind.fromRad())},
                            {"speed_ms", l.wind.speed()},
                            {"speed_kt", msToKnots(l.wind.speed())},
@@ -130,6 +158,7 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o) {
         {"north_ms", surface.north},
         {"east_ms", surface.east},
         {"levels", wind_levels}}},
+      {"wind_source", windSourceSummary(wind, site.time_zone)},
       {"start",
        {{"north_m", in.start.north},
         {"east_m", in.start.east},
@@ -194,24 +223,17 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o) {
   return s;
 }
 
-void writePlanFiles(const std::string& dir, const PlanInputs& in, const PlanOutcome& outcome) {
-  namespace fs = std::filesystem;
-  const std::string csv = (fs::path(dir) / "plan.csv").string();
-  const std::string geojson = (fs::path(dir) / "plan.geojson").string();
-  const std::string kml = (fs::path(dir) / "plan.kml").string();
-  const std::string gpx = (fs::path(dir) / "plan.gpx").string();
-  json summary = planSummary(in, outcome);
-  AtomicFileSet files;
+void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind) {
+  json summary = planSummary(in, outcome, wind);
+  std::vector<std::pair<std::string, std::string>> files;
   if (outcome.verified) {
-    files.add(csv, planCsv(outcome.plan, *in.site->frame, in.wind));
-    files.add(geojson, planGeoJson(outcome.plan, *in.site, summary));
-    files.add(kml, planKml(outcome.plan, *in.site, in.site->name + " landing plan"));
-    files.add(gpx, planGpx(outcome.plan, *in.site, in.site->name + " landing plan"));
-  } else {
-    for (const auto& f : {csv, geojson, kml, gpx}) removeIfExists(f);
+    files.emplace_back("plan.csv", planCsv(outcome.plan, *in.site->frame, in.wind));
+    files.emplace_back("plan.geojson", planGeoJson(outcome.plan, *in.site, summary));
+    files.emplace_back("plan.kml", planKml(outcome.plan, *in.site, in.site->name + " landing plan"));
+    files.emplace_back("plan.gpx", planGpx(outcome.plan, *in.site, in.site->name + " landing plan"));
   }
-  files.add((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
-  files.commit();
+  files.emplace_back("summary.json", summary.dump(2) + "\n");
+  folder.commit(std::move(files));
 }
 
 }  // namespace dzbrief

@@ -5,7 +5,9 @@
 
 #include <string>
 
+#include "core/output_folder.h"
 #include "planner/landing_planner.h"
+#include "weather/wind_sources.h"
 
 namespace dzbrief {
 
@@ -17,12 +19,14 @@ std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const nlohma
 std::string planKml(const VerifiedPlan& plan, const Site& site, const std::string& name);
 /// The track as GPX 1.1 (trkpt with ele, metres MSL).
 std::string planGpx(const VerifiedPlan& plan, const Site& site, const std::string& name);
-/// Result, figures and every input used.
-nlohmann::json planSummary(const PlanInputs& in, const PlanOutcome& outcome);
+/// Where the wind came from: source, valid time (UTC and in the site's zone),
+/// gusts, variable direction and every warning about how it was read.
+nlohmann::json windSourceSummary(const WindCondition& wind, const std::string& time_zone);
+/// Result, figures and every input used, with the wind's source.
+nlohmann::json planSummary(const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind);
 
 /// Writes summary.json always, and plan.csv, plan.geojson, plan.kml and plan.gpx only for a
-/// verified plan (stale ones from an earlier run are removed otherwise). Each
-/// file appears whole or not at all.
-void writePlanFiles(const std::string& dir, const PlanInputs& in, const PlanOutcome& outcome);
+/// verified plan (the folder's manifest removes those of an earlier run otherwise).
+void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind);
 
 }  // namespace dzbrief

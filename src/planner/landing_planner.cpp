@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+
+#include <fmt/format.h>
 #include <thread>
 
 #include "core/diagnostics.h"
@@ -33,13 +35,55 @@ bool isKnownMethod(const std::string& name) {
 }
 
 namespace {
-std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c, d);
-  return buf;
-}
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Why the day's wind rules the condition out before any search, or "". Only
+// the air the canopy flies through counts: from the ground to the opening
+// (a winds-aloft level at 39,000 ft is no reason). The surface wind's gusts
+// and variable direction are checked as well as its mean.
+std::string surfaceWindProblem(const PlanInputs& in, const FlightSimulator& sim, const CanopyModel& canopy) {
+  const double airspeed = canopy.horizontalAirspeed(0.0);
+  const SurfaceWindSpread& spread = in.surface_spread;
+  const double top = std::max(0.0, in.start.h);
+  const double strongest = std::max({in.wind.maxSpeedBetween(0.0, top), spread.gust_ms, spread.variable_speed_ms});
+  if (strongest >= airspeed)
+    return fmt::format("the wind below the opening ({:.1f} kt, {:.1f} m/s, gusts included) is at or above the canopy's "
+                       "airspeed ({:.1f} kt, {:.1f} m/s): it cannot fly forward into it",
+               msToKnots(strongest), strongest, msToKnots(airspeed), airspeed);
+  if (spread.any_direction && spread.variable_speed_ms > in.site->max_variable_wind_ms)
+    return fmt::format("the surface wind is variable in direction at {:.0f} kt ({:.1f} m/s), above the site's limit of "
+                       "{:.0f} kt for planning a variable wind as calm: no final direction can be chosen",
+               msToKnots(spread.variable_speed_ms), spread.variable_speed_ms, msToKnots(in.site->max_variable_wind_ms));
+
+  // Every surface wind the final must accept: the mean and the gust, over the direction's range.
+  const WindVector mean = in.wind.surface();
+  if (mean.speed() <= kCalmWindMs) return "";
+  std::vector<double> speeds{mean.speed()};
+  if (spread.gust_ms > mean.speed()) speeds.push_back(spread.gust_ms);
+  std::vector<double> directions{mean.fromRad()};
+  if (spread.from_range_rad) {
+    const auto [lo, hi] = *spread.from_range_rad;
+    const double span = wrapTwoPi(hi - lo);
+    for (int k = 0; k <= 36; ++k) directions.push_back(lo + span * k / 36.0);
+  }
+  const FinalApproachRules& rules = in.site->final_approach;
+  for (double speed : speeds)
+    for (double from : directions) {
+      const double off_wind = wrapPi(sim.finalHeading() - from);
+      const double crosswind = speed * std::abs(std::sin(off_wind));
+      const bool tailwind = std::cos(off_wind) < 0.0;
+      if (crosswind <= rules.max_crosswind_ms && !tailwind) continue;
+      std::string why = fmt::format(
+          "a surface wind from {:03.0f} deg at {:.0f} kt gives a {:.1f} kt ({:.1f} m/s) crosswind on the site's landing "
+          "direction {:03.0f} deg (limit {:.0f} kt)",
+          headingDeg(from), msToKnots(speed), msToKnots(crosswind), crosswind, headingDeg(sim.finalHeading()),
+          msToKnots(rules.max_crosswind_ms));
+      if (tailwind) why += " and a tailwind";
+      return why;
+    }
+  return "";
 }
 
 PlanOutcome planOnce(const PlanInputs& in) {
@@ -55,36 +99,20 @@ PlanOutcome planOnce(const PlanInputs& in) {
   const FlightState& s = in.start;
   if (!constraints.insideWorkspace({s.north, s.east, s.h}))
     throw InputError(site.file + ": " +
-                     fmt("the start (%.0f m N, %.0f m E, %.0f m) is outside the workspace or below the ground", s.north,
+                     fmt::format("the start ({:.0f} m N, {:.0f} m E, {:.0f} m) is outside the workspace or below the ground", s.north,
                          s.east, s.h));
   if (const SiteFeature* f = constraints.volumeHit({s.north, s.east, s.h}, {s.north, s.east, s.h}))
     throw InputError(site.file + ": the start is inside no-fly volume " + std::to_string(f->index) + " '" +
                      f->name + "'");
   if (s.h <= site.final_approach.handover_m)
-    throw InputError(site.file + ": " + fmt("the start height (%.0f m) must be above the hand-over height (%.0f m)",
+    throw InputError(site.file + ": " + fmt::format("the start height ({:.0f} m) must be above the hand-over height ({:.0f} m)",
                                            s.h, site.final_approach.handover_m));
 
   PlanOutcome out;
   out.search_seed = in.settings.seed;
   out.volumes_checked = constraints.volumeCount();
-  const double airspeed = canopy.horizontalAirspeed(0.0);
-  const double wind = in.wind.maxSpeed();
-  if (wind >= airspeed) {
-    out.reason = fmt("the wind (%.1f kt, %.1f m/s) is at or above the canopy's airspeed (%.1f kt, %.1f m/s): "
-                     "it cannot fly forward into it",
-                     msToKnots(wind), wind, msToKnots(airspeed), airspeed);
-    return out;
-  }
-
-  const FinalApproachRules& rules = site.final_approach;
-  const WindVector surface = in.wind.surface();
-  const double off_wind = wrapPi(sim.finalHeading() - surface.fromRad());
-  const double crosswind = surface.speed() * std::abs(std::sin(off_wind));
-  if (surface.speed() > 0.05 && (crosswind > rules.max_crosswind_ms || std::cos(off_wind) < 0.0)) {
-    out.reason = fmt("the surface wind gives a %.1f kt (%.1f m/s) crosswind on the site's landing direction "
-                     "%03.0f deg (limit %.0f kt)",
-                     msToKnots(crosswind), crosswind, headingDeg(sim.finalHeading()), msToKnots(rules.max_crosswind_ms));
-    if (std::cos(off_wind) < 0.0) out.reason += " and a tailwind";
+  if (const std::string why = surfaceWindProblem(in, sim, canopy); !why.empty()) {
+    out.reason = why;
     return out;
   }
 

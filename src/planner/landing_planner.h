@@ -28,6 +28,9 @@ struct PlanOutcome {
   unsigned search_seed = 0;  ///< seed of the search whose plan this is (see settings.threads)
 };
 
+/// Independent searches per plan unless the user says otherwise.
+constexpr unsigned kDefaultSearches = 2;
+
 /// Seed offset between the parallel searches of one plan.
 constexpr unsigned kSeedStride = 100000;
 

@@ -16,6 +16,7 @@ struct PlanInputs {
   const Site* site = nullptr;
   CanopyParams canopy;
   WindProfile wind;
+  SurfaceWindSpread surface_spread;  ///< gusts and a variable direction: checked, not flown
   FlightState start;
   PlannerSettings settings;
 

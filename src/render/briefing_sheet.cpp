@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "core/time.h"
 #include "core/units.h"
 #include "render/canvas.h"
 #include "render/site_layer.h"
@@ -83,42 +84,79 @@ void label(cairo_t* cr, double x, double y, const std::string& text, LabelPlacer
 
 std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToFeet(h), h); }
 
-// With a profile, the wind box lists up to 8 of its levels.
-size_t windTableRows(const PlanInputs& in) {
-  const size_t n = in.wind.levels().size();
-  return n > 1 ? std::min<size_t>(n, 8) : 0;
-}
-double windBoxHeight(const PlanInputs& in) {
-  const size_t rows = windTableRows(in);
-  return 120 + (rows ? 30 + 22 * rows : 0);
+// The wind box: the surface (or lowest) wind with an arrow, the levels the
+// descent passes through (lowest first), and every warning about the wind.
+constexpr double kWindBoxW = 390;
+constexpr size_t kMaxWindRows = 10;
+
+std::vector<WindLevel> windRows(const PlanInputs& in) {
+  std::vector<WindLevel> levels = in.wind.levelsBetween(0.0, in.start.h);
+  if (levels.size() <= 1 && in.wind.isConstant()) return {};
+  if (levels.size() > kMaxWindRows) {  // evenly spaced, keeping the lowest and highest
+    std::vector<WindLevel> picked;
+    for (size_t k = 0; k < kMaxWindRows; ++k) picked.push_back(levels[k * (levels.size() - 1) / (kMaxWindRows - 1)]);
+    levels = picked;
+  }
+  return levels;
 }
 
-void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
+std::vector<std::string> windNotes(const PlanInputs& in, const SheetContext& ctx) {
+  std::vector<std::string> notes;
+  if (ctx.wind) notes = ctx.wind->warnings;
+  const size_t above = in.wind.levels().size() - in.wind.levelsBetween(0.0, in.start.h).size();
+  if (above > 0 && in.wind.levels().back().height_m > in.start.h)
+    notes.push_back(std::to_string(above) + " level" + (above == 1 ? "" : "s") +
+                    " above the opening not shown (the canopy does not fly there)");
+  return notes;
+}
+
+double windBoxHeight(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx) {
+  const size_t rows = windRows(in).size();
+  double h = 120 + (rows ? 30 + 22 * rows : 0);
+  for (const std::string& n : windNotes(in, ctx)) h += measureText(cr, n, 13, false, kWindBoxW - 28) + 4;
+  return h + 6;
+}
+
+void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, const MapFrame& f) {
   WindVector w = in.wind.surface();
   double x = f.x + 14, y = f.y + 14;
-  // With a profile, a table of the wind at its levels (highest first).
-  const auto& levels = in.wind.levels();
-  const size_t rows = windTableRows(in);
-  const double box_h = windBoxHeight(in);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-  cairo_rectangle(cr, x, y, 300, box_h);
+  const std::vector<WindLevel> rows = windRows(in);
+  const double box_h = windBoxHeight(cr, in, ctx);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+  cairo_rectangle(cr, x, y, kWindBoxW, box_h);
   cairo_fill(cr);
   setColour(cr, {0.1, 0.1, 0.1});
   cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x, y, 300, box_h);
+  cairo_rectangle(cr, x, y, kWindBoxW, box_h);
   cairo_stroke(cr);
-  if (rows) {
-    drawText(cr, x + 14, y + 118, "Winds by height (AGL)", 15, true);
-    for (size_t r = 0; r < rows; ++r) {
-      const WindLevel& l = levels[levels.size() - 1 - r];
-      drawText(cr, x + 14, y + 142 + 22 * r,
-               format("%5.0f ft   %03.0f\u00b0  %2.0f kt", metresToFeet(l.height_m), headingDeg(l.wind.fromRad()),
-                      msToKnots(l.wind.speed())),
+  double row_y = y + 118;
+  if (!rows.empty()) {
+    drawText(cr, x + 14, row_y, "Winds in the descent (height AGL)", 15, true);
+    row_y += 24;
+    for (const WindLevel& l : rows) {
+      drawText(cr, x + 14, row_y, format("%6.0f ft %5.0f m", metresToFeet(l.height_m), l.height_m), 15);
+      drawText(cr, x + 190, row_y,
+               l.wind.speed() > kCalmWindMs
+                   ? format("%03.0f\u00b0 %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()), msToKnots(l.wind.speed()),
+                            l.wind.speed())
+                   : std::string("calm"),
                15);
+      row_y += 22;
     }
+    row_y += 6;
   }
+  for (const std::string& n : windNotes(in, ctx)) {
+    setColour(cr, {0.72, 0.05, 0.05});
+    row_y += drawText(cr, x + 14, row_y, n, 13, false, Align::kLeft, kWindBoxW - 28) + 4;
+  }
+  setColour(cr, {0.1, 0.1, 0.1});
+  const bool surface = !ctx.wind || ctx.wind->surface_measured;
+  const std::string title =
+      surface ? (in.wind.isConstant() ? "WIND" : "SURFACE WIND")
+              : format("WIND AT %.0f ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
+  const double gust = ctx.wind ? ctx.wind->spread.gust_ms : 0.0;
   double cx = x + 60, cy = y + 60;
-  if (w.speed() > 0.05) {
+  if (w.speed() > kCalmWindMs) {
     double to = w.fromRad() + kPi;  // arrow points downwind
     double dx = std::sin(to), dy = -std::cos(to);
     cairo_set_line_width(cr, 6);
@@ -130,11 +168,17 @@ void drawWindBox(cairo_t* cr, const PlanInputs& in, const MapFrame& f) {
     cairo_line_to(cr, cx + dx * 20 + dy * 14, cy + dy * 20 - dx * 14);
     cairo_close_path(cr);
     cairo_fill(cr);
-    drawText(cr, x + 120, y + 14, levels.size() > 1 ? "SURFACE WIND" : "WIND", 16, true);
-    drawText(cr, x + 120, y + 38, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
-    drawText(cr, x + 120, y + 70, format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed()), 18);
+    drawText(cr, x + 120, y + 12, title, 15, true);
+    drawText(cr, x + 120, y + 34, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
+    std::string speed = format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed());
+    if (gust > w.speed()) speed += format(", gusts %.0f kt", msToKnots(gust));
+    drawText(cr, x + 120, y + 66, speed, 17);
   } else {
-    drawText(cr, x + 20, y + 40, "WIND CALM", 24, true);
+    const bool variable = ctx.wind && ctx.wind->spread.any_direction;
+    drawText(cr, x + 20, y + 28, variable ? "VARIABLE, planned as calm" : "WIND CALM", 22, true);
+    if (variable)
+      drawText(cr, x + 20, y + 62, format("%.0f kt (%.1f m/s), direction unknown", msToKnots(ctx.wind->spread.variable_speed_ms),
+                                         ctx.wind->spread.variable_speed_ms), 16);
   }
 }
 
@@ -311,7 +355,7 @@ void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double
   const CanopyParams& c = in.canopy;
   GeoPoint g = in.site->frame->toGeo({in.start.north, in.start.east});
   std::string text =
-      "<b>Canopy</b>  " + c.name + "\n" +
+      "<b>Canopy</b>  " + escapeMarkup(c.name) + "\n" +
       format("    airspeed %.0f kt (%.1f m/s), glide %.1f : 1, bank limit %.0f\u00b0\n", msToKnots(c.airspeed_ms),
              c.airspeed_ms, c.glide_ratio, radToDeg(c.max_bank_rad)) +
       "<b>Opening</b>  " + altitudeText(in.start.h) + format(" AGL, heading %03.0f\u00b0\n", headingDeg(in.start.heading)) +
@@ -339,10 +383,10 @@ void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double 
   cairo_set_source_rgb(cr, 1, 1, 1);
   drawText(cr, x + w / 2, y + 14, "NO SAFE PLAN", 64, true, Align::kCentre);
   setColour(cr, {0.1, 0.1, 0.1});
-  double h = drawText(cr, x, y + 130, "<b>Why:</b> " + o.reason, 20, false, Align::kLeft, w, true);
+  double h = drawText(cr, x, y + 130, "<b>Why:</b> " + escapeMarkup(o.reason), 20, false, Align::kLeft, w, true);
   std::string advice = "<b>Do not fly a pattern from this sheet.</b> Hold upwind, high and clear of every no-fly "
                        "area, and land at the alternate: ";
-  advice += in.site->alternate.empty() ? "ask the DZ's safety officer." : in.site->alternate;
+  advice += in.site->alternate.empty() ? "ask the DZ's safety officer." : escapeMarkup(in.site->alternate);
   drawText(cr, x, y + 150 + h, advice, 20, false, Align::kLeft, w, true);
 }
 
@@ -359,12 +403,19 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   setColour(cr, {0.1, 0.1, 0.1});
-  drawText(cr, 20, 14, site.name + " \u2014 landing pattern", 30, true);
+  drawTextLine(cr, 20, 14, site.name + " \u2014 landing pattern", 30, true, kSheetWidth - 300);
   WindVector w = in.wind.surface();
-  std::string cond = w.speed() > 0.05 ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
+  std::string cond = w.speed() > kCalmWindMs ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
                                                msToKnots(w.speed()), w.speed())
                                       : std::string("Calm wind");
-  drawText(cr, 20, 58, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
+  drawText(cr, 20, 52, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
+  if (ctx.wind) {
+    std::string source = "Wind source: " + ctx.wind->source;
+    if (ctx.wind->valid_utc)
+      source += "   \u00b7   valid " + formatInZone(*ctx.wind->valid_utc, ctx.time_zone, "%a %d %b %Y %H:%M %Z") + " (" +
+                formatInZone(*ctx.wind->valid_utc, "UTC", "%H:%MZ") + ")";
+    drawTextLine(cr, 20, 78, source, 14, false, kSheetWidth - 40);
+  }
   drawText(cr, kSheetWidth - 20, 22, o.verified ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
 
   MapFrame f = sheetFrame(in, o);
@@ -372,13 +423,13 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   // Labels keep clear of the map furniture drawn over the map below.
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
-  placer.occupy({f.x + 14, f.y + 14, 300, windBoxHeight(in)});
+  placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, in, ctx)});
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar
   placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});               // legend
   if (o.verified) drawTrack(cr, in, o, f, placer);
   drawFeatureLabels(cr, f, site, placer);
-  drawWindBox(cr, in, f);
+  drawWindBox(cr, in, ctx, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
   drawLegend(cr, f, in.start.h);
@@ -413,7 +464,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   cairo_stroke(cr);
   std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
                      in.settings.method + "   \u00b7   dzbrief " + ctx.version;
-  drawText(cr, 20, 1160, left, 15);
+  drawTextLine(cr, 20, 1160, left, 15, false, 700);
   std::string right = o.verified ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
                                        " constraint volumes, the workspace and the final-approach rules"
                                  : "No plan on this sheet: nothing was verified";

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "planner/landing_planner.h"
+#include "weather/wind_sources.h"
 
 namespace dzbrief {
 
@@ -16,8 +17,12 @@ constexpr int kSheetWidth = 1754;
 constexpr int kSheetHeight = 1240;
 
 struct SheetContext {
-  std::string date;       ///< YYYY-MM-DD
+  std::string date;  ///< YYYY-MM-DD: the forecast's own date, or the briefing's
   std::string version;
+  /// The wind's source, valid time and warnings; not owned, must outlive the
+  /// drawing. Null: the plan's own wind, with no source to name.
+  const WindCondition* wind = nullptr;
+  std::string time_zone = "UTC";  ///< the site's, for the valid time
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

@@ -3,36 +3,86 @@
 #include <cairo-pdf.h>
 #include <pango/pangocairo.h>
 
+#include <cstdlib>
+#include <ctime>
 #include <stdexcept>
 
 namespace dzbrief {
 
 void setColour(cairo_t* cr, Rgb c, double alpha) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
 
-double drawText(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold, Align align,
-                double max_width, bool markup) {
+std::string escapeMarkup(const std::string& text) {
+  gchar* escaped = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
+  std::string out(escaped);
+  g_free(escaped);
+  return out;
+}
+
+namespace {
+
+struct LayoutSpec {
+  double size_px;
+  bool bold;
+  Align align;
+  double max_width;  // <= 0: no limit
+  bool markup;
+  bool one_line;     // ellipsize instead of wrapping
+};
+
+PangoLayout* makeLayout(cairo_t* cr, const std::string& text, const LayoutSpec& spec) {
   PangoLayout* layout = pango_cairo_create_layout(cr);
-  PangoFontDescription* font = pango_font_description_from_string(bold ? "DejaVu Sans Bold" : "DejaVu Sans");
-  pango_font_description_set_absolute_size(font, size_px * PANGO_SCALE);
+  PangoFontDescription* font = pango_font_description_from_string(spec.bold ? "DejaVu Sans Bold" : "DejaVu Sans");
+  pango_font_description_set_absolute_size(font, spec.size_px * PANGO_SCALE);
   pango_layout_set_font_description(layout, font);
-  if (max_width > 0) {
-    pango_layout_set_width(layout, static_cast<int>(max_width * PANGO_SCALE));
-    pango_layout_set_wrap(layout, PANGO_WRAP_WORD_CHAR);
+  pango_font_description_free(font);
+  if (spec.max_width > 0) {
+    pango_layout_set_width(layout, static_cast<int>(spec.max_width * PANGO_SCALE));
+    if (spec.one_line) {
+      pango_layout_set_ellipsize(layout, PANGO_ELLIPSIZE_END);
+    } else {
+      pango_layout_set_wrap(layout, PANGO_WRAP_WORD_CHAR);
+    }
   }
-  pango_layout_set_alignment(layout, align == Align::kLeft    ? PANGO_ALIGN_LEFT
-                                     : align == Align::kCentre ? PANGO_ALIGN_CENTER
-                                                               : PANGO_ALIGN_RIGHT);
-  if (markup)
+  if (spec.one_line) pango_layout_set_single_paragraph_mode(layout, TRUE);
+  pango_layout_set_alignment(layout, spec.align == Align::kLeft    ? PANGO_ALIGN_LEFT
+                                     : spec.align == Align::kCentre ? PANGO_ALIGN_CENTER
+                                                                    : PANGO_ALIGN_RIGHT);
+  if (spec.markup)
     pango_layout_set_markup(layout, text.c_str(), -1);
   else
     pango_layout_set_text(layout, text.c_str(), -1);
+  return layout;
+}
+
+double show(cairo_t* cr, double x, double y, const std::string& text, const LayoutSpec& spec) {
+  PangoLayout* layout = makeLayout(cr, text, spec);
   int w, h;
   pango_layout_get_pixel_size(layout, &w, &h);
   double left = x;
-  if (max_width <= 0) left = align == Align::kLeft ? x : align == Align::kCentre ? x - w / 2.0 : x - w;
+  if (spec.max_width <= 0) left = spec.align == Align::kLeft ? x : spec.align == Align::kCentre ? x - w / 2.0 : x - w;
+  else if (spec.align == Align::kRight) left = x - spec.max_width;
   cairo_move_to(cr, left, y);
   pango_cairo_show_layout(cr, layout);
-  pango_font_description_free(font);
+  g_object_unref(layout);
+  return h;
+}
+
+}  // namespace
+
+double drawText(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold, Align align,
+                double max_width, bool markup) {
+  return show(cr, x, y, text, {size_px, bold, align, max_width, markup, false});
+}
+
+double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold,
+                    double max_width, Align align) {
+  return show(cr, x, y, text, {size_px, bold, align, max_width, false, true});
+}
+
+double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width) {
+  PangoLayout* layout = makeLayout(cr, text, {size_px, bold, Align::kLeft, max_width, false, false});
+  int w, h;
+  pango_layout_get_pixel_size(layout, &w, &h);
   g_object_unref(layout);
   return h;
 }
@@ -58,14 +108,34 @@ std::string renderPng(int width, int height, const std::function<void(cairo_t*)>
   return bytes;
 }
 
-PdfDocument::PdfDocument(double page_w_pt, double page_h_pt, int width_px, int /*height_px*/)
+PdfDocument::PdfDocument(double page_w_pt, double page_h_pt, int width_px, const std::string& title,
+                         const std::string& date)
     : surface_(cairo_pdf_surface_create_for_stream(appendBytes, &bytes_, page_w_pt, page_h_pt)),
-      scale_(page_w_pt / width_px) {}
+      scale_(page_w_pt / width_px) {
+  std::string stamp = date + "T12:00:00Z";
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+    const std::time_t t = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    stamp = buf;
+  }
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, title.c_str());
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "dzbrief " DZBRIEF_VERSION);
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, stamp.c_str());
+  cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_MOD_DATE, stamp.c_str());
+}
 
 PdfDocument::~PdfDocument() { cairo_surface_destroy(surface_); }
 
-void PdfDocument::addPage(const std::function<void(cairo_t*)>& draw) {
+void PdfDocument::addPage(const std::function<void(cairo_t*)>& draw, const std::string& outline) {
   cairo_t* cr = cairo_create(surface_);
+  if (!outline.empty()) {
+    const std::string dest = "page=" + std::to_string(++pages_);
+    cairo_pdf_surface_add_outline(surface_, CAIRO_PDF_OUTLINE_ROOT, outline.c_str(), dest.c_str(),
+                                  CAIRO_PDF_OUTLINE_FLAG_OPEN);
+  } else {
+    ++pages_;
+  }
   cairo_scale(cr, scale_, scale_);
   draw(cr);
   cairo_show_page(cr);

@@ -16,10 +16,22 @@ void setColour(cairo_t* cr, Rgb c, double alpha = 1.0);
 
 enum class Align { kLeft, kCentre, kRight };
 
+/// Plain text made safe to splice into Pango markup (& < > " ' escaped, by GLib).
+std::string escapeMarkup(const std::string& text);
+
 /// Draws text with its top edge at y; returns its height in pixels.
-/// `markup` uses Pango markup (<b>, <span>) when true.
+/// `markup` uses Pango markup (<b>, <span>) when true: then every piece of
+/// the text that comes from a file must have gone through escapeMarkup.
 double drawText(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold = false,
                 Align align = Align::kLeft, double max_width = -1, bool markup = false);
+
+/// One line of plain text, cut with an ellipsis where it would pass max_width;
+/// returns its height.
+double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold,
+                    double max_width, Align align = Align::kLeft);
+
+/// Height of plain text wrapped to max_width, as drawText would draw it.
+double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width);
 
 /// Renders width x height pixels with `draw` and returns the PNG bytes.
 std::string renderPng(int width, int height, const std::function<void(cairo_t*)>& draw);
@@ -27,11 +39,14 @@ std::string renderPng(int width, int height, const std::function<void(cairo_t*)>
 /// Collects pages, each drawn in a width x height pixel space, into one PDF.
 class PdfDocument {
  public:
-  PdfDocument(double page_w_pt, double page_h_pt, int width_px, int height_px);
+  /// `date` (YYYY-MM-DD) is the document's creation date, so that the same
+  /// briefing gives the same bytes; $SOURCE_DATE_EPOCH overrides it.
+  PdfDocument(double page_w_pt, double page_h_pt, int width_px, const std::string& title, const std::string& date);
   ~PdfDocument();
   PdfDocument(const PdfDocument&) = delete;
   PdfDocument& operator=(const PdfDocument&) = delete;
-  void addPage(const std::function<void(cairo_t*)>& draw);
+  /// Adds a page; `outline` (if not empty) names it in the PDF's outline.
+  void addPage(const std::function<void(cairo_t*)>& draw, const std::string& outline = {});
   /// Finishes the document and returns its bytes.
   std::string finish();
 
@@ -39,6 +54,7 @@ class PdfDocument {
   std::string bytes_;
   cairo_surface_t* surface_;
   double scale_;
+  int pages_ = 0;
   bool finished_ = false;
 };
 

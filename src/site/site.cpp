@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "core/json_reader.h"
+#include "core/time.h"
 #include "core/units.h"
 
 namespace dzbrief {
@@ -69,7 +71,7 @@ FlightState Site::openingState(const WindProfile& wind) const {
   }
   // Upwind of the target, heading into the wind (the jump run's direction).
   WindVector surface = wind.surface();
-  double into = surface.speed() > 0.05 ? surface.fromRad() : final_approach.calm_heading_rad;
+  double into = surface.speed() > kCalmWindMs ? surface.fromRad() : final_approach.calm_heading_rad;
   LocalPoint target = landingTarget();
   s.north = target.north + opening.upwind_distance_m * std::cos(into);
   s.east = target.east + opening.upwind_distance_m * std::sin(into);
@@ -225,6 +227,20 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
       diags.error("\"planner\": need 1 <= min_steps <= max_steps");
   }
   if (auto v = root.string("alternate")) site->alternate = *v;
+  if (auto v = root.string("time_zone")) {
+    try {
+      checkTimeZone("\"time_zone\"", *v);
+      site->time_zone = *v;
+    } catch (const InputError& e) {
+      diags.error(e.what());
+    }
+  } else {
+    diags.warning("no \"time_zone\": forecast times are shown in UTC (add e.g. \"time_zone\": \"America/Los_Angeles\")");
+  }
+  if (auto v = root.speed("max_variable_wind")) {
+    site->max_variable_wind_ms = *v;
+    if (!(*v >= 0.0 && *v < 30.0)) diags.error("\"max_variable_wind\" must be from 0 to 30 m/s (58 kt)");
+  }
   root.rejectUnknownKeys();
 
   if (site->opening.height_m > site->workspace.ceiling_m)
@@ -278,14 +294,39 @@ void checkSiteConsistency(const Site& site, DiagnosticList& diags) {
   diags.append(local);
 
   DiagnosticList own(site.file);
-  if (site.opening.kind == OpeningSpec::Kind::kFixed) {
-    FlightState s = site.openingState(site.wind);
-    if (!ws.contains(s.north, s.east, s.h))
-      own.error("the opening point (" + fmt(s.north) + " m N, " + fmt(s.east) + " m E, " + fmt(s.h) +
-                " m) is outside the workspace");
+  // Why an opening point is unusable, or "".
+  auto openingProblem = [&](const FlightState& s) -> std::string {
+    const std::string where = " (" + fmt(s.north) + " m N, " + fmt(s.east) + " m E, " + fmt(s.h) + " m)";
+    if (!ws.contains(s.north, s.east, s.h)) return "outside the workspace" + where;
     for (const auto& f : site.map.features)
       if (f.kind == FeatureKind::kNoFly && f.band.contains(s.h) && f.area.contains(s.north, s.east))
-        own.error("the opening point is inside no-fly volume " + std::to_string(f.index) + " '" + f.name + "'");
+        return "inside no-fly volume " + std::to_string(f.index) + " '" + f.name + "'" + where;
+    return "";
+  };
+  if (site.opening.kind == OpeningSpec::Kind::kFixed) {
+    if (std::string why = openingProblem(site.openingState(site.wind)); !why.empty())
+      own.error("the opening point is " + why);
+  } else if (landing) {
+    // The upwind rule moves the opening with the wind: sweep every direction.
+    std::map<std::string, std::vector<int>> bad;  // problem -> directions
+    for (int deg = 0; deg < 360; deg += 5) {
+      const WindProfile wind(WindVector::fromDirection(degToRad(deg), 5.0));
+      if (std::string why = openingProblem(site.openingState(wind)); !why.empty())
+        bad[why.substr(0, why.find(" ("))].push_back(deg);
+    }
+    for (const auto& [why, dirs] : bad) {
+      std::string list;
+      for (size_t i = 0; i < dirs.size(); ++i) {
+        size_t j = i;
+        while (j + 1 < dirs.size() && dirs[j + 1] == dirs[j] + 5) ++j;
+        char buf[32];
+        std::snprintf(buf, sizeof buf, i == j ? "%03d" : "%03d-%03d", dirs[i], dirs[j]);
+        list += (list.empty() ? "" : ", ") + std::string(buf);
+        i = j;
+      }
+      own.warning("with the upwind opening rule, a wind from " + list + " deg puts the opening " + why +
+                  ": those conditions will have no plan (change opening.distance or use a fixed opening)");
+    }
   }
   diags.append(own);
 }

@@ -75,6 +75,10 @@ struct Site {
   Workspace workspace;
   PlannerSettings planner;
   std::string alternate;  ///< advice when no safe plan exists
+  std::string time_zone = "UTC";  ///< IANA name: forecast times are shown in it
+  /// A surface wind of unknown direction (METAR VRB) up to this speed is
+  /// planned as calm; above it there is no plan.
+  double max_variable_wind_ms = 6.0 * 1852.0 / 3600.0;
 
   /// The opening state for a wind (the upwind rule needs it).
   FlightState openingState(const WindProfile& wind) const;
@@ -93,7 +97,9 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& diags);
 std::unique_ptr<Site> loadSiteOrThrow(const std::string& path);
 
 /// Checks that need the whole site: a landing area exists and is usable, the
-/// opening point is clear, features lie near the workspace.
+/// opening point is clear (for an upwind rule, for every wind direction in 5
+/// degree steps: a warning names the directions that put it in a volume or
+/// outside the workspace), features lie near the workspace.
 void checkSiteConsistency(const Site& site, DiagnosticList& diags);
 
 }  // namespace dzbrief

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -24,11 +26,25 @@ std::string trim(const std::string& s) {
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
 }
 
-double number(const std::string& file, const std::string& where, const std::string& text) {
-  char* end = nullptr;
-  std::string t = trim(text);
-  double v = std::strtod(t.c_str(), &end);
-  if (t.empty() || *end != '\0' || !std::isfinite(v)) fail(file, where + ": \"" + t + "\" is not a finite number");
+std::string stripBom(const std::string& s) { return s.rfind("\xEF\xBB\xBF", 0) == 0 ? s.substr(3) : s; }
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    out.push_back(l);
+  }
+  return out;
+}
+
+// Decimal numbers only: strtod alone would also take "0x10E" (270), "inf" and "nan".
+double decimal(const std::string& file, const std::string& where, const std::string& text) {
+  static const std::regex kDecimal(R"([+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?)");
+  const std::string t = trim(text);
+  if (!std::regex_match(t, kDecimal)) fail(file, where + ": \"" + t + "\" is not a decimal number");
+  const double v = std::strtod(t.c_str(), nullptr);
+  if (!std::isfinite(v)) fail(file, where + ": \"" + t + "\" is too large");
   return v;
 }
 
@@ -47,91 +63,222 @@ WindProfile profileOf(const std::string& file, std::vector<WindLevel> levels) {
   }
 }
 
-}  // namespace
+std::string baseName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
-WindProfile parseProfileCsv(const std::string& text, const std::string& file) {
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line) && trim(line).empty()) ++line_no;
-  ++line_no;
-  std::string header = trim(line);
-  if (header.size() >= 3 && header.compare(0, 3, "\xEF\xBB\xBF") == 0) header = header.substr(3);
-  if (header != "alt_ft,from_deg,speed_kt")
-    fail(file, "line " + std::to_string(line_no) + ": the header must be alt_ft,from_deg,speed_kt");
-  std::vector<WindLevel> levels;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream cs(line);
-    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
-    std::string where = "line " + std::to_string(line_no);
-    if (cells.size() != 3) fail(file, where + ": expected 3 values, got " + std::to_string(cells.size()));
-    double alt = number(file, where, cells[0]);
-    if (alt < 0 || alt > 60000) fail(file, where + ": alt_ft must be 0-60000 ft above the landing area");
-    levels.push_back({feetToMetres(alt), fromDirection(file, where, number(file, where, cells[1]),
-                                                      knotsToMs(number(file, where, cells[2])))});
-  }
-  return profileOf(file, std::move(levels));
+// For file names: letters, digits and '-' only.
+std::string fileSafe(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '+') c = '-';
+  return s;
 }
 
-WindCondition parseMetar(const std::string& text, const std::string& file) {
-  static const std::regex group(R"((?:^|\s)(\d{3}|VRB)(\d{2,3})(?:G(\d{2,3}))?(KT|MPS)(?:\s|$))");
-  std::smatch m;
-  if (!std::regex_search(text, m, group)) fail(file, "no METAR wind group (dddffKT) found");
-  WindCondition c;
-  c.label = "METAR";
-  double speed = std::stod(m[2]) * (m[4] == "MPS" ? 1.0 : kMsPerKnot);
-  if (m[1] == "VRB") {
-    c.note = "variable direction at " + m[2].str() + (m[4] == "MPS" ? " m/s" : " kt") + ": treated as calm";
-    c.wind = WindProfile(WindVector{});
-  } else {
-    double dir = std::stod(m[1]);
-    c.wind = WindProfile(fromDirection(file, "wind group " + m.str(0), dir == 0 && speed == 0 ? 0 : dir, speed));
+std::string localStamp(UtcTime t, const std::string& zone) { return formatInZone(t, zone, "%Y-%m-%d-%H%M"); }
+
+std::string utcAndLocal(UtcTime t, const std::string& zone) {
+  return formatInZone(t, "UTC", "%Y-%m-%d %H:%MZ") + " (" + formatInZone(t, zone, "%H:%M %Z") + ")";
+}
+
+std::string knots(double ms) { return std::to_string(static_cast<int>(std::lround(msToKnots(ms)))) + " kt"; }
+
+}  // namespace
+
+// ---------------------------------------------------------------- profile CSV
+
+WindCondition parseProfileCsv(const std::string& text, const std::string& file) {
+  const std::vector<std::string> rows = lines(text);
+  size_t i = 0;
+  while (i < rows.size() && trim(rows[i]).empty()) ++i;
+  if (i == rows.size() || stripBom(trim(rows[i])) != "alt_ft,from_deg,speed_kt")
+    fail(file, "line " + std::to_string(i + 1) + ": the header must be alt_ft,from_deg,speed_kt");
+  std::vector<WindLevel> levels;
+  for (++i; i < rows.size(); ++i) {
+    const std::string t = trim(rows[i]);
+    if (t.empty() || t[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream cs(t);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    const std::string where = "line " + std::to_string(i + 1);
+    if (cells.size() != 3) fail(file, where + ": expected 3 values, got " + std::to_string(cells.size()));
+    const double alt = decimal(file, where + ", alt_ft", cells[0]);
+    if (alt < 0 || alt > 60000) fail(file, where + ": alt_ft must be 0-60000 ft above the landing area");
+    levels.push_back({feetToMetres(alt), fromDirection(file, where, decimal(file, where + ", from_deg", cells[1]),
+                                                      knotsToMs(decimal(file, where + ", speed_kt", cells[2])))});
   }
-  if (m[3].matched) c.note += (c.note.empty() ? "" : "; ") + std::string("gusting ") + m[3].str() + " kt";
+  WindCondition c;
+  c.wind = profileOf(file, std::move(levels));
+  c.label = "profile-" + fileSafe(std::filesystem::path(file).stem().string());
+  c.source = "wind profile " + baseName(file) + " (no valid time)";
+  c.coverage = WindCoverage::kProfile;
+  c.surface_measured = c.wind.levels().front().height_m == 0.0;
   return c;
 }
 
-WindProfile parseWindsAloft(const std::string& text, const std::string& file, const WindSourceOptions& o) {
-  if (o.station.empty()) fail(file, "an FB bulletin needs --station (e.g. ONT)");
-  std::istringstream in(text);
-  std::vector<int> levels_ft;
-  std::vector<size_t> columns;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::string t = trim(line);
-    if (t.rfind("FT ", 0) == 0) {  // the header: FT  3000    6000 ...
-      levels_ft.clear();
-      columns.clear();
-      std::istringstream hs(t.substr(3));
-      for (std::string tok; hs >> tok;) levels_ft.push_back(std::atoi(tok.c_str()));
+// ---------------------------------------------------------------- METAR
+
+WindCondition parseMetar(const std::string& text, const std::string& file, const WindSourceOptions& o) {
+  // [METAR|SPECI] CCCC DDHHMMZ [AUTO|COR] dddff[Gff]KT [dddVddd] ...
+  static const std::regex kStation(R"([A-Z][A-Z0-9]{3})");
+  static const std::regex kTime(R"((\d{2})(\d{2})(\d{2})Z)");
+  static const std::regex kWind(R"((\d{3}|VRB)(\d{2,3})(?:G(\d{2,3}))?(KT|MPS))");
+  static const std::regex kVariable(R"((\d{3})V(\d{3}))");
+  static const std::regex kFetchStamp(R"(\d{4}/\d{2}/\d{2} \d{2}:\d{2})");  // NOAA's one-line file header
+  struct Report {
+    std::string station, wind, variable;
+    UtcTime time;
+    size_t line;
+  };
+  std::vector<Report> reports;
+  const std::vector<std::string> rows = lines(text);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const std::string t = stripBom(trim(rows[i]));
+    if (t.empty() || std::isspace(static_cast<unsigned char>(rows[i][0])) || std::regex_match(t, kFetchStamp))
+      continue;  // blank, a wrapped continuation, or the fetch time stamp
+    std::istringstream ts(t);
+    std::vector<std::string> tok;
+    for (std::string w; ts >> w;) tok.push_back(w);
+    size_t k = (tok[0] == "METAR" || tok[0] == "SPECI") ? 1 : 0;
+    const std::string where = "line " + std::to_string(i + 1);
+    std::smatch m;
+    if (tok.size() < k + 3 || !std::regex_match(tok[k], kStation) || !std::regex_match(tok[k + 1], m, kTime))
+      fail(file, where + ": not a METAR report (expected [METAR] STATION DDHHMMZ dddffKT ..., e.g. "
+                         "\"METAR KF70 121853Z 28012G18KT\")");
+    auto time = resolveDayTime(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), o.reference_utc);
+    if (!time) fail(file, where + ": \"" + tok[k + 1] + "\" is not a day and time");
+    size_t w = k + 2;
+    if (w < tok.size() && (tok[w] == "AUTO" || tok[w] == "COR")) ++w;
+    if (w >= tok.size() || !std::regex_match(tok[w], kWind))
+      fail(file, where + ": no wind group (dddffKT, dddffGggKT, VRBffKT) after the time");
+    Report r{tok[k], tok[w], "", *time, i + 1};
+    if (w + 1 < tok.size() && std::regex_match(tok[w + 1], kVariable)) r.variable = tok[w + 1];
+    reports.push_back(r);
+  }
+  if (reports.empty()) fail(file, "no METAR report found");
+  auto newest = std::max_element(reports.begin(), reports.end(),
+                                 [](const Report& a, const Report& b) { return a.time < b.time; });
+  WindCondition c;
+  c.coverage = WindCoverage::kSurface;
+  c.surface_measured = true;
+  c.valid_utc = newest->time;
+  c.label = "metar-" + newest->station + "-" + localStamp(newest->time, o.time_zone);
+  c.source = "METAR " + newest->station + " observed " + utcAndLocal(newest->time, o.time_zone);
+  if (reports.size() > 1)
+    c.warnings.push_back(baseName(file) + " holds " + std::to_string(reports.size()) +
+                         " reports: the newest (line " + std::to_string(newest->line) + ") is used");
+  std::smatch m;
+  std::regex_match(newest->wind, m, kWind);
+  const std::string where = "line " + std::to_string(newest->line) + ", wind group " + newest->wind;
+  const double unit = m[4] == "MPS" ? 1.0 : kMsPerKnot;
+  const double speed = std::stoi(m[2]) * unit;
+  if (m[3].matched) {
+    c.spread.gust_ms = std::stoi(m[3]) * unit;
+    if (c.spread.gust_ms < speed) fail(file, where + ": the gust is below the mean wind");
+    c.warnings.push_back("gusting " + knots(c.spread.gust_ms) + ": the limits are checked against the gust as well");
+  }
+  if (m[1] == "VRB") {
+    c.spread.any_direction = true;
+    c.spread.variable_speed_ms = speed;
+    c.wind = WindProfile(WindVector{});
+    c.warnings.push_back("variable direction (VRB) at " + knots(speed) +
+                         ": no mean direction, so the pattern is planned as calm if the site accepts that speed");
+  } else {
+    const double dir = std::stoi(m[1]);
+    if (speed > 0 && dir == 0) fail(file, where + ": direction 000 with a wind (north is 360)");
+    c.wind = WindProfile(fromDirection(file, where, dir, speed));
+  }
+  if (!newest->variable.empty()) {
+    const double lo = std::stoi(newest->variable.substr(0, 3)), hi = std::stoi(newest->variable.substr(4, 3));
+    if (lo > 360 || hi > 360) fail(file, where + ": variable directions " + newest->variable + " are not 0-360");
+    c.spread.from_range_rad = std::make_pair(degToRad(lo), degToRad(hi));
+    c.warnings.push_back("direction varies " + newest->variable.substr(0, 3) + "\u00b0-" + newest->variable.substr(4, 3) +
+                         "\u00b0: the crosswind limit is checked over the whole range");
+  }
+  return c;
+}
+
+// ---------------------------------------------------------------- FB winds aloft
+
+WindCondition parseWindsAloft(const std::string& text, const std::string& file, const WindSourceOptions& o) {
+  if (o.station.empty()) fail(file, "an FB bulletin needs its station (e.g. ONT; --station on the command line)");
+  static const std::regex kBased(R"(DATA BASED ON (\d{2})(\d{2})(\d{2})Z)");
+  static const std::regex kValid(R"(VALID (\d{2})(\d{2})(\d{2})Z\s+FOR USE (\d{4})-(\d{4})Z)");
+  static const std::regex kGroup(R"((\d{2})(\d{2})([+-]\d{2}|\d{2})?)");
+  struct Token {
+    std::string text;
+    size_t start, end;
+  };
+  auto tokens = [](const std::string& line) {
+    std::vector<Token> out;
+    for (size_t i = 0; i < line.size();) {
+      if (std::isspace(static_cast<unsigned char>(line[i]))) {
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+      out.push_back({line.substr(i, j - i), i, j});
+      i = j;
+    }
+    return out;
+  };
+  std::vector<Token> header;
+  std::optional<UtcTime> based, valid;
+  std::string for_use;
+  std::smatch m;
+  for (const std::string& raw : lines(text)) {
+    const std::string& line = raw;
+    if (std::regex_search(line, m, kBased))
+      based = resolveDayTime(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), o.reference_utc);
+    if (std::regex_search(line, m, kValid)) {
+      valid = resolveDayTime(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), o.reference_utc);
+      for_use = m[4].str().substr(0, 2) + ":" + m[4].str().substr(2) + "-" + m[5].str().substr(0, 2) + ":" +
+                m[5].str().substr(2) + "Z";
+    }
+    std::vector<Token> tok = tokens(line);
+    if (tok.empty()) continue;
+    if (tok[0].text == "FT" && tok.size() > 1) {  // the header: FT  3000    6000 ...
+      header.assign(tok.begin() + 1, tok.end());
+      for (const Token& h : header)
+        if (!std::all_of(h.text.begin(), h.text.end(), ::isdigit)) fail(file, "the FT header has a level \"" + h.text + "\"");
       continue;
     }
-    std::istringstream ls(t);
-    std::string id;
-    ls >> id;
-    if (id != o.station) continue;
-    if (levels_ft.empty()) fail(file, "station " + o.station + " appears before the FT header line");
-    // Groups follow the header's levels; a station omits levels within 1500 ft
-    // of its elevation, so the groups present are the last ones.
-    std::vector<std::string> groups;
-    for (std::string g; ls >> g;) groups.push_back(g);
+    if (tok[0].text != o.station) continue;
+    if (header.empty()) fail(file, "station " + o.station + " appears before the FT header line");
+    std::vector<Token> groups(tok.begin() + 1, tok.end());
     if (groups.empty()) fail(file, "station " + o.station + " has no wind groups");
-    if (groups.size() > levels_ft.size()) fail(file, "station " + o.station + " has more groups than levels");
-    size_t first = levels_ft.size() - groups.size();
+    if (groups.size() > header.size()) fail(file, "station " + o.station + " has more groups than the header has levels");
+    // Each group stands under its level's column (a station omits the levels
+    // within 1500 ft of its elevation, and a cut line loses the high ones), so
+    // a group belongs to the header level whose column ends nearest its start.
+    // A full line is read in order, which also holds for a reflowed one.
+    std::vector<size_t> level_of(groups.size());
+    for (size_t g = 0; g < groups.size(); ++g) {
+      if (groups.size() == header.size()) {
+        level_of[g] = g;
+        continue;
+      }
+      size_t best = 0;
+      for (size_t h = 1; h < header.size(); ++h)
+        if (std::labs(static_cast<long>(header[h].end) - static_cast<long>(groups[g].start)) <
+            std::labs(static_cast<long>(header[best].end) - static_cast<long>(groups[g].start)))
+          best = h;
+      level_of[g] = best;
+      if (g > 0 && level_of[g] <= level_of[g - 1])
+        fail(file, "station " + o.station + ": the groups do not line up under the FT header's columns, so their "
+                   "levels are unknown (keep the bulletin's spacing, or give every level)");
+    }
+    WindCondition c;
     std::vector<WindLevel> out;
-    for (size_t i = 0; i < groups.size(); ++i) {
-      const std::string& g = groups[i];
-      std::string where = "station " + o.station + ", " + std::to_string(levels_ft[first + i]) + " ft group \"" + g + "\"";
-      if (g.size() < 4 || !std::all_of(g.begin(), g.begin() + 4, ::isdigit)) fail(file, where + ": not DDff");
-      int dd = std::stoi(g.substr(0, 2)), ff = std::stoi(g.substr(2, 2));
-      double h_m = feetToMetres(levels_ft[first + i]) - o.field_elevation_m;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const std::string& text_g = groups[g].text;
+      const int level_ft = std::atoi(header[level_of[g]].text.c_str());
+      const std::string where = "station " + o.station + ", " + std::to_string(level_ft) + " ft group \"" + text_g + "\"";
+      if (!std::regex_match(text_g, m, kGroup)) fail(file, where + ": not DDff, DDff+TT or DDffTT");
+      int dd = std::stoi(m[1]), ff = std::stoi(m[2]);
+      const double h_m = feetToMetres(level_ft) - o.field_elevation_m;
       if (h_m < 0) continue;  // below the landing area
       WindVector w;
       if (dd == 99 && ff == 0) {
-        w = {};  // light and variable
+        c.warnings.push_back(std::to_string(level_ft) + " ft MSL: light and variable (9900), taken as calm");
       } else {
         if (dd >= 51 && dd <= 86) {  // 100 kt or more
           dd -= 50;
@@ -142,10 +289,21 @@ WindProfile parseWindsAloft(const std::string& text, const std::string& file, co
       }
       out.push_back({h_m, w});
     }
-    return profileOf(file, std::move(out));
+    c.wind = profileOf(file, std::move(out));
+    c.coverage = WindCoverage::kAloft;
+    c.valid_utc = valid;
+    c.source = "FB winds aloft " + o.station;
+    if (based) c.source += ", based on " + formatInZone(*based, "UTC", "%d %b %H:%MZ");
+    if (valid) c.source += ", valid " + formatInZone(*valid, "UTC", "%d %H:%MZ");
+    if (!for_use.empty()) c.source += ", for use " + for_use;
+    if (!valid) c.warnings.push_back(baseName(file) + " has no VALID line: the bulletin's time is unknown");
+    c.label = "fb-" + o.station + (valid ? "-" + localStamp(*valid, o.time_zone) : "");
+    return c;
   }
   fail(file, "station " + o.station + " is not in the bulletin");
 }
+
+// ---------------------------------------------------------------- Open-Meteo
 
 std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::string& file,
                                           const WindSourceOptions& o) {
@@ -164,9 +322,16 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
   if (!hourly.contains("time") || !hourly["time"].is_array() || hourly["time"].empty())
     fail(file, "\"hourly.time\" must be a non-empty array");
   const size_t hours = hourly["time"].size();
-  const json units = doc.value("hourly_units", json::object());
+  std::vector<std::string> file_warnings;
+  const bool has_units = doc.contains("hourly_units") && doc["hourly_units"].is_object();
+  if (!has_units) file_warnings.push_back("no \"hourly_units\": speeds taken as km/h, Open-Meteo's default");
+  const json units = has_units ? doc["hourly_units"] : json::object();
   auto speedFactor = [&](const std::string& key) {
-    std::string u = units.contains(key) && units[key].is_string() ? units[key].get<std::string>() : "km/h";
+    if (!units.contains(key)) {
+      if (has_units) fail(file, "\"hourly_units\" has no unit for " + key);
+      return kMsPerKmh;
+    }
+    const std::string u = units[key].is_string() ? units[key].get<std::string>() : "";
     if (u == "km/h") return kMsPerKmh;
     if (u == "m/s") return 1.0;
     if (u == "kn" || u == "kt") return kMsPerKnot;
@@ -179,6 +344,16 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
       fail(file, "\"hourly." + key + "\" must be an array of " + std::to_string(hours) + " values");
     return a;
   };
+  int utc_offset_s = 0;
+  if (doc.contains("utc_offset_seconds") && doc["utc_offset_seconds"].is_number_integer())
+    utc_offset_s = doc["utc_offset_seconds"].get<int>();
+  else
+    file_warnings.push_back("no \"utc_offset_seconds\": forecast times taken as UTC");
+  std::string model = "best match";
+  if (doc.contains("dzbrief_request") && doc["dzbrief_request"].is_object() &&
+      doc["dzbrief_request"].value("model", json()).is_string())
+    model = doc["dzbrief_request"]["model"].get<std::string>();
+
   // Levels: "10m" (above ground) or "925hPa" (with its geopotential height, MSL).
   struct Level {
     std::string suffix;
@@ -188,9 +363,9 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
   for (auto it = hourly.begin(); it != hourly.end(); ++it) {
     const std::string& k = it.key();
     if (k.rfind("wind_speed_", 0) != 0) continue;
-    std::string suffix = k.substr(11);
-    bool pressure = suffix.size() > 3 && suffix.compare(suffix.size() - 3, 3, "hPa") == 0;
-    bool height = suffix.size() > 1 && suffix.back() == 'm' && std::isdigit(static_cast<unsigned char>(suffix[0]));
+    const std::string suffix = k.substr(11);
+    const bool pressure = suffix.size() > 3 && suffix.compare(suffix.size() - 3, 3, "hPa") == 0;
+    const bool height = suffix.size() > 1 && suffix.back() == 'm' && std::isdigit(static_cast<unsigned char>(suffix[0]));
     if (!pressure && !height) continue;
     if (!hourly.contains("wind_direction_" + suffix)) fail(file, "\"hourly.wind_speed_" + suffix + "\" has no wind_direction_" + suffix);
     if (pressure && !hourly.contains("geopotential_height_" + suffix))
@@ -198,58 +373,167 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
     levels.push_back({suffix, pressure});
   }
   if (levels.empty()) fail(file, "no wind_speed_* / wind_direction_* arrays in \"hourly\"");
+  const bool has_gusts = hourly.contains("wind_gusts_10m");
+
   std::vector<WindCondition> out;
   for (size_t i = 0; i < hours; ++i) {
     const json& t = hourly["time"][i];
-    if (!t.is_string()) fail(file, "\"hourly.time[" + std::to_string(i) + "]\" must be a string");
-    std::string label = t.get<std::string>();
-    if (o.hour >= 0) {
-      auto colon = label.find('T');
-      if (colon == std::string::npos || std::atoi(label.c_str() + colon + 1) != o.hour) continue;
+    const std::string where_t = "\"hourly.time[" + std::to_string(i) + "]\"";
+    UtcTime valid;
+    if (t.is_number_integer()) {  // timeformat=unixtime
+      valid = UtcTime(std::chrono::seconds(t.get<long long>()));
+    } else if (t.is_string()) {
+      auto local = parseLocalDateTime(t.get<std::string>(), "UTC");  // the response's own clock, offset below
+      if (!local) fail(file, where_t + ": \"" + t.get<std::string>() + "\" is not a date and time YYYY-MM-DDTHH:MM");
+      valid = *local - std::chrono::seconds(utc_offset_s);
+    } else {
+      fail(file, where_t + " must be a string or a Unix time");
     }
+    WindCondition c;
+    c.warnings = file_warnings;
     std::vector<WindLevel> wl;
     for (const auto& l : levels) {
       const json& s = array("wind_speed_" + l.suffix)[i];
       const json& d = array("wind_direction_" + l.suffix)[i];
-      if (s.is_null() || d.is_null()) continue;  // no data at this level and hour
-      std::string where = "\"hourly.wind_speed_" + l.suffix + "[" + std::to_string(i) + "]\"";
+      const std::string where = "\"hourly.wind_speed_" + l.suffix + "[" + std::to_string(i) + "]\"";
+      if (s.is_null() || d.is_null()) {
+        c.warnings.push_back("the " + l.suffix + " level has no data (null) at this hour and was dropped");
+        continue;
+      }
       if (!s.is_number() || !d.is_number()) fail(file, where + ": speed and direction must be numbers");
       double h;
       if (l.pressure) {
         const json& z = array("geopotential_height_" + l.suffix)[i];
-        if (!z.is_number()) continue;
+        if (z.is_null()) {
+          c.warnings.push_back("the " + l.suffix + " level has no height (null) at this hour and was dropped");
+          continue;
+        }
+        if (!z.is_number()) fail(file, "\"hourly.geopotential_height_" + l.suffix + "[" + std::to_string(i) + "]\" must be a number");
         h = z.get<double>() - o.field_elevation_m;
       } else {
         h = std::atof(l.suffix.c_str());
       }
-      if (h < 0) continue;  // pressure level below the ground
+      if (h < 0) continue;  // a pressure level below the ground
       wl.push_back({h, fromDirection(file, where, d.get<double>(), s.get<double>() * speedFactor("wind_speed_" + l.suffix))});
     }
     std::sort(wl.begin(), wl.end(), [](const WindLevel& a, const WindLevel& b) { return a.height_m < b.height_m; });
     wl.erase(std::unique(wl.begin(), wl.end(),
                          [](const WindLevel& a, const WindLevel& b) { return std::abs(a.height_m - b.height_m) < 1.0; }),
              wl.end());
-    out.push_back({label, profileOf(file + " (" + label + ")", std::move(wl)), ""});
+    const std::string stamp = formatInZone(valid, o.time_zone, "%Y-%m-%d %H:%M %Z");
+    c.wind = profileOf(file + " (" + stamp + ")", std::move(wl));
+    c.coverage = WindCoverage::kProfile;
+    c.surface_measured = c.wind.levels().front().height_m <= 10.0;
+    c.valid_utc = valid;
+    c.label = "open-meteo-" + localStamp(valid, o.time_zone);
+    c.source = "Open-Meteo forecast (" + model + ")";
+    if (has_gusts) {
+      const json& g = array("wind_gusts_10m")[i];
+      if (g.is_number()) {
+        c.spread.gust_ms = g.get<double>() * speedFactor("wind_gusts_10m");
+        if (c.spread.gust_ms > c.wind.surface().speed() + 0.5)
+          c.warnings.push_back("gusts to " + knots(c.spread.gust_ms) + " at 10 m: the limits are checked against them");
+      } else if (!g.is_null()) {
+        fail(file, "\"hourly.wind_gusts_10m[" + std::to_string(i) + "]\" must be a number");
+      }
+    }
+    out.push_back(std::move(c));
   }
-  if (out.empty()) fail(file, "no forecast hour matches --hour " + std::to_string(o.hour));
   return out;
 }
+
+// ---------------------------------------------------------------- detection, combination, selection
 
 std::vector<WindCondition> loadWinds(const std::string& path, const WindSourceOptions& o) {
   std::string text, error;
   if (!readTextFile(path, text, error, 64u << 20)) throw InputError(error);
-  std::string t = trim(text);
+  const std::string t = stripBom(trim(text));
   if (t.empty()) fail(path, "the file is empty");
   if (t[0] == '{') return parseOpenMeteo(text, path, o);
-  if (t.rfind("alt_ft", 0) == 0 || t.rfind("\xEF\xBB\xBF" "alt_ft", 0) == 0)
-    return {{"profile", parseProfileCsv(text, path), ""}};
-  if (t.find("\nFT ") != std::string::npos || t.rfind("FT ", 0) == 0 || t.find("DATA BASED ON") != std::string::npos)
-    return {{"winds aloft " + o.station, parseWindsAloft(text, path, o), ""}};
-  if (t.find("METAR") != std::string::npos || t.find("SPECI") != std::string::npos || t.find("KT") != std::string::npos ||
-      t.find("MPS") != std::string::npos)
-    return {parseMetar(text, path)};
+  const std::string first_line = trim(t.substr(0, t.find('\n')));
+  if (first_line.rfind("alt_ft", 0) == 0) return {parseProfileCsv(text, path)};
+  static const std::regex kFbHeader(R"((^|\n)\s*FT\s+\d{4,5}(\s+\d{4,5})+\s*(\r?\n|$))");
+  if (std::regex_search(t, kFbHeader)) return {parseWindsAloft(text, path, o)};
+  static const std::regex kMetarStart(R"(((METAR|SPECI)\s+)?[A-Z][A-Z0-9]{3}\s+\d{6}Z\s.*)");
+  static const std::regex kFetchStamp(R"(\d{4}/\d{2}/\d{2} \d{2}:\d{2}\s*)");
+  if (std::regex_match(first_line, kMetarStart) || std::regex_match(first_line, kFetchStamp))
+    return {parseMetar(text, path, o)};
   fail(path, "not a wind file: expected an Open-Meteo JSON, a CSV with header alt_ft,from_deg,speed_kt, an FB "
-             "winds-aloft bulletin or a METAR");
+             "winds-aloft bulletin (with its FT header line) or METAR reports (\"METAR KF70 121853Z 28012KT ...\")");
+}
+
+std::vector<WindCondition> combineWinds(const std::vector<std::vector<WindCondition>>& sources,
+                                        const std::vector<std::string>& names) {
+  const WindCondition* surface = nullptr;
+  const std::vector<WindCondition>* upper = nullptr;
+  std::string surface_name, upper_name;
+  for (size_t i = 0; i < sources.size(); ++i) {
+    if (sources[i].empty()) continue;
+    const bool is_surface = sources[i].front().coverage == WindCoverage::kSurface;
+    if (is_surface ? surface != nullptr : upper != nullptr)
+      throw InputError("--winds " + names[i] + ": give at most one " +
+                       (is_surface ? std::string("surface observation (METAR), already given as ") + surface_name
+                                   : std::string("forecast or profile, already given as ") + upper_name));
+    if (is_surface) {
+      surface = &sources[i].front();
+      surface_name = names[i];
+    } else {
+      upper = &sources[i];
+      upper_name = names[i];
+    }
+  }
+  if (!upper) {
+    if (!surface) throw InputError("--winds: no wind conditions");
+    return {*surface};
+  }
+  std::vector<WindCondition> out;
+  for (const WindCondition& u : *upper) {
+    WindCondition c = u;
+    if (surface) {
+      constexpr double kReplacedBelowM = 30.48;  // 100 ft: forecast levels this low are the observation's to give
+      std::vector<WindLevel> levels{{0.0, surface->wind.surface()}};
+      for (const WindLevel& l : u.wind.levels())
+        if (l.height_m > kReplacedBelowM) levels.push_back(l);
+      c.wind = WindProfile(std::move(levels));
+      c.surface_measured = true;
+      c.coverage = WindCoverage::kProfile;
+      c.spread = surface->spread;
+      c.label = surface->label + "+" + u.label;
+      c.source = surface->source + "; aloft: " + u.source;
+      c.warnings.insert(c.warnings.begin(), surface->warnings.begin(), surface->warnings.end());
+      if (surface->valid_utc && u.valid_utc) {
+        const double hours = std::chrono::duration<double>(*surface->valid_utc - *u.valid_utc).count() / 3600.0;
+        if (std::abs(hours) > 3.0)
+          c.warnings.push_back("the METAR was observed " + std::to_string(static_cast<int>(std::lround(std::abs(hours)))) +
+                               " h " + (hours < 0 ? "before" : "after") + " the time the winds aloft are valid for");
+      }
+    } else if (!u.surface_measured) {
+      c.warnings.push_back("no surface wind in this source: the lowest level (" +
+                           std::to_string(static_cast<int>(std::lround(metresToFeet(u.wind.levels().front().height_m)))) +
+                           " ft AGL) is used down to the ground; give a METAR as a second --winds");
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<WindCondition> selectValidTimes(std::vector<WindCondition> conditions, std::optional<UtcTime> from,
+                                            std::optional<UtcTime> to, const std::string& zone) {
+  if (!from && !to) return conditions;
+  std::vector<WindCondition> out;
+  std::optional<UtcTime> first, last;
+  for (auto& c : conditions) {
+    if (!c.valid_utc) throw InputError("--from/--to: " + c.source + " has no valid time to select by");
+    if (!first || *c.valid_utc < *first) first = c.valid_utc;
+    if (!last || *c.valid_utc > *last) last = c.valid_utc;
+    if ((!from || *c.valid_utc >= *from) && (!to || *c.valid_utc <= *to)) out.push_back(std::move(c));
+  }
+  if (out.empty())
+    throw InputError("--from/--to: no forecast time between " +
+                     (from ? formatInZone(*from, zone) : std::string("the start")) + " and " +
+                     (to ? formatInZone(*to, zone) : std::string("the end")) + "; the winds cover " +
+                     formatInZone(*first, zone) + " to " + formatInZone(*last, zone));
+  return out;
 }
 
 }  // namespace dzbrief
