@@ -63,6 +63,7 @@ add_library(dzbrief_lib STATIC
   src/cli/site_command.cpp
   src/cli/bench_command.cpp
   src/cli/compare_command.cpp
+  src/cli/forecast_command.cpp
 )
 target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cairo.h>
+#include <pango/pango.h>
 
 #include <cmath>
 #include <set>
@@ -55,6 +56,41 @@ struct Image {
     return seen.size();
   }
 };
+
+// Any GLib or Pango warning while drawing (a markup error among them) fails the test.
+class PangoWarnings {
+ public:
+  PangoWarnings() {
+    for (const char* domain : {"Pango", "GLib", "GLib-GObject"})
+      ids_.emplace_back(domain, g_log_set_handler(domain, static_cast<GLogLevelFlags>(G_LOG_LEVEL_MASK), record, this));
+  }
+  ~PangoWarnings() {
+    for (auto& [domain, id] : ids_) g_log_remove_handler(domain, id);
+    EXPECT_TRUE(messages_.empty()) << messages_;
+  }
+
+ private:
+  static void record(const gchar* domain, GLogLevelFlags, const gchar* message, gpointer self) {
+    static_cast<PangoWarnings*>(self)->messages_ += std::string(domain) + ": " + message + "\n";
+  }
+  std::vector<std::pair<const char*, guint>> ids_;
+  std::string messages_;
+};
+
+// The plain text Pango draws for a markup string.
+std::string drawnText(const std::string& markup) {
+  char* text = nullptr;
+  GError* error = nullptr;
+  if (!pango_parse_markup(markup.c_str(), -1, 0, nullptr, &text, nullptr, &error)) {
+    std::string why = error->message;
+    g_error_free(error);
+    ADD_FAILURE() << "invalid markup: " << why;
+    return {};
+  }
+  std::string out(text);
+  g_free(text);
+  return out;
+}
 
 class Sheets : public ::testing::Test {
  protected:
@@ -123,6 +159,27 @@ TEST_F(Sheets, SiteRenderIsAReadableMap) {
   EXPECT_EQ(img.width(), 800);
   EXPECT_EQ(img.height(), 600);
   EXPECT_GT(img.distinctColours(), 20u);
+}
+
+// Text from a site file reaches the sheet as written, never as markup:
+// & < > " ', non-ASCII letters and a very long value.
+TEST_F(Sheets, SiteTextIsDrawnAsWritten) {
+  const std::string hostile = "Land at Smith & Sons' <b>north</b> field \"only\" \u2014 \u0141\u0105ka \u00d8rsted caf\u00e9 > 1 < 2";
+  const std::string longest(2000, 'W');
+  site_->alternate = hostile + " " + longest;
+  site_->name = hostile;
+  in_.canopy.name = "Sabre & <i>Co</i> 170 \u00e9";
+  PangoWarnings warnings;
+  PlanOutcome none;
+  none.reason = "wind 40 kt > airspeed & <no> way";
+  EXPECT_NE(drawnText(noPlanMarkup(in_, none)).find(hostile + " " + longest), std::string::npos);
+  EXPECT_NE(drawnText(noPlanMarkup(in_, none)).find("wind 40 kt > airspeed & <no> way"), std::string::npos);
+  Image blank(sheet(none));
+  EXPECT_GT(blank.distinctColours(), 20u);
+  PlanOutcome o = planLanding(in_);
+  ASSERT_TRUE(o.verified) << o.reason;
+  EXPECT_NE(drawnText(summaryMarkup(in_, o)).find("Sabre & <i>Co</i> 170 \u00e9"), std::string::npos);
+  sheet(o);
 }
 
 TEST(BandLabel, ReadsInFeetAndMetres) {

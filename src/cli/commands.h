@@ -9,6 +9,7 @@
 #include "cli/args.h"
 #include "core/time.h"
 #include "planner/plan_types.h"
+#include "weather/forecast_fetch.h"
 #include "weather/wind_sources.h"
 
 namespace dzbrief {
@@ -30,6 +31,8 @@ PlanInputs inputsFromFlags(const Site& site, const Args& args);
 /// The conditions of --winds FILE (repeatable) and --forecast, combined, with
 /// --station, --date, --hour, --from and --to applied; empty without either.
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args);
+/// The Open-Meteo request for a site: its landing area, time zone, --model and --forecast-url.
+ForecastRequest forecastRequestFor(const Site& site, const Args& args);
 /// A wind that is not from a forecast (a grid point, flags, the site default).
 WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source);
 /// --date as a calendar day; throws InputError on an impossible date.
@@ -40,5 +43,6 @@ int briefCommand(const std::vector<std::string>& argv);
 int siteCommand(const std::vector<std::string>& argv);
 int benchCommand(const std::vector<std::string>& argv);
 int compareCommand(const std::vector<std::string>& argv);
+int forecastCommand(const std::vector<std::string>& argv);
 
 }  // namespace dzbrief

@@ -24,6 +24,7 @@ commands:
   site     check or render a site: dzbrief site check sites/elsinore.json
   bench    the paper's runtime and sensitivity analyses, methods side by side
   compare  a FlySight canopy flight against the planner (cost and ROG)
+  forecast download the day's Open-Meteo forecast for a site: dzbrief forecast --site S --out F
 
 Run "dzbrief COMMAND --help" for a command's options.
 
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     if (command == "site") return siteCommand(args);
     if (command == "bench") return benchCommand(args);
     if (command == "compare") return compareCommand(args);
+    if (command == "forecast") return forecastCommand(args);
     std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -19,7 +19,19 @@ const std::vector<FlagSpec> kConditionFlags = {
     {"site"},    {"seed"},   {"time"},  {"iterations"}, {"method"},  {"wind-from"},     {"wind-speed"},
     {"start"},   {"speed"},  {"glide"}, {"help", false}, {"winds", true, true}, {"forecast", false},
     {"model"},   {"hour"},   {"from"},  {"to"},          {"date"},    {"station"},       {"threads"},
+    {"forecast-url"},
 };
+
+ForecastRequest forecastRequestFor(const Site& site, const Args& args) {
+  ForecastRequest r;
+  const GeoPoint g = site.frame->toGeo(site.landingTarget());
+  r.lat_deg = g.lat_deg;
+  r.lon_deg = g.lon_deg;
+  r.time_zone = site.time_zone;
+  r.model = args.get("model").value_or("");
+  r.base_url = args.get("forecast-url").value_or(defaultForecastUrl());
+  return r;
+}
 
 std::optional<UtcDay> dateFromFlags(const Args& args) {
   auto d = args.get("date");
@@ -33,13 +45,14 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
   const std::vector<std::string> files = args.all("winds");
   const bool forecast = args.has("forecast");
   if (files.empty() && !forecast) {
-    for (const char* f : {"hour", "from", "to", "station", "model"})
+    for (const char* f : {"hour", "from", "to", "station", "model", "forecast-url"})
       if (args.has(f)) throw InputError(std::string("--") + f + " goes with --winds FILE or --forecast");
     return {};
   }
   if (args.has("wind-from") || args.has("wind-speed"))
     throw InputError("give --winds/--forecast or --wind-from/--wind-speed, not both");
-  if (args.has("model") && !forecast) throw InputError("--model goes with --forecast");
+  for (const char* f : {"model", "forecast-url"})
+    if (args.has(f) && !forecast) throw InputError(std::string("--") + f + " goes with --forecast");
   WindSourceOptions o;
   o.field_elevation_m = site.field_elevation_m;
   o.station = args.get("station").value_or("");
@@ -50,13 +63,7 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
   std::vector<std::string> names = files;
   for (const std::string& f : files) sources.push_back(loadWinds(f, o));
   if (forecast) {
-    ForecastRequest r;
-    GeoPoint g = site.frame->toGeo(site.landingTarget());
-    r.lat_deg = g.lat_deg;
-    r.lon_deg = g.lon_deg;
-    r.time_zone = site.time_zone;
-    r.model = args.get("model").value_or("");
-    r.base_url = defaultForecastUrl();
+    const ForecastRequest r = forecastRequestFor(site, args);
     sources.push_back(parseOpenMeteo(fetchForecast(r), "the forecast downloaded from " + r.base_url, o));
     names.push_back("--forecast");
   }

@@ -351,6 +351,29 @@ void drawPlot(cairo_t* cr, double x, double y, double w, double h, const std::st
 }
 
 void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, x, y, "Plan summary", 18, true);
+  drawText(cr, x, y + 30, summaryMarkup(in, o), 15, false, Align::kLeft, w, true);
+}
+
+void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+  setColour(cr, {0.75, 0.05, 0.05});
+  cairo_rectangle(cr, x, y, w, 110);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  drawText(cr, x + w / 2, y + 14, "NO SAFE PLAN", 64, true, Align::kCentre);
+  setColour(cr, {0.1, 0.1, 0.1});
+  // Every word of the reason and the alternate stays on the sheet: a long text gets smaller type.
+  const std::string text = noPlanMarkup(in, o);
+  const double room = kMapY + kMapH - (y + 130);
+  double size = 20;
+  while (size > 9 && measureText(cr, text, size, false, w, true) > room) size -= 1;
+  drawText(cr, x, y + 130, text, size, false, Align::kLeft, w, true);
+}
+
+}  // namespace
+
+std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& o) {
   const VerifiedPlan& p = o.plan;
   const CanopyParams& c = in.canopy;
   GeoPoint g = in.site->frame->toGeo({in.start.north, in.start.east});
@@ -371,26 +394,16 @@ void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double
   if (const double margin = in.site->final_approach.touchdown_margin_m; margin > 0)
     text += format("\n<b>Touchdown</b> at least %.0f ft (%.0f m) inside the landing area's edge", metresToFeet(margin),
                    margin);
-  setColour(cr, {0.1, 0.1, 0.1});
-  drawText(cr, x, y, "Plan summary", 18, true);
-  drawText(cr, x, y + 30, text, 15, false, Align::kLeft, w, true);
+  return text;
 }
 
-void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
-  setColour(cr, {0.75, 0.05, 0.05});
-  cairo_rectangle(cr, x, y, w, 110);
-  cairo_fill(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  drawText(cr, x + w / 2, y + 14, "NO SAFE PLAN", 64, true, Align::kCentre);
-  setColour(cr, {0.1, 0.1, 0.1});
-  double h = drawText(cr, x, y + 130, "<b>Why:</b> " + escapeMarkup(o.reason), 20, false, Align::kLeft, w, true);
-  std::string advice = "<b>Do not fly a pattern from this sheet.</b> Hold upwind, high and clear of every no-fly "
-                       "area, and land at the alternate: ";
-  advice += in.site->alternate.empty() ? "ask the DZ's safety officer." : escapeMarkup(in.site->alternate);
-  drawText(cr, x, y + 150 + h, advice, 20, false, Align::kLeft, w, true);
+std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& o) {
+  std::string text = "<b>Why:</b> " + escapeMarkup(o.reason) +
+                     "\n\n<b>Do not fly a pattern from this sheet.</b> Hold upwind, high and clear of every no-fly "
+                     "area, and land at the alternate: ";
+  text += in.site->alternate.empty() ? "ask the DZ's safety officer." : escapeMarkup(in.site->alternate);
+  return text;
 }
-
-}  // namespace
 
 void sheetMapPoint(const PlanInputs& in, const PlanOutcome& o, double north, double east, double& x, double& y) {
   MapFrame f = sheetFrame(in, o);

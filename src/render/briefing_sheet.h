@@ -28,6 +28,11 @@ struct SheetContext {
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.
 void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& outcome, const SheetContext& ctx);
 
+/// The Pango markup of the plan summary and of the no-safe-plan advice; every
+/// text from a file in them is escaped (exposed so that tests can parse them).
+std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& outcome);
+std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& outcome);
+
 /// Where a point of the site lands on the sheet's map (for tests and overlays).
 void sheetMapPoint(const PlanInputs& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
 

@@ -79,8 +79,8 @@ double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, do
   return show(cr, x, y, text, {size_px, bold, align, max_width, false, true});
 }
 
-double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width) {
-  PangoLayout* layout = makeLayout(cr, text, {size_px, bold, Align::kLeft, max_width, false, false});
+double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width, bool markup) {
+  PangoLayout* layout = makeLayout(cr, text, {size_px, bold, Align::kLeft, max_width, markup, false});
   int w, h;
   pango_layout_get_pixel_size(layout, &w, &h);
   g_object_unref(layout);

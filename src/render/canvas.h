@@ -30,8 +30,9 @@ double drawText(cairo_t* cr, double x, double y, const std::string& text, double
 double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold,
                     double max_width, Align align = Align::kLeft);
 
-/// Height of plain text wrapped to max_width, as drawText would draw it.
-double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width);
+/// Height of text wrapped to max_width, as drawText would draw it.
+double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width,
+                   bool markup = false);
 
 /// Renders width x height pixels with `draw` and returns the PNG bytes.
 std::string renderPng(int width, int height, const std::function<void(cairo_t*)>& draw);
