@@ -140,3 +140,40 @@ TEST(FlySight, BadInput) {
     EXPECT_NE(std::string(e.what()).find("too short"), std::string::npos);
   }
 }
+
+// #20: a latitude of 137.8, NaN rows and time that goes backwards were
+// accepted in silence; reversed time said "too short: 1 valid rows".
+TEST(FlySight, ImpossibleRowsAreCountedAndReversedTimeIsNamed) {
+  std::string text = synthetic(10.0, {1, 2}, false, 100.0);
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  auto replaceCell = [](std::string line, int cell, const std::string& value) {
+    size_t start = 0;
+    for (int i = 0; i < cell; ++i) start = line.find(',', start) + 1;
+    return line.substr(0, start) + value + line.substr(line.find(',', start));
+  };
+  lines[10] = replaceCell(lines[10], 1, "137.8");  // line 11
+  lines[20] = replaceCell(lines[20], 4, "NaN");    // line 21
+  lines[30] = lines[29];                            // line 31 repeats line 30's time
+  std::string edited;
+  for (const auto& l : lines) edited += l + "\n";
+  Track t = parseFlySight(edited, "edited.csv");
+  EXPECT_EQ(t.points.size(), lines.size() - 2 - 3);  // header, units line, three bad rows
+  const std::vector<std::string> notes = t.droppedRowNotes();
+  ASSERT_EQ(notes.size(), 3u);
+  EXPECT_EQ(notes[0], "1 row left out for a value that is not a number (first: line 21)");
+  EXPECT_EQ(notes[1], "1 row left out for impossible coordinates or speeds (first: line 11)");
+  EXPECT_EQ(notes[2], "1 row left out for time not after the row before (first: line 31)");
+  // Every row in reverse order.
+  std::string reversed = lines[0] + "\n" + lines[1] + "\n";
+  for (size_t i = lines.size() - 1; i >= 2; --i) reversed += lines[i] + "\n";
+  try {
+    parseFlySight(reversed, "reversed.csv");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the rows are out of time order; sort the file by its time column"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -4,6 +4,10 @@
 // Each test names the case of issue #12 or #20 it covers.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 
 #include <filesystem>
 #include <fstream>
@@ -208,4 +212,64 @@ TEST(RealDay, PlanCsvTimesStrictlyIncrease) {
   std::vector<std::string> times;
   while (std::getline(csv, line)) times.push_back(line.substr(0, line.find(',')));
   EXPECT_EQ(times, (std::vector<std::string>{"0.000", "0.100", "0.200", "0.300", "0.301"}));
+}
+
+// #20: /dev/zero grew memory without limit and a FIFO blocked forever.
+TEST(RealDay, DevicesAndFifosAreRefusedAtOnce) {
+  ScratchDir dir;
+  const std::string fifo = dir.file("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string map_site = dir.write("site.json", R"({"name": "Zero", "map": "/dev/zero", "time_zone": "UTC",
+    "origin": {"lat_deg": 32.7767, "lon_deg": 35.0231},
+    "opening": {"north_m": 0, "east_m": -600, "height_m": 1000, "heading_deg": 90}})");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"site check /dev/zero", "/dev/zero: is not a regular file"},
+      {"site check " + fifo, "fifo: is not a regular file"},
+      {"site check " + map_site, "/dev/zero: is not a regular file"},
+      {"plan --site " + kSample + " --winds /dev/zero --out " + dir.file("o"), "/dev/zero: is not a regular file"},
+      {"plan --site " + kSample + " --winds " + fifo + " --out " + dir.file("o"), "fifo: is not a regular file"},
+      {"compare --track /dev/zero --out " + dir.file("o"), "/dev/zero: is not a regular file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    CommandResult r = runDzbrief(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0) << args;
+  }
+  EXPECT_FALSE(fs::exists(dir.file("o")));
+}
+
+// #20: Latin-1 names in a map were drawn as replacement characters, a newline
+// in the site name drew over the wind line, and a non-UTF-8 folder ended in
+// "internal error" after planning.
+TEST(RealDay, TextIsUtf8WithoutControlCharacters) {
+  ScratchDir dir;
+  std::string map = readAll(sourcePath("geojson/paper-sample.geojson"));
+  const size_t name_at = map.find("\"name\": \"", map.find("\"features\"")) + 9;  // the first feature's name
+  std::string latin1 = map;
+  latin1.insert(name_at, "Caf\xE9 ");
+  dir.write("latin1.geojson", latin1);
+  std::string site = readAll(kSample);
+  std::string latin1_site = site;
+  latin1_site.replace(latin1_site.find("../geojson/paper-sample.geojson"), 31, "latin1.geojson");
+  CommandResult r = runDzbrief("site check " + dir.write("latin1-site.json", latin1_site));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("property \"name\" is not UTF-8"), std::string::npos) << r.err;
+  std::string newline_site = site;
+  newline_site.replace(newline_site.find("../geojson/"), 11, sourcePath("geojson/"));
+  newline_site.insert(newline_site.find("\"name\": \"") + 9, "Line one\\n");
+  r = runDzbrief("site check " + dir.write("newline-site.json", newline_site));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("\"name\" holds a control character (U+000A at 8): keep it on one line"), std::string::npos)
+      << r.err;
+  // A folder whose name is not UTF-8.
+  const std::string odd = dir.file("caf\xE9");
+  fs::create_directory(odd);
+  std::string moved = site;
+  moved.replace(moved.find("../geojson/"), 11, sourcePath("geojson/"));
+  std::ofstream(odd + "/site.json") << moved;
+  r = runDzbrief("plan --site '" + odd + "/site.json' --iterations 800 --out '" + odd + "/out'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(json::parse(readAll(odd + "/out/summary.json"))["verified"].get<bool>());
 }

@@ -12,6 +12,7 @@
 
 #include "cli/commands.h"
 #include "core/diagnostics.h"
+#include "core/json_reader.h"
 #include "core/file_io.h"
 #include "core/output_folder.h"
 #include "core/time.h"
@@ -256,7 +257,7 @@ int briefCommand(const std::vector<std::string>& argv) {
                             {"jobs", jobs},
                             {"searches_per_condition", base.settings.threads},
                             {"conditions", results}};
-  files.emplace_back("summary.json", summary.dump(2) + "\n");
+  files.emplace_back("summary.json", jsonFileText(summary));
   folder.commit(std::move(files));
   std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", winds.size() - failed,
                winds.size(), wall, out->c_str());

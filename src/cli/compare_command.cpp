@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "core/diagnostics.h"
+#include "core/json_reader.h"
 #include "core/file_io.h"
 #include "core/output_folder.h"
 #include "core/units.h"
@@ -177,6 +178,10 @@ int compareCommand(const std::vector<std::string>& argv) {
       {"verified", best.verified},
   };
   if (!best.verified) summary["reason"] = best.reason;
+  const std::vector<std::string> dropped = track.droppedRowNotes();
+  summary["dropped_rows"] = track.dropped_rows;
+  summary["warnings"] = dropped;
+  for (const auto& n : dropped) std::fprintf(stderr, "dzbrief: %s: %s\n", track_path->c_str(), n.c_str());
 
   // Picture: both tracks top-down, the ROG curve (as the paper's Fig. 7) and the bank histories.
   std::string png = renderPng(1800, 700, [&](cairo_t* cr) {
@@ -187,7 +192,14 @@ int compareCommand(const std::vector<std::string>& argv) {
                   best.verified ? std::to_string(best.plan.cost).substr(0, 5).c_str() : "-",
                   best.verified ? std::to_string((human_cost - best.plan.cost) / human_cost).substr(0, 5).c_str() : "-",
                   headingDeg(w.fromRad()), w.speed());
-    drawText(cr, 20, 12, title, 22, true);
+    drawTextLine(cr, 20, 12, title, 22, true, 1760);
+    if (!dropped.empty()) {
+      std::string all;
+      for (const auto& n : dropped) all += (all.empty() ? "" : "; ") + n;
+      setColour(cr, {0.72, 0.05, 0.05});
+      drawTextLine(cr, 20, 40, "Track: " + all, 13, false, 1760);
+      setColour(cr, {0.1, 0.1, 0.1});
+    }
     // Top-down.
     double x0 = 20, y0 = 60, size = 620;
     double span = 100;
@@ -265,7 +277,7 @@ int compareCommand(const std::vector<std::string>& argv) {
     plot(720, 400, 1040, 250, "Bank angle, deg (orange: human, blue: planner)", -45, 45,
          {{hb, {0.85, 0.35, 0.1}}, {ab, {0.15, 0.45, 0.8}}}, fine);
   });
-  folder.commit({{"summary.json", summary.dump(2) + "\n"}, {"rog.csv", csv}, {"compare.png", png}});
+  folder.commit({{"summary.json", jsonFileText(summary)}, {"rog.csv", csv}, {"compare.png", png}});
   std::fprintf(stderr, "dzbrief: wind from %03.0f at %.1f m/s; human cost %.3f; planner %s; ROG %s\n",
                headingDeg(w.fromRad()), w.speed(), human_cost,
                best.verified ? std::to_string(best.plan.cost).c_str() : "none",

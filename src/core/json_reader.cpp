@@ -174,4 +174,8 @@ std::optional<json> readJsonFile(const std::string& path, DiagnosticList& diags)
   return std::nullopt;
 }
 
+std::string jsonFileText(const nlohmann::json& doc, int indent) {
+  return doc.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace dzbrief

@@ -1,6 +1,7 @@
 #pragma once
 // Reading user JSON objects with clear errors: wrong types, non-finite
-// numbers, missing or unknown keys, and quantities given in metres or feet.
+// numbers, missing or unknown keys, and quantities given in metres or feet;
+// and writing JSON files.
 
 #include <nlohmann/json.hpp>
 
@@ -51,5 +52,9 @@ class JsonObject {
 /// Parses a whole file as JSON; reports unreadable files and syntax errors
 /// (with the byte offset) and returns nullopt then.
 std::optional<nlohmann::json> readJsonFile(const std::string& path, DiagnosticList& diags);
+
+/// JSON text for a file we write, ending in a newline. Bytes that are not
+/// UTF-8 (a path in a Latin-1 folder) become U+FFFD instead of an exception.
+std::string jsonFileText(const nlohmann::json& doc, int indent = 2);
 
 }  // namespace dzbrief

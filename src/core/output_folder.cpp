@@ -15,6 +15,7 @@
 #include <regex>
 
 #include "core/diagnostics.h"
+#include "core/json_reader.h"
 
 namespace dzbrief {
 
@@ -119,7 +120,7 @@ void OutputFolder::writeManifest(const std::vector<std::string>& files) {
   std::error_code ec;
   if (doc["files"].empty() && (fs::remove(path(kManifest), ec) || !ec)) return;  // nothing of ours is left
   AtomicFileSet set;
-  set.add(path(kManifest), doc.dump(1) + "\n");
+  set.add(path(kManifest), jsonFileText(doc, 1));
   set.commit();
 }
 

@@ -85,18 +85,33 @@ Track parseFlySight(const std::string& text, const std::string& file) {
     TrackPoint p;
     double secs;
     size_t ti = col["time"];
-    if (ti >= cells.size() || !secondsOf(cells[ti], secs)) continue;  // malformed rows are skipped
-    if (!value("lat", p.lat) || !value("lon", p.lon) || !value("hMSL", p.h_msl) || !value("velN", p.vel_n) ||
-        !value("velE", p.vel_e) || !value("velD", p.vel_d))
+    auto drop = [&](const char* reason) {
+      if (track.dropped_rows[reason]++ == 0) track.first_dropped_line[reason] = line_no;
+    };
+    if (ti >= cells.size() || !secondsOf(cells[ti], secs)) {
+      drop("no readable time");
       continue;
-    if (std::abs(p.lat) > 90 || std::abs(p.lon) > 180) continue;
+    }
+    if (!value("lat", p.lat) || !value("lon", p.lon) || !value("hMSL", p.h_msl) || !value("velN", p.vel_n) ||
+        !value("velE", p.vel_e) || !value("velD", p.vel_d)) {
+      drop("a value that is not a number");
+      continue;
+    }
+    if (std::abs(p.lat) > 90 || std::abs(p.lon) > 180 || std::abs(p.h_msl) > 20000 || std::abs(p.vel_n) > 150 ||
+        std::abs(p.vel_e) > 150 || std::abs(p.vel_d) > 150) {
+      drop("impossible coordinates or speeds");
+      continue;
+    }
     if (track.points.empty()) {
       t0 = secs;
       track.start_time = cells[ti];
     }
     if (last >= 0 && secs + day < last - 43200) day += 86400;  // past midnight
     p.t = secs + day - t0;
-    if (!track.points.empty() && p.t <= track.points.back().t) continue;  // repeated or out of order
+    if (!track.points.empty() && p.t <= track.points.back().t) {
+      drop("time not after the row before");
+      continue;
+    }
     last = secs + day;
     track.points.push_back(p);
   }
@@ -105,8 +120,27 @@ Track parseFlySight(const std::string& text, const std::string& file) {
   if (fs2)
     for (const char* c : need)
       if (!col.count(c)) fail(file, std::string("not a FlySight 2 track: $COL,GNSS has no \"") + c + "\"");
-  if (track.points.size() < 50) fail(file, "too short: " + std::to_string(track.points.size()) + " valid rows");
+  const size_t backwards = track.dropped_rows.count("time not after the row before")
+                               ? track.dropped_rows.at("time not after the row before")
+                               : 0;
+  if (backwards > track.points.size())
+    fail(file, "time goes backwards in " + std::to_string(backwards) + " rows (first: line " +
+                   std::to_string(track.first_dropped_line.at("time not after the row before")) +
+                   "): the rows are out of time order; sort the file by its time column");
+  if (track.points.size() < 50) {
+    std::string why = "too short: " + std::to_string(track.points.size()) + " valid rows";
+    for (const auto& n : track.droppedRowNotes()) why += "; " + n;
+    fail(file, why);
+  }
   return track;
+}
+
+std::vector<std::string> Track::droppedRowNotes() const {
+  std::vector<std::string> out;
+  for (const auto& [reason, n] : dropped_rows)
+    out.push_back(std::to_string(n) + (n == 1 ? " row" : " rows") + " left out for " + reason + " (first: line " +
+                  std::to_string(first_dropped_line.at(reason)) + ")");
+  return out;
 }
 
 Track loadFlySight(const std::string& path) {

@@ -3,6 +3,7 @@
 // and estimating from it the wind, the canopy's airspeed and glide, and the
 // pilot's bank angle and cost (Fainkich et al., Sec. VI).
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,10 +22,19 @@ struct Track {
   std::string format;  ///< "FlySight 1" or "FlySight 2"
   std::string start_time;  ///< UTC time of the first row
   std::vector<TrackPoint> points;
+  /// Rows left out, by reason ("impossible coordinates", "a value that is not
+  /// a number", "time not after the row before", "no readable time"), with
+  /// the first line of each: shown in compare's summary and picture.
+  std::map<std::string, size_t> dropped_rows, first_dropped_line;
+  /// One sentence per reason, e.g. "3 rows with impossible coordinates (first: line 12)".
+  std::vector<std::string> droppedRowNotes() const;
 };
 
 /// Reads columns by header name; LF or CRLF; extra or missing optional columns.
-/// Throws InputError naming the file for anything that is not a FlySight track.
+/// Rows with impossible coordinates, non-numbers or time that does not
+/// increase are left out and counted. Throws InputError naming the file for
+/// anything that is not a FlySight track, and for one whose rows are mostly
+/// out of time order.
 Track parseFlySight(const std::string& text, const std::string& file);
 Track loadFlySight(const std::string& path);
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/file_io.h"
+#include "core/json_reader.h"
 #include "core/time.h"
 #include "core/units.h"
 
@@ -51,7 +52,7 @@ std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const json& 
                json::array({{{"type", "Feature"},
                              {"properties", summary},
                              {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}}})}};
-  return doc.dump(1) + "\n";
+  return jsonFileText(doc, 1);
 }
 
 namespace {
@@ -232,7 +233,7 @@ void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcom
     files.emplace_back("plan.kml", planKml(outcome.plan, *in.site, in.site->name + " landing plan"));
     files.emplace_back("plan.gpx", planGpx(outcome.plan, *in.site, in.site->name + " landing plan"));
   }
-  files.emplace_back("summary.json", summary.dump(2) + "\n");
+  files.emplace_back("summary.json", jsonFileText(summary));
   folder.commit(std::move(files));
 }
 

@@ -23,7 +23,10 @@ std::string fmt(double v) {
 }
 
 void readCanopy(JsonObject& o, CanopyParams& c, DiagnosticList& diags) {
-  if (auto v = o.string("name")) c.name = *v;
+  if (auto v = o.string("name")) {
+    c.name = *v;
+    if (std::string why = textProblem(*v); !why.empty()) diags.error("\"canopy.name\" " + why);
+  }
   if (auto v = o.speed("airspeed")) c.airspeed_ms = *v;
   if (auto v = o.number("glide_ratio")) c.glide_ratio = *v;
   if (auto v = o.number("max_bank_deg")) c.max_bank_rad = degToRad(*v);
@@ -111,6 +114,7 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
   if (auto v = root.string("name", true)) {
     site->name = *v;
     if (v->empty()) diags.error("\"name\" must not be empty");
+    if (std::string why = textProblem(*v); !why.empty()) diags.error("\"name\" " + why);
   }
   auto map = root.string("map", true);
   if (map) site->map_path = (fs::path(path).parent_path() / *map).lexically_normal().string();
@@ -226,7 +230,10 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps))
       diags.error("\"planner\": need 1 <= min_steps <= max_steps");
   }
-  if (auto v = root.string("alternate")) site->alternate = *v;
+  if (auto v = root.string("alternate")) {
+    site->alternate = *v;
+    if (std::string why = textProblem(*v, true); !why.empty()) diags.error("\"alternate\" " + why);
+  }
   if (auto v = root.string("time_zone")) {
     try {
       checkTimeZone("\"time_zone\"", *v);

@@ -1,6 +1,7 @@
 #include "site/site_map.h"
 
 #include <cpl_error.h>
+#include <cpl_string.h>
 #include <gdal.h>
 #include <ogr_api.h>
 #include <ogr_feature.h>
@@ -161,6 +162,20 @@ struct GdalQuiet {
 
 }  // namespace
 
+std::string textProblem(const std::string& text, bool multi_line) {
+  if (!CPLIsUTF8(text.c_str(), static_cast<int>(text.size()))) return "is not UTF-8: save the file as UTF-8";
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && !(multi_line && c == '\n')) || c == 0x7F) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "holds a control character (U+%04X at %zu)%s", c, i,
+                    c == '\n' ? ": keep it on one line" : "");
+      return buf;
+    }
+  }
+  return "";
+}
+
 SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags) {
   static const bool registered = (GDALAllRegister(), true);
   (void)registered;
@@ -238,6 +253,10 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     }
     feature.reason = stringProperty(*f, "reason");
     feature.source = stringProperty(*f, "source");
+    for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"name", &feature.name}, {"kind", &kind},
+                                    {"reason", &feature.reason}, {"source", &feature.source}})
+      if (std::string why = textProblem(*text); !why.empty())
+        local.error(std::string("property \"") + key + "\" " + why, index, textProblem(name).empty() ? name : "");
 
     double floor_m = 0, ceiling_m = 0;
     bool has_floor = heightBound(*f, "floor", floor_m, local, index, name);

@@ -39,4 +39,9 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
 /// approximated by a polygon that contains the exact offset).
 Area bufferArea(const Area& area, double distance_m);
 
+/// Why a text from a site file or map cannot go on a sheet, or "": it must
+/// be UTF-8 and hold no control characters (a newline is allowed only where
+/// `multi_line`). E.g. "is not UTF-8: save the file as UTF-8".
+std::string textProblem(const std::string& text, bool multi_line = false);
+
 }  // namespace dzbrief

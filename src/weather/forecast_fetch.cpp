@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/diagnostics.h"
+#include "core/json_reader.h"
 #include "core/time.h"
 
 namespace dzbrief {
@@ -84,7 +85,7 @@ std::string fetchForecast(const ForecastRequest& r) {
   doc["dzbrief_request"] = {{"model", r.model.empty() ? "best match" : r.model},
                             {"url", url},
                             {"fetched_utc", formatInZone(nowUtc(), "UTC", "%Y-%m-%dT%H:%M:%SZ")}};
-  return doc.dump(1) + "\n";
+  return jsonFileText(doc, 1);
 }
 
 }  // namespace dzbrief
