@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "core/units.h"
@@ -254,4 +255,48 @@ TEST(SiteErrors, DirectoryAsSiteFile) {
   EXPECT_EQ(loadSite(dir.path(), diags), nullptr);
   ASSERT_FALSE(diags.items().empty());
   EXPECT_NE(diags.items()[0].str().find("is a directory"), std::string::npos);
+}
+
+// #20: the volume index answers as a scan of every volume would, on a map of
+// hundreds of small volumes: random segments, segments along cell and volume
+// edges, long ones, and non-finite ones.
+TEST(ConstraintIndex, AgreesWithAScanOfEveryVolume) {
+  std::vector<std::string> features{kLanding};
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      const double n = -1400 + i * 70.0, e = -1400 + j * 70.0;
+      if (std::abs(n) < 300 && std::abs(e) < 300) continue;
+      features.push_back(feature("\"name\": \"Box " + std::to_string(i) + "-" + std::to_string(j) +
+                                     "\", \"kind\": \"no_fly\", \"floor_m\": " + std::to_string((i * 7 + j) % 3 * 100),
+                                 ring(n, e, n + 30, e + 30)));
+    }
+  ScratchDir dir;
+  dir.write("map.geojson", collection(features));
+  auto site = loadSiteOrThrow(dir.write("site.json", siteJson()));
+  ConstraintSet index(*site);
+  auto scan = [&](const Point3& a, const Point3& b) -> const SiteFeature* {
+    for (const auto& f : site->map.features)
+      if (f.kind == FeatureKind::kNoFly && PrismVolume(f.area, f.band).intersectsSegment(a, b)) return &f;
+    return nullptr;
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-1500, 1500), step(-8, 8), height(0, 400);
+  size_t hits = 0;
+  auto expectSame = [&](const Point3& a, const Point3& b) {
+    const SiteFeature* expected = scan(a, b);
+    EXPECT_EQ(index.volumeHit(a, b), expected) << a.north << "," << a.east << " -> " << b.north << "," << b.east;
+    hits += expected != nullptr;
+  };
+  for (int k = 0; k < 20000; ++k) {
+    const Point3 a{pos(rng), pos(rng), height(rng)};
+    expectSame(a, {a.north + step(rng), a.east + step(rng), a.h - std::abs(step(rng))});
+  }
+  for (double n = -1400; n <= 0; n += 70) {  // along the volumes' own edges and corners
+    expectSame({n, -1400, 50}, {n, -1370, 50});
+    expectSame({n + 30, -1400, 50}, {n + 30, -1400, 50});
+    expectSame({n, -1500, 250}, {n, 1500, 250});  // long: crosses many cells
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  expectSame({nan, 0, 100}, {0, 0, 100});
+  EXPECT_GT(hits, 100u);  // the test exercised hits, not only misses
 }

@@ -161,7 +161,11 @@ PlanOutcome planOnce(const PlanInputs& in) {
     }
   }
   out.search.planning_time_s = secondsSince(t_start);
-  if (!out.search.found)
+  if (!out.search.found && in.settings.iterations == 0 && gates_s >= 0.5 * in.settings.time_s)
+    out.reason = fmt::format("no solution within the budget: setting up the search (final-approach gates against {} "
+                             "volumes) took {:.1f} s of the {:.1f} s budget; give more --time",
+                             constraints.volumeCount(), gates_s, in.settings.time_s);
+  else if (!out.search.found)
     out.reason = "no solution reaching the landing area was found within the budget";
   else if (!out.verified)
     out.reason = "the planner's solution failed dense verification: " + out.plan.failure;

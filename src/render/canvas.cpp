@@ -59,8 +59,8 @@ double show(cairo_t* cr, double x, double y, const std::string& text, const Layo
   int w, h;
   pango_layout_get_pixel_size(layout, &w, &h);
   double left = x;
+  // Without a width x is the anchor the alignment names; with one, the left edge of the box.
   if (spec.max_width <= 0) left = spec.align == Align::kLeft ? x : spec.align == Align::kCentre ? x - w / 2.0 : x - w;
-  else if (spec.align == Align::kRight) left = x - spec.max_width;
   cairo_move_to(cr, left, y);
   pango_cairo_show_layout(cr, layout);
   g_object_unref(layout);

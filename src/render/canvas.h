@@ -25,8 +25,8 @@ std::string escapeMarkup(const std::string& text);
 double drawText(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold = false,
                 Align align = Align::kLeft, double max_width = -1, bool markup = false);
 
-/// One line of plain text, cut with an ellipsis where it would pass max_width;
-/// returns its height.
+/// One line of plain text, cut with an ellipsis where it would pass max_width
+/// (x is then the left edge of that width); returns its height.
 double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, double size_px, bool bold,
                     double max_width, Align align = Align::kLeft);
 

@@ -119,6 +119,35 @@ void drawSiteLayer(cairo_t* cr, const MapFrame& f, const Site& site, bool with_l
   cairo_stroke(cr);
 }
 
+LabelPlacer::LabelPlacer(const MapFrame& frame)
+    : frame_(frame),
+      cols_(std::max(1, static_cast<int>(std::ceil(frame.w / kCell)))),
+      rows_(std::max(1, static_cast<int>(std::ceil(frame.h / kCell)))),
+      cells_(static_cast<size_t>(cols_) * rows_) {}
+
+bool LabelPlacer::cellRange(const PageBox& b, int& c0, int& c1, int& r0, int& r1) const {
+  c0 = std::max(0, static_cast<int>(std::floor((b.x - frame_.x) / kCell)));
+  c1 = std::min(cols_ - 1, static_cast<int>(std::floor((b.x + b.w - frame_.x) / kCell)));
+  r0 = std::max(0, static_cast<int>(std::floor((b.y - frame_.y) / kCell)));
+  r1 = std::min(rows_ - 1, static_cast<int>(std::floor((b.y + b.h - frame_.y) / kCell)));
+  return c0 <= c1 && r0 <= r1;
+}
+
+void LabelPlacer::avoid(double x, double y) {
+  int c0, c1, r0, r1;
+  if (!std::isfinite(x) || !std::isfinite(y) || !cellRange({x, y, 0, 0}, c0, c1, r0, r1)) return;  // off the map
+  cells_[static_cast<size_t>(r0) * cols_ + c0].marks.push_back({x, y});
+}
+
+void LabelPlacer::occupy(const PageBox& b) {
+  boxes_.push_back(b);
+  seen_.push_back(0);
+  int c0, c1, r0, r1;
+  if (!cellRange(b, c0, c1, r0, r1)) return;
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) cells_[static_cast<size_t>(r) * cols_ + c].boxes.push_back(boxes_.size() - 1);
+}
+
 PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
   PageBox best;
   double best_penalty = std::numeric_limits<double>::infinity();
@@ -127,16 +156,27 @@ PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
     double penalty = 0.5 * static_cast<double>(i);
     if (c.x < frame_.x || c.y < frame_.y || c.x + c.w > frame_.x + frame_.w || c.y + c.h > frame_.y + frame_.h)
       penalty += 1e6;
-    for (const PageBox& b : boxes_)
-      if (c.overlaps(b)) penalty += 1e4;
-    for (const Mark& m : points_)
-      if (c.contains(m.x, m.y)) penalty += 20;
+    int c0, c1, r0, r1;
+    if (cellRange(c, c0, c1, r0, r1)) {
+      ++query_;
+      for (int r = r0; r <= r1; ++r)
+        for (int col = c0; col <= c1; ++col) {
+          const Cell& cell = cells_[static_cast<size_t>(r) * cols_ + col];
+          for (size_t k : cell.boxes)
+            if (seen_[k] != query_) {
+              seen_[k] = query_;
+              if (c.overlaps(boxes_[k])) penalty += 1e4;
+            }
+          for (const Mark& m : cell.marks)
+            if (c.contains(m.x, m.y)) penalty += 20;
+        }
+    }
     if (penalty < best_penalty) {
       best_penalty = penalty;
       best = c;
     }
   }
-  boxes_.push_back(best);
+  occupy(best);
   return best;
 }
 
@@ -152,6 +192,9 @@ void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& f, const Site& site)
 }
 
 void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
+  constexpr double kMinLabelledPx = 6.0;
+  constexpr size_t kMaxLabelVertices = 64;
+  size_t unlabelled = 0;
   const double size = std::clamp(f.w / 90.0, 10.0, 15.0);
   const double width = size * 17, height = size * 2.8;
   // Candidate centres inside the feature, spread between its centroid and
@@ -166,23 +209,33 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
     for (const auto& feat : site.map.features) {
       const bool is_landing = feat.kind == FeatureKind::kLandingArea;
       if (is_landing != (pass == 0)) continue;
+      const auto& bb = feat.drawn.bbox();
+      const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
+      if (!is_landing && right - left < kMinLabelledPx && bottom - top < kMinLabelledPx) {
+        ++unlabelled;  // too small to read a label against
+        continue;
+      }
       const Point2 c = feat.drawn.centroid();
       std::vector<std::pair<double, Point2>> points{{is_landing ? 1e300 : 0.0, c}};
-      for (const auto& part : feat.drawn.parts())
-        for (auto v = part.outer_boundary().vertices_begin(); v != part.outer_boundary().vertices_end(); ++v)
+      for (const auto& part : feat.drawn.parts()) {
+        // At most kMaxLabelVertices vertices per outline, evenly spread: a
+        // detailed outline gives no better label places, only more work.
+        const auto& outer = part.outer_boundary();
+        const size_t stride = std::max<size_t>(1, outer.size() / kMaxLabelVertices);
+        for (size_t vi = 0; vi < outer.size(); vi += stride)
           for (int k = 1; k <= 8; ++k) {
-            Point2 q(c.x() + (v->x() - c.x()) * k / 10.0, c.y() + (v->y() - c.y()) * k / 10.0);
+            const Point2& v = outer[vi];
+            Point2 q(c.x() + (v.x() - c.x()) * k / 10.0, c.y() + (v.y() - c.y()) * k / 10.0);
             if (!feat.drawn.contains(q.y(), q.x())) continue;
             double gap = 1e300;
             if (!is_landing)
               for (const auto& t : landing) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
             points.push_back({is_landing ? -k : gap, q});
           }
+      }
       std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       std::vector<PageBox> candidates;
       for (const auto& p : points) candidates.push_back(boxAt(p.second));
-      const auto& bb = feat.drawn.bbox();
-      const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
       if (is_landing) {
         // A small landing area is labelled beside it (with a leader) rather than over the final approach.
         const double cx = f.px(c.x()) - width / 2, cy = f.py(c.y()) - height / 2;
@@ -209,6 +262,11 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
       setColour(cr, {0.1, 0.1, 0.1});
       drawText(cr, b.x, b.y + size * 0.1, label, size, is_landing, Align::kCentre, width);
     }
+  if (unlabelled > 0) {
+    setColour(cr, {0.2, 0.2, 0.2});
+    drawTextLine(cr, f.x + f.w / 4, f.y + f.h - 22, std::to_string(unlabelled) + " no-fly features too small to label at this scale",
+                 13, false, f.w / 2, Align::kCentre);
+  }
   cairo_restore(cr);
 }
 

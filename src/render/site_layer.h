@@ -38,19 +38,33 @@ struct PageBox {
 /// to keep visible (the track) as possible.
 class LabelPlacer {
  public:
-  explicit LabelPlacer(const MapFrame& frame) : frame_(frame) {}
-  void avoid(double x, double y) { points_.push_back({x, y}); }
-  void occupy(const PageBox& b) { boxes_.push_back(b); }
+  explicit LabelPlacer(const MapFrame& frame);
+  void avoid(double x, double y);
+  void occupy(const PageBox& b);
   /// The best candidate (earlier ones win ties), which is then occupied.
   PageBox place(const std::vector<PageBox>& candidates);
 
  private:
+  // A uniform grid of kCell-pixel cells over the map: each query looks only
+  // at the cells a candidate covers, so placing labels stays linear in the
+  // number of marks (a 100k-vertex outline gives 100k of them). The page is
+  // small and bounded, which suits a grid better than a tree (CGAL's
+  // box_intersection_d works on whole batches, not one query at a time).
+  static constexpr double kCell = 32.0;
   struct Mark {
     double x, y;
   };
+  struct Cell {
+    std::vector<Mark> marks;
+    std::vector<size_t> boxes;  // indices into boxes_
+  };
+  bool cellRange(const PageBox& b, int& c0, int& c1, int& r0, int& r1) const;
   MapFrame frame_;
-  std::vector<Mark> points_;
+  int cols_, rows_;
+  std::vector<Cell> cells_;
   std::vector<PageBox> boxes_;
+  std::vector<size_t> seen_;  // per box: the query that last counted it
+  size_t query_ = 0;
 };
 
 /// "SFC-1500 ft (457 m)", "above 1000 ft (305 m)", "all altitudes".

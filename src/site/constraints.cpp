@@ -15,12 +15,54 @@ ConstraintSet::ConstraintSet(const Site& site) : site_(site) {
     else
       landing_.push_back(&f);
   }
+  buildGrid();
+}
+
+void ConstraintSet::buildGrid() {
+  if (volumes_.empty()) return;
+  CGAL::Bbox_2 all = volumes_.front().feature->area.bbox();
+  for (const auto& v : volumes_) all += v.feature->area.bbox();
+  constexpr int kMaxSide = 256;
+  grid_.cell_m = std::max({10.0, (all.xmax() - all.xmin()) / kMaxSide, (all.ymax() - all.ymin()) / kMaxSide});
+  grid_.east0 = all.xmin();
+  grid_.north0 = all.ymin();
+  grid_.east1 = all.xmax();
+  grid_.north1 = all.ymax();
+  grid_.cols = std::min(kMaxSide, static_cast<int>((all.xmax() - all.xmin()) / grid_.cell_m) + 1);
+  grid_.rows = std::min(kMaxSide, static_cast<int>((all.ymax() - all.ymin()) / grid_.cell_m) + 1);
+  grid_.cells.assign(static_cast<size_t>(grid_.cols) * grid_.rows, {});
+  auto cell = [&](double v, double v0, int n) { return std::clamp(static_cast<int>((v - v0) / grid_.cell_m), 0, n - 1); };
+  for (unsigned i = 0; i < volumes_.size(); ++i) {
+    const CGAL::Bbox_2 b = volumes_[i].feature->area.bbox();
+    for (int r = cell(b.ymin(), grid_.north0, grid_.rows); r <= cell(b.ymax(), grid_.north0, grid_.rows); ++r)
+      for (int c = cell(b.xmin(), grid_.east0, grid_.cols); c <= cell(b.xmax(), grid_.east0, grid_.cols); ++c)
+        grid_.cells[static_cast<size_t>(r) * grid_.cols + c].push_back(i);
+  }
 }
 
 const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) const {
-  for (const auto& v : volumes_)
-    if (v.prism.intersectsSegment(a, b)) return v.feature;
-  return nullptr;
+  if (volumes_.empty()) return nullptr;
+  const double e_lo = std::min(a.east, b.east), e_hi = std::max(a.east, b.east);
+  const double n_lo = std::min(a.north, b.north), n_hi = std::max(a.north, b.north);
+  // Non-finite points (every volume reports them as a hit) and long segments scan every volume.
+  const double span = std::max(e_hi - e_lo, n_hi - n_lo);
+  if (!std::isfinite(e_lo + e_hi + n_lo + n_hi) || span > 3 * grid_.cell_m) {
+    for (const auto& v : volumes_)
+      if (v.prism.intersectsSegment(a, b)) return v.feature;
+    return nullptr;
+  }
+  if (e_lo > grid_.east1 || e_hi < grid_.east0 || n_lo > grid_.north1 || n_hi < grid_.north0) return nullptr;
+  // Cells as the footprints were entered: clamped to the grid.
+  auto cell = [&](double v, double v0, int n) { return std::clamp(static_cast<int>((v - v0) / grid_.cell_m), 0, n - 1); };
+  // The lowest-index volume hit, as a scan in map order would find.
+  unsigned best = static_cast<unsigned>(volumes_.size());
+  for (int r = cell(n_lo, grid_.north0, grid_.rows); r <= cell(n_hi, grid_.north0, grid_.rows); ++r)
+    for (int c = cell(e_lo, grid_.east0, grid_.cols); c <= cell(e_hi, grid_.east0, grid_.cols); ++c)
+      for (unsigned i : grid_.cells[static_cast<size_t>(r) * grid_.cols + c]) {
+        if (i >= best) break;  // ascending: nothing lower is left in this cell
+        if (volumes_[i].prism.intersectsSegment(a, b)) best = i;
+      }
+  return best < volumes_.size() ? volumes_[best].feature : nullptr;
 }
 
 bool ConstraintSet::insideWorkspace(const Point3& p) const {

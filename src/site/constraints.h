@@ -41,9 +41,20 @@ class ConstraintSet {
     PrismVolume prism;
     const SiteFeature* feature;
   };
+  // A uniform grid over the volumes' footprints (bounding boxes): a segment
+  // is tested only against the volumes that share a grid cell with its own
+  // bounding box. The planner's segments are a few metres long, so a query
+  // looks at one to four cells however many volumes the map has.
+  struct VolumeGrid {
+    double east0 = 0, north0 = 0, east1 = 0, north1 = 0, cell_m = 1;  // the footprints' union box
+    int cols = 0, rows = 0;
+    std::vector<std::vector<unsigned>> cells;  // volume indices, ascending
+  };
+  void buildGrid();
   const Site& site_;
   std::vector<Volume> volumes_;
   std::vector<const SiteFeature*> landing_;
+  VolumeGrid grid_;
 };
 
 }  // namespace dzbrief
