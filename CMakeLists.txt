@@ -62,6 +62,7 @@ add_library(dzbrief_lib STATIC
   src/cli/brief_command.cpp
   src/cli/site_command.cpp
   src/cli/bench_command.cpp
+  src/studies/map_scaling.cpp
   src/cli/compare_command.cpp
   src/cli/forecast_command.cpp
 )

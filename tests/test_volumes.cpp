@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "site/site_map.h"
 #include "site/volumes.h"
@@ -126,4 +127,59 @@ TEST(Buffer, GrowsTheAreaByTheDistance) {
   EXPECT_FALSE(b.contains(152, 0));
   EXPECT_FALSE(b.contains(137, 137));   // 52 m from the corner
   EXPECT_GT(b.area_m2(), a.area_m2());
+}
+
+// #20: an outline of many vertices is answered through an edge grid; every
+// answer must equal CGAL's own predicates on the whole outline: random points
+// and segments, points on the outline's vertices, on the grid's cell sides and
+// inside a hole.
+TEST(Area, ManyVertexOutlinesAnswerAsCgalDoes) {
+  Polygon2 wavy;
+  for (int i = 0; i < 4000; ++i) {
+    const double a = 2 * M_PI * i / 4000, r = 250 + 30 * std::sin(50 * a);
+    wavy.push_back(Point2(r * std::cos(a), r * std::sin(a)));
+  }
+  PolygonWithHoles2 part(wavy);
+  Polygon2 hole = square(0, 0, 40);
+  hole.reverse_orientation();
+  part.add_hole(hole);
+  const Area area({part});
+  auto exactContains = [&](const Point2& p) {
+    if (part.outer_boundary().bounded_side(p) == CGAL::ON_UNBOUNDED_SIDE) return false;
+    return hole.bounded_side(p) != CGAL::ON_BOUNDED_SIDE;
+  };
+  auto exactIntersects = [&](const Point2& a, const Point2& b) {
+    if (exactContains(a) || exactContains(b)) return true;
+    const Segment2 s(a, b);
+    for (auto e = part.outer_boundary().edges_begin(); e != part.outer_boundary().edges_end(); ++e)
+      if (CGAL::do_intersect(s, *e)) return true;
+    for (auto e = hole.edges_begin(); e != hole.edges_end(); ++e)
+      if (CGAL::do_intersect(s, *e)) return true;
+    return false;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pos(-300, 300), step(-6, 6), long_step(-60, 60);
+  size_t inside = 0, crossing = 0;
+  for (int k = 0; k < 24000; ++k) {
+    const Point2 p(pos(rng), pos(rng));
+    const Point2 q = k < 20000 ? Point2(p.x() + step(rng), p.y() + step(rng)) : Point2(p.x() + long_step(rng), p.y() + long_step(rng));
+    const bool in = exactContains(p);
+    EXPECT_EQ(area.contains(p.y(), p.x()), in) << p;
+    inside += in;
+    const bool hit = exactIntersects(p, q);
+    EXPECT_EQ(area.intersects(p, q), hit) << p << " -> " << q;
+    crossing += hit && !in && !exactContains(q);
+  }
+  for (size_t i = 0; i < wavy.size(); i += 97)
+    EXPECT_TRUE(area.contains(wavy[i].y(), wavy[i].x())) << i << " " << wavy[i] << " exact " << exactContains(wavy[i]);
+  const CGAL::Bbox_2 b = area.bbox();
+  const double cell = std::max(b.xmax() - b.xmin(), b.ymax() - b.ymin()) / 64;  // sqrt(4004 edges) -> 64 cells
+  for (int i = 0; i <= 64; ++i) {  // on the grid's lines
+    const Point2 p(b.xmin() + i * cell, b.ymin() + 37 * cell);
+    EXPECT_EQ(area.contains(p.y(), p.x()), exactContains(p)) << p;
+  }
+  EXPECT_FALSE(area.contains(0, 0));  // in the hole
+  EXPECT_TRUE(area.contains(0, 40));  // on the hole's rim
+  EXPECT_GT(inside, 5000u);
+  EXPECT_GT(crossing, 20u);
 }

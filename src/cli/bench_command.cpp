@@ -1,6 +1,8 @@
 // dzbrief bench: the paper's analyses (Sec. V) for each method side by side,
 // in one run, so that the figures compare like with like on a noisy machine.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "core/diagnostics.h"
 #include "core/file_io.h"
 #include "core/output_folder.h"
+#include "studies/map_scaling.h"
 #include "core/units.h"
 #include "planner/landing_planner.h"
 #include "render/canvas.h"
@@ -39,6 +42,11 @@ options:
   --skip-sensitivity    runtime analysis only
   --threads N           parallel searches per plan, for every method
                         (default: the CPU count; see dzbrief plan --help)
+  --maps                instead: how the work grows with the map. Site check,
+                        render and plan (seed 1, 2000 iterations) on the
+                        sample's map, on a 100,000-vertex outline and on
+                        22,500 small volumes, with ratios to the sample
+                        -> DIR/maps.csv
 Micro-benchmarks (propagation, collision checks, nearest neighbours) are the
 Google Benchmark binary build/bench/dzbrief_micro.
 )";
@@ -177,17 +185,48 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
   });
 }
 
+int mapScalingBench(const std::string& sample_site, const std::string& out) {
+  OutputFolder folder(out, "bench");
+  std::string scratch = (std::filesystem::temp_directory_path() / "dzbrief-maps-XXXXXX").string();
+  if (!::mkdtemp(scratch.data())) throw EnvironmentError("bench --maps: cannot make a scratch folder");
+  std::vector<MapScalingRow> rows;
+  try {
+    rows = runMapScaling(sample_site, scratch);
+  } catch (...) {
+    std::filesystem::remove_all(scratch);
+    throw;
+  }
+  std::filesystem::remove_all(scratch);
+  const MapScalingRow& base = rows.front();
+  std::string csv = "map,features,vertices,check_s,render_s,plan_s,verified\n";
+  std::printf("map scaling (wall-clock; ratios to the %s map, same run)\n", base.map.c_str());
+  std::printf("%-22s %9s %9s %9s %7s %9s %7s %9s %7s %s\n", "map", "features", "vertices", "check s", "ratio", "render s",
+              "ratio", "plan s", "ratio", "plan");
+  for (const auto& r : rows) {
+    std::printf("%-22s %9zu %9zu %9.3f %6.1fx %9.3f %6.1fx %9.3f %6.1fx %s\n", r.map.c_str(), r.features, r.vertices,
+                r.check_s, r.check_s / base.check_s, r.render_s, r.render_s / base.render_s, r.plan_s,
+                r.plan_s / base.plan_s, r.verified ? "verified" : "NO SAFE PLAN");
+    char row[256];
+    std::snprintf(row, sizeof row, "%s,%zu,%zu,%.4f,%.4f,%.4f,%d\n", r.map.c_str(), r.features, r.vertices, r.check_s,
+                  r.render_s, r.plan_s, r.verified ? 1 : 0);
+    csv += row;
+  }
+  folder.commit({{"maps.csv", csv}});
+  return kExitOk;
+}
+
 }  // namespace
 
 int benchCommand(const std::vector<std::string>& argv) {
   Args args(argv, {{"site"}, {"out"}, {"methods"}, {"budgets"}, {"runs"}, {"sensitivity-time"},
-                   {"skip-sensitivity", false}, {"threads"}, {"help", false}});
+                   {"skip-sensitivity", false}, {"threads"}, {"maps", false}, {"help", false}});
   if (args.has("help")) {
     std::fputs(kBenchHelp, stdout);
     return kExitOk;
   }
   auto out = args.get("out");
   if (!out) throw InputError("bench: --out DIR is required (see dzbrief bench --help)");
+  if (args.has("maps")) return mapScalingBench(args.get("site").value_or("sites/paper-sample.json"), *out);
   auto site = loadSiteOrThrow(args.get("site").value_or("sites/paper-sample.json"));
   std::vector<std::string> methods = splitList("methods", args.get("methods").value_or("sst,sst-smooth"));
   for (const auto& m : methods)

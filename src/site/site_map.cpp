@@ -2,6 +2,7 @@
 
 #include <cpl_error.h>
 #include <cpl_string.h>
+#include <cpl_vsi.h>
 #include <gdal.h>
 #include <ogr_api.h>
 #include <ogr_feature.h>
@@ -12,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -152,12 +155,39 @@ bool convertPolygon(const OGRPolygon& poly, std::vector<PolygonWithHoles2>& out,
   return true;
 }
 
-struct GdalQuiet {
-  GdalQuiet() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
+// Collects GDAL's messages instead of printing them. The first is the real
+// reason ("GeoJSON object too complex"); the last is often only "not
+// recognized as a supported file format".
+struct GdalMessages {
+  std::vector<std::string> messages;
+  GdalMessages() {
+    CPLPushErrorHandlerEx(collect, this);
     CPLErrorReset();
   }
-  ~GdalQuiet() { CPLPopErrorHandler(); }
+  ~GdalMessages() { CPLPopErrorHandler(); }
+  static void CPL_STDCALL collect(CPLErr level, CPLErrorNum, const char* message) {
+    if (level < CE_Failure) return;
+    auto* self = static_cast<GdalMessages*>(CPLGetErrorHandlerUserData());
+    if (message && *message) self->messages.push_back(message);
+  }
+  std::string reason() const {
+    std::string out;
+    for (const auto& m : messages)
+      if (out.find(m) == std::string::npos) out += (out.empty() ? "" : "; ") + m;
+    return out;
+  }
+};
+
+// The bytes already read (a regular file, size-capped), given to GDAL in
+// memory: GDAL then parses exactly what was checked.
+struct InMemoryFile {
+  std::string name;
+  InMemoryFile(const std::string& path, std::string& bytes)
+      : name("/vsimem/dzbrief/" + std::to_string(reinterpret_cast<std::uintptr_t>(&bytes)) + "/" +
+             std::filesystem::path(path).filename().string()) {
+    VSIFCloseL(VSIFileFromMemBuffer(name.c_str(), reinterpret_cast<GByte*>(bytes.data()), bytes.size(), FALSE));
+  }
+  ~InMemoryFile() { VSIUnlink(name.c_str()); }
 };
 
 }  // namespace
@@ -189,11 +219,12 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     diags.append(local);
     return map;
   }
-  GdalQuiet quiet;
+  GdalMessages gdal;
+  InMemoryFile memory(path, text);
   const char* drivers[] = {"GeoJSON", nullptr};
-  GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
+  GDALDatasetUniquePtr ds(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
   if (!ds) {
-    std::string why = CPLGetLastErrorMsg();
+    std::string why = gdal.reason();
     local.error("not a readable GeoJSON FeatureCollection" + (why.empty() ? std::string() : ": " + why));
     diags.append(local);
     return map;

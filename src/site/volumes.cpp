@@ -31,12 +31,75 @@ Area::Area(std::vector<PolygonWithHoles2> parts) : parts_(std::move(parts)) {
     addRing(part.outer_boundary());
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) addRing(*h);
   }
+  if (edges_.size() >= kGridFromEdges) buildGrid();
+}
+
+int Area::EdgeGrid::col(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, cols - 1); }
+int Area::EdgeGrid::row(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, rows - 1); }
+
+void Area::buildGrid() {
+  const double w = bbox_.xmax() - bbox_.xmin(), h = bbox_.ymax() - bbox_.ymin();
+  const int side = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(edges_.size())))), 8, 256);
+  grid_.cell = std::max(w, h) / side;
+  if (!(grid_.cell > 0)) return;
+  grid_.x0 = bbox_.xmin();
+  grid_.y0 = bbox_.ymin();
+  grid_.cols = std::max(1, static_cast<int>(std::ceil(w / grid_.cell)));
+  grid_.rows = std::max(1, static_cast<int>(std::ceil(h / grid_.cell)));
+  const size_t n = static_cast<size_t>(grid_.cols) * grid_.rows;
+  grid_.edges.assign(n, {});
+  grid_.status.assign(n, 2);  // 2: empty, not yet classified
+  for (unsigned i = 0; i < edges_.size(); ++i) {
+    const CGAL::Bbox_2& b = edges_[i].box;
+    for (int r = grid_.row(b.ymin()); r <= grid_.row(b.ymax()); ++r)
+      for (int c = grid_.col(b.xmin()); c <= grid_.col(b.xmax()); ++c) {
+        grid_.edges[static_cast<size_t>(r) * grid_.cols + c].push_back(i);
+        grid_.status[static_cast<size_t>(r) * grid_.cols + c] = -1;
+      }
+  }
+  // Neighbouring empty cells are on the same side of every edge: no edge's
+  // box reaches into either, so no edge passes between their centres.
+  std::vector<size_t> stack;
+  for (size_t start = 0; start < n; ++start) {
+    if (grid_.status[start] != 2) continue;
+    const int c = static_cast<int>(start % grid_.cols), r = static_cast<int>(start / grid_.cols);
+    const signed char inside =
+        containsPointExactly(Point2(grid_.x0 + (c + 0.5) * grid_.cell, grid_.y0 + (r + 0.5) * grid_.cell)) ? 1 : 0;
+    grid_.status[start] = inside;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const size_t k = stack.back();
+      stack.pop_back();
+      const int kc = static_cast<int>(k % grid_.cols), kr = static_cast<int>(k / grid_.cols);
+      const int next[4][2] = {{kc - 1, kr}, {kc + 1, kr}, {kc, kr - 1}, {kc, kr + 1}};
+      for (const auto& [nc, nr] : next) {
+        if (nc < 0 || nr < 0 || nc >= grid_.cols || nr >= grid_.rows) continue;
+        const size_t m = static_cast<size_t>(nr) * grid_.cols + nc;
+        if (grid_.status[m] != 2) continue;
+        grid_.status[m] = inside;
+        stack.push_back(m);
+      }
+    }
+  }
 }
 
 bool Area::containsPoint(const Point2& p) const {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
   if (p.x() < bbox_.xmin() || p.x() > bbox_.xmax() || p.y() < bbox_.ymin() || p.y() > bbox_.ymax())
     return false;
+  if (grid_.cols > 0) {
+    const signed char known = grid_.status[static_cast<size_t>(grid_.row(p.y())) * grid_.cols + grid_.col(p.x())];
+    // A point exactly on a cell's side may belong to the cell beside it: only a
+    // point strictly inside an empty cell takes the cell's side.
+    const double fx = (p.x() - grid_.x0) / grid_.cell, fy = (p.y() - grid_.y0) / grid_.cell;
+    const bool interior = fx - std::floor(fx) > 1e-9 && std::ceil(fx) - fx > 1e-9 && fy - std::floor(fy) > 1e-9 &&
+                          std::ceil(fy) - fy > 1e-9;
+    if (known >= 0 && interior) return known == 1;
+  }
+  return containsPointExactly(p);
+}
+
+bool Area::containsPointExactly(const Point2& p) const {
   for (const auto& part : parts_) {
     bool in_outer = false;
     switch (part.outer_boundary().bounded_side(p)) {
@@ -74,10 +137,16 @@ bool Area::intersects(const Point2& a, const Point2& b) const {
   // otherwise it lies wholly outside or wholly inside one hole.
   if (containsPoint(a) || containsPoint(b)) return true;
   Segment2 s(a, b);
-  for (const auto& e : edges_) {
-    if (!boxesOverlap(box, e.box)) continue;
-    if (CGAL::do_intersect(s, Segment2(e.a, e.b))) return true;
+  auto crosses = [&](const Edge& e) { return boxesOverlap(box, e.box) && CGAL::do_intersect(s, Segment2(e.a, e.b)); };
+  if (grid_.cols > 0) {  // only the edges whose cells the segment's box covers
+    for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
+      for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
+        for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])
+          if (crosses(edges_[i])) return true;
+    return false;
   }
+  for (const auto& e : edges_)
+    if (crosses(e)) return true;
   return false;
 }
 

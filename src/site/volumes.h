@@ -54,11 +54,28 @@ class Area {
     Point2 a, b;
     CGAL::Bbox_2 box;
   };
+  // A uniform grid of edges over the bounding box, for outlines of many
+  // vertices. A cell that no edge's box touches lies wholly inside or wholly
+  // outside; such cells are classified by flood fill, with one exact query per
+  // connected region. Queries elsewhere use the exact tests on the cell's edges
+  // (segments) or on the whole outline (points), so every answer stays exact.
+  struct EdgeGrid {
+    double x0 = 0, y0 = 0, cell = 1;
+    int cols = 0, rows = 0;
+    std::vector<std::vector<unsigned>> edges;  // per cell
+    std::vector<signed char> status;           // per cell: -1 has edges, 0 outside, 1 inside
+    int col(double x) const;
+    int row(double y) const;
+  };
+  static constexpr size_t kGridFromEdges = 64;
+  void buildGrid();
   bool containsPoint(const Point2& p) const;
+  bool containsPointExactly(const Point2& p) const;
 
   std::vector<PolygonWithHoles2> parts_;
   std::vector<Edge> edges_;  // every outer and hole edge
   CGAL::Bbox_2 bbox_;
+  EdgeGrid grid_;  // empty (cols == 0) for small outlines
 };
 
 /// An Area extruded over an AltitudeBand.
