@@ -300,3 +300,54 @@ TEST(ConstraintIndex, AgreesWithAScanOfEveryVolume) {
   expectSame({nan, 0, 100}, {0, 0, 100});
   EXPECT_GT(hits, 100u);  // the test exercised hits, not only misses
 }
+
+// #20: edges are straight in longitude/latitude (RFC 7946). A 10 km east-west
+// edge at 39 N bows about 1.6 m away from its chord in the site frame; after
+// densification the projected no-fly area contains every point of the
+// lon/lat edge, and a landing area's margin covers the chords' last millimetres.
+TEST(SiteGeometry, LongEdgesFollowTheMapNotTheChord) {
+  ScratchDir dir;
+  const double lat0 = 39.0, lon0 = -105.0;
+  const double dlon = 10000.0 / (111320.0 * std::cos(degToRad(lat0)));  // about 10 km
+  auto box = [&](double south, double north) {
+    std::ostringstream o;
+    o.precision(12);
+    o << "[[[" << lon0 - dlon / 2 << "," << south << "],[" << lon0 + dlon / 2 << "," << south << "],[" << lon0 + dlon / 2
+      << "," << north << "],[" << lon0 - dlon / 2 << "," << north << "],[" << lon0 - dlon / 2 << "," << south << "]]]";
+    return o.str();
+  };
+  const double south = lat0 + 0.004, north = lat0 + 0.006;  // a 10 km by 220 m strip, 450 m north of the origin
+  dir.write("map.geojson", collection({feature(R"("name": "LZ", "kind": "landing_area")", box(lat0 - 0.0005, lat0 + 0.0005)),
+                                       feature(R"("name": "Ridge", "kind": "no_fly")", box(south, north))}));
+  auto site = loadSiteOrThrow(dir.write("site.json", R"({"name": "Long edges", "map": "map.geojson", "time_zone": "UTC",
+      "origin": {"lat_deg": 39.0, "lon_deg": -105.0}, "opening": {"north_m": -800, "east_m": 0, "height_m": 1000, "heading_deg": 0},
+      "workspace": {"half_width_m": 6000, "ceiling_m": 1500}})"));
+  const SiteFeature& lz = site->map.features[0];
+  const SiteFeature& ridge = site->map.features[1];
+  EXPECT_GT(ridge.drawn.parts()[0].outer_boundary().size(), 4u);  // densified
+  EXPECT_LE(ridge.edge_deviation_m, kEdgeToleranceM);
+  EXPECT_GT(ridge.edge_deviation_m, 0.0);
+  // Without densification the southern edge's middle would lie ~1.6 m from its chord.
+  const LocalPoint west = site->frame->toLocal({south, lon0 - dlon / 2}), east = site->frame->toLocal({south, lon0 + dlon / 2});
+  const LocalPoint middle = site->frame->toLocal({south, lon0});
+  EXPECT_GT(std::abs(middle.north - (west.north + east.north) / 2), 1.0);
+  // Every point of the lon/lat edges, projected, is inside the no-fly area used for planning.
+  for (int i = 0; i <= 2000; ++i) {
+    const double lon = lon0 - dlon / 2 + dlon * i / 2000.0;
+    for (double lat : {south, north}) {
+      const LocalPoint p = site->frame->toLocal({lat, lon});
+      EXPECT_TRUE(ridge.area.contains(p.north, p.east)) << lat << "," << lon;
+    }
+  }
+  // A landing point just outside the true edge of the landing area is refused
+  // (the chords there lie up to edge_deviation_m further out), and one 2 cm
+  // inside it is accepted.
+  ConstraintSet constraints(*site);
+  for (int i = 1; i < 200; ++i) {
+    const double lon = lon0 - dlon / 2 + dlon * i / 200.0;
+    const LocalPoint edge = site->frame->toLocal({lat0 + 0.0005, lon});
+    EXPECT_GT(constraints.touchdownMiss(edge.north + 1e-4, edge.east), 0.0) << lon;
+    EXPECT_EQ(constraints.touchdownMiss(edge.north - 0.02, edge.east), 0.0) << lon;
+  }
+  EXPECT_LE(lz.edge_deviation_m, kEdgeToleranceM);
+}

@@ -143,9 +143,10 @@ double ConstraintSet::touchdownMiss(double north, double east) const {
   double best = std::numeric_limits<double>::infinity();
   for (const auto* f : landing_) {
     const bool inside = f->drawn.contains(north, east);
-    if (inside && !(margin > 0.0)) return 0.0;  // the common case needs no edge distances
+    const double need = margin + f->edge_deviation_m;  // the chords may lie just outside the mapped edge
+    if (inside && !(need > 0.0)) return 0.0;  // the common case needs no edge distances
     const double edge = nearestEdgePoint(f->drawn, Point2(east, north)).first;
-    best = std::min(best, inside ? std::max(0.0, margin - edge) : edge + margin);
+    best = std::min(best, inside ? std::max(0.0, need - edge) : edge + need);
   }
   return best;
 }

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -87,6 +88,70 @@ bool heightBound(OGRFeature& f, const std::string& stem, double& out_m, Diagnost
     return false;
   }
   return true;
+}
+
+// RFC 7946 edges are straight lines in longitude/latitude; in the site's
+// azimuthal frame they are slightly curved. Each edge is split in lon/lat,
+// by bisection, until the projected midpoint of every piece lies within
+// `tolerance` of its chord's midpoint (for a curve of one bend, that is the
+// largest gap between curve and chord). Returns the largest gap left.
+double densifyRing(OGRLinearRing& ring, OGRCoordinateTransformation& forward, double tolerance) {
+  struct Node {
+    double lon, lat, x, y;
+  };
+  auto project = [&](double lon, double lat) {
+    double x = lon, y = lat;
+    forward.Transform(1, &x, &y);
+    return Node{lon, lat, x, y};
+  };
+  double worst = 0.0;
+  std::vector<Node> out;
+  std::function<void(const Node&, const Node&, int)> split = [&](const Node& a, const Node& b, int depth) {
+    const Node m = project((a.lon + b.lon) / 2, (a.lat + b.lat) / 2);
+    const double gap = std::hypot(m.x - (a.x + b.x) / 2, m.y - (a.y + b.y) / 2);
+    if (gap <= tolerance || depth >= 24) {
+      worst = std::max(worst, gap);
+      out.push_back(b);
+      return;
+    }
+    split(a, m, depth + 1);
+    split(m, b, depth + 1);
+  };
+  const int n = ring.getNumPoints();
+  // A ring of fewer than 3 distinct points is left for the checks to call degenerate.
+  std::vector<std::pair<double, double>> distinct;
+  for (int i = 0; i < n && distinct.size() < 3; ++i)
+    if (std::find(distinct.begin(), distinct.end(), std::make_pair(ring.getX(i), ring.getY(i))) == distinct.end())
+      distinct.emplace_back(ring.getX(i), ring.getY(i));
+  if (distinct.size() < 3) return 0.0;
+  Node prev = project(ring.getX(0), ring.getY(0));
+  out.push_back(prev);
+  for (int i = 1; i < n; ++i) {
+    const Node next = project(ring.getX(i), ring.getY(i));
+    split(prev, next, 0);
+    prev = next;
+  }
+  if (out.size() == static_cast<size_t>(n)) return worst;  // nothing to add
+  ring.setNumPoints(static_cast<int>(out.size()), FALSE);
+  for (size_t i = 0; i < out.size(); ++i) ring.setPoint(static_cast<int>(i), out[i].lon, out[i].lat);
+  return worst;
+}
+
+double densifyPolygon(OGRPolygon& polygon, OGRCoordinateTransformation& forward, double tolerance) {
+  double worst = 0.0;
+  for (int r = 0; r <= polygon.getNumInteriorRings(); ++r) {
+    OGRLinearRing* ring = r == 0 ? polygon.getExteriorRing() : polygon.getInteriorRing(r - 1);
+    if (ring) worst = std::max(worst, densifyRing(*ring, forward, tolerance));
+  }
+  return worst;
+}
+
+// A Polygon or MultiPolygon, every ring.
+double densifyGeometry(OGRGeometry& geom, OGRCoordinateTransformation& forward, double tolerance) {
+  if (wkbFlatten(geom.getGeometryType()) == wkbPolygon) return densifyPolygon(*geom.toPolygon(), forward, tolerance);
+  double worst = 0.0;
+  for (auto* p : *geom.toMultiPolygon()) worst = std::max(worst, densifyPolygon(*p, forward, tolerance));
+  return worst;
 }
 
 // Converts an OGR ring (already in local east/north) to a CGAL polygon,
@@ -319,7 +384,8 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
         if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 ||
             env.MinY < -90 || env.MaxY > 90) {
           local.error("coordinates are not longitude/latitude in degrees", index, name);
-        } else if (projected->transform(&frame.forward()) != OGRERR_NONE) {
+        } else if ((feature.edge_deviation_m = densifyGeometry(*projected, frame.forward(), kEdgeToleranceM)) < 0 ||
+                   projected->transform(&frame.forward()) != OGRERR_NONE) {
           local.error("GDAL could not project the geometry into the site frame", index, name);
         } else if (type == wkbPolygon) {
           convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
@@ -333,7 +399,10 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     }
     if (hadError()) continue;
     feature.drawn = Area(parts);
-    feature.area = feature.buffer_m > 0 ? bufferArea(feature.drawn, feature.buffer_m) : feature.drawn;
+    // A no-fly area grows by what its chords may cut off (deviations below
+    // 0.1 mm, from short edges, are left: far below any map's precision).
+    const double grow = feature.kind == FeatureKind::kNoFly ? feature.buffer_m + (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0) : 0.0;
+    feature.area = grow > 0 ? bufferArea(feature.drawn, grow) : feature.drawn;
     map.features.push_back(std::move(feature));
   }
   if (index < 0) local.error("the FeatureCollection has no features");

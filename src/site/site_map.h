@@ -22,9 +22,17 @@ struct SiteFeature {
   std::string reason;   ///< text for the briefing
   std::string source;   ///< where the shape comes from (surveyed / estimated)
   double buffer_m = 0.0;  ///< lateral safety margin added around a no-fly area
+  /// How far the projected outline's chords may still stray from the map's
+  /// edges, which are straight in longitude/latitude (RFC 7946), after
+  /// densification (at most kEdgeToleranceM). A no-fly area is grown by it and
+  /// a landing area's touchdown margin includes it, so both err on the safe side.
+  double edge_deviation_m = 0.0;
   Area drawn;           ///< the polygon as mapped
   Area area;            ///< the polygon used for planning (drawn + buffer)
 };
+
+/// Map edges are split in longitude/latitude until each projected piece is within this of the true edge.
+constexpr double kEdgeToleranceM = 0.01;
 
 struct SiteMap {
   std::string path;
