@@ -273,3 +273,21 @@ TEST(RealDay, TextIsUtf8WithoutControlCharacters) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(json::parse(readAll(odd + "/out/summary.json"))["verified"].get<bool>());
 }
+
+// #20: the same brief gave different plans on machines with other core
+// counts (or --jobs), and briefing.pdf differed between identical runs.
+TEST(RealDay, TheSameBriefOnEveryMachine) {
+  ScratchDir a, b;
+  const std::string args = "brief --site " + kSample + " --wind-grid 0:90:90@5kt --iterations 1500 --date 2026-12-14 ";
+  CommandResult ra = runDzbrief(args + "--jobs 1 --out " + a.path());
+  CommandResult rb = runDzbrief(args + "--jobs 2 --out " + b.path());
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  for (const char* f : {"briefing.pdf", "wind-000-05kt.png", "wind-090-05kt.kml", "index.png"})
+    EXPECT_TRUE(readAll(a.file(f)) == readAll(b.file(f))) << f << " differs";
+  json sa = summaryOf(a), sb = summaryOf(b);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(sa["conditions"][i]["cost"], sb["conditions"][i]["cost"]);
+    EXPECT_EQ(sa["conditions"][i]["touchdown"], sb["conditions"][i]["touchdown"]);
+  }
+}

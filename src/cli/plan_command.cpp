@@ -166,11 +166,14 @@ namespace {
 const char* kPlanHelp = R"(usage: dzbrief plan --site SITE.json --out DIR [options]
 
 Plans a landing for one wind condition, verifies it densely (every 0.1 s
-against every constraint volume) and writes DIR/plan.csv, DIR/plan.geojson and
-DIR/summary.json. Without a verified plan only DIR/summary.json is written,
-with the reason.
+against every constraint volume) and writes DIR/plan.csv, DIR/plan.geojson,
+DIR/plan.kml, DIR/plan.gpx and DIR/summary.json. Without a verified plan
+only DIR/summary.json is written, with the reason. DIR may hold other files:
+plan removes only what an earlier plan wrote there.
 
 options (flags override the site file's defaults):
+  --site SITE.json         the site file (required)
+  --out DIR                the output folder (required; created if needed)
   --seed N                 random seed (default: the site's, else 1)
   --time SECONDS           planning budget in wall-clock seconds (default 5)
   --iterations N           planning budget in SST iterations (deterministic)
@@ -181,25 +184,38 @@ options (flags override the site file's defaults):
                            sst: the paper's plain SST (discrete bank angles)
   --wind-from DEG          wind direction, compass degrees it blows FROM
   --wind-speed VALUE       wind speed with a unit: 10kt, 5ms, 12mph, 20kmh
-  --winds FILE             wind that varies with height, from a file: a CSV
-                           with header alt_ft,from_deg,speed_kt (heights above
-                           the landing area), an Open-Meteo forecast (JSON;
-                           pick the hour with --hour H), a NOAA FB winds-aloft
-                           bulletin (with --station ID) or a METAR
+  --winds FILE             wind that varies with height, from a file; may be
+                           given twice (a METAR for the surface plus a source
+                           aloft): a CSV with header alt_ft,from_deg,speed_kt
+                           (heights above the landing area), an Open-Meteo
+                           forecast (JSON), a NOAA FB winds-aloft bulletin
+                           (with --station ID) or METAR reports
+  --forecast               download an Open-Meteo forecast for the site
+  --model NAME             its model (default: Open-Meteo's best match)
+  --forecast-url URL       its server (default: $DZBRIEF_OPEN_METEO_URL, else
+                           Open-Meteo's)
+  --station ID             the FB bulletin's station, e.g. ONT
+  --hour H                 the forecast for H:00 on --date (or the forecast's
+                           first day), in the site's time zone
+  --from T  --to T         forecast times from T to T (YYYY-MM-DDTHH:MM, the
+                           site's time zone); plan needs exactly one
+  --date YYYY-MM-DD        the day METAR and FB times (day of month only) fall
+                           near (default: today)
   --start N,E,H,HDG        opening point: metres north and east of the site
                            origin, metres above the landing area, heading deg
-  --threads N              independent searches run in parallel, each with
-                           the whole budget (search i uses seed + 100000 i);
-                           the cheapest verified plan wins (default: the CPU
-                           count)
+  --threads N              independent searches, each with the whole budget
+                           (search i uses seed + 100000 i); the cheapest
+                           verified plan wins (default 2, on every machine)
   --speed V                canopy airspeed, m/s
   --glide LD               canopy glide ratio
 
 exit status:
   0  a verified plan was written
   1  no safe plan was found (summary.json says why)
-  2  bad input: flags, site file, map (the message names the problem)
+  2  bad input: flags, site file, map, winds (the message names the problem;
+     nothing is written, and an earlier plan's files are removed)
   3  internal error
+  4  the machine: disk full, no permission, DIR in use by another run
 )";
 
 void printOutcome(const PlanInputs& in, const PlanOutcome& o) {
