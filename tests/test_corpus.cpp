@@ -135,3 +135,16 @@ TEST(Corpus, HugePolygon) {
   EXPECT_LE(WEXITSTATUS(raw), 1);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 120.0);
 }
+
+// #20: GDAL's own reason for a map it cannot read reaches the user, not only
+// "not a readable GeoJSON FeatureCollection".
+TEST(Corpus, GdalsReasonIsPassedOn) {
+  ScratchDir dir;
+  std::ofstream(dir.file("map.geojson")) << R"({"type": "FeatureCollection", "features": [{"type": "Feature",
+      "properties": {"name": "Deep", "kind": "no_fly"}, "geometry": {"type": "Polygon", "coordinates": )"
+                                         << std::string(20000, '[') << std::string(20000, ']') << "}}]}";
+  std::ofstream(dir.file("site.json"))
+      << R"({"name": "Deep", "map": "map.geojson", "time_zone": "UTC", "origin": {"lat_deg": 32.7767, "lon_deg": 35.0231},
+            "opening": {"north_m": -800, "east_m": 0, "height_m": 1000, "heading_deg": 0}})";
+  run({"site check " + dir.file("site.json"), 2, "Too many nested objects and/or arrays"});
+}

@@ -14,6 +14,7 @@
 #include "render/briefing_sheet.h"
 #include "render/canvas.h"
 #include "render/site_layer.h"
+#include "weather/wind_sources.h"
 #include "test_util.h"
 
 using namespace dzbrief;
@@ -202,4 +203,37 @@ TEST(Pdf, PagesBecomeOneReproducibleDocument) {
   EXPECT_NE(bytes.find("(wind-001)"), std::string::npos);  // the outline names each page
   EXPECT_NE(bytes.find("20261214120000"), std::string::npos);  // the briefing's date, not the clock's
   EXPECT_EQ(make(), bytes);
+}
+
+// #12: the winds box listed ONT's highest levels (37,747 ... 4,747 ft), left
+// out the only level inside the descent and called it "SURFACE WIND".
+TEST(WindBox, ListsTheDescentsLevelsLowestFirstAndNamesTheSurfaceOnlyWhenItIsOne) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  WindSourceOptions o;
+  o.field_elevation_m = site->field_elevation_m;
+  o.station = "ONT";
+  o.time_zone = site->time_zone;
+  auto fb = combineWinds({loadWinds(sourcePath("tests/data/winds/fb-winds-aloft.txt"), o)}, {"fb"});
+  PlanInputs in = PlanInputs::forSite(*site);
+  in.wind = fb[0].wind;
+  SheetContext ctx{"2026-12-12", "test", &fb[0], site->time_zone};
+  WindBoxText box = windBoxText(in, ctx);
+  EXPECT_EQ(box.title, "WIND AT 1747 ft (lowest level)");
+  ASSERT_EQ(box.rows.size(), 1u);  // 1747 ft AGL; the opening is at 3300 ft
+  EXPECT_NE(box.rows[0].find("1747 ft   532 m"), std::string::npos) << box.rows[0];
+  EXPECT_NE(box.rows[0].find("280\u00b0  12 kt  6.2 m/s"), std::string::npos) << box.rows[0];
+  bool above = false;
+  for (const auto& n : box.notes) above = above || n.find("8 levels above the opening not shown") != std::string::npos;
+  EXPECT_TRUE(above);
+  // With a METAR below it: a real surface wind, and the rows start at the ground.
+  o.reference_utc = *parseLocalDateTime("2026-12-12T20:00", "UTC");
+  auto both = combineWinds({loadWinds(sourcePath("tests/data/winds/metar.txt"), o),
+                            loadWinds(sourcePath("tests/data/winds/fb-winds-aloft.txt"), o)},
+                           {"metar", "fb"});
+  in.wind = both[0].wind;
+  ctx.wind = &both[0];
+  box = windBoxText(in, ctx);
+  EXPECT_EQ(box.title, "SURFACE WIND");
+  ASSERT_EQ(box.rows.size(), 2u);
+  EXPECT_NE(box.rows[0].find("     0 ft     0 m"), std::string::npos) << box.rows[0];
 }

@@ -100,28 +100,16 @@ std::vector<WindLevel> windRows(const PlanInputs& in) {
   return levels;
 }
 
-std::vector<std::string> windNotes(const PlanInputs& in, const SheetContext& ctx) {
-  std::vector<std::string> notes;
-  if (ctx.wind) notes = ctx.wind->warnings;
-  const size_t above = in.wind.levels().size() - in.wind.levelsBetween(0.0, in.start.h).size();
-  if (above > 0 && in.wind.levels().back().height_m > in.start.h)
-    notes.push_back(std::to_string(above) + " level" + (above == 1 ? "" : "s") +
-                    " above the opening not shown (the canopy does not fly there)");
-  return notes;
-}
-
-double windBoxHeight(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx) {
-  const size_t rows = windRows(in).size();
-  double h = 120 + (rows ? 30 + 22 * rows : 0);
-  for (const std::string& n : windNotes(in, ctx)) h += measureText(cr, n, 13, false, kWindBoxW - 28) + 4;
+double windBoxHeight(cairo_t* cr, const WindBoxText& text) {
+  double h = 120 + (text.rows.empty() ? 0 : 30 + 22 * text.rows.size());
+  for (const std::string& n : text.notes) h += measureText(cr, n, 13, false, kWindBoxW - 28) + 4;
   return h + 6;
 }
 
 void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, const MapFrame& f) {
-  WindVector w = in.wind.surface();
-  double x = f.x + 14, y = f.y + 14;
-  const std::vector<WindLevel> rows = windRows(in);
-  const double box_h = windBoxHeight(cr, in, ctx);
+  const WindVector w = in.wind.surface();
+  const WindBoxText text = windBoxText(in, ctx);
+  const double x = f.x + 14, y = f.y + 14, box_h = windBoxHeight(cr, text);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
   cairo_rectangle(cr, x, y, kWindBoxW, box_h);
   cairo_fill(cr);
@@ -130,30 +118,20 @@ void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, con
   cairo_rectangle(cr, x, y, kWindBoxW, box_h);
   cairo_stroke(cr);
   double row_y = y + 118;
-  if (!rows.empty()) {
+  if (!text.rows.empty()) {
     drawText(cr, x + 14, row_y, "Winds in the descent (height AGL)", 15, true);
     row_y += 24;
-    for (const WindLevel& l : rows) {
-      drawText(cr, x + 14, row_y, format("%6.0f ft %5.0f m", metresToFeet(l.height_m), l.height_m), 15);
-      drawText(cr, x + 190, row_y,
-               l.wind.speed() > kCalmWindMs
-                   ? format("%03.0f\u00b0 %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()), msToKnots(l.wind.speed()),
-                            l.wind.speed())
-                   : std::string("calm"),
-               15);
+    for (const std::string& row : text.rows) {
+      drawText(cr, x + 14, row_y, row, 15);
       row_y += 22;
     }
     row_y += 6;
   }
-  for (const std::string& n : windNotes(in, ctx)) {
+  for (const std::string& n : text.notes) {
     setColour(cr, {0.72, 0.05, 0.05});
     row_y += drawText(cr, x + 14, row_y, n, 13, false, Align::kLeft, kWindBoxW - 28) + 4;
   }
   setColour(cr, {0.1, 0.1, 0.1});
-  const bool surface = !ctx.wind || ctx.wind->surface_measured;
-  const std::string title =
-      surface ? (in.wind.isConstant() ? "WIND" : "SURFACE WIND")
-              : format("WIND AT %.0f ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
   const double gust = ctx.wind ? ctx.wind->spread.gust_ms : 0.0;
   double cx = x + 60, cy = y + 60;
   if (w.speed() > kCalmWindMs) {
@@ -168,7 +146,7 @@ void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, con
     cairo_line_to(cr, cx + dx * 20 + dy * 14, cy + dy * 20 - dx * 14);
     cairo_close_path(cr);
     cairo_fill(cr);
-    drawText(cr, x + 120, y + 12, title, 15, true);
+    drawText(cr, x + 120, y + 12, text.title, 15, true);
     drawText(cr, x + 120, y + 34, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
     std::string speed = format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed());
     if (gust > w.speed()) speed += format(", gusts %.0f kt", msToKnots(gust));
@@ -373,6 +351,24 @@ void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double 
 
 }  // namespace
 
+WindBoxText windBoxText(const PlanInputs& in, const SheetContext& ctx) {
+  WindBoxText out;
+  const bool surface = !ctx.wind || ctx.wind->surface_measured;
+  out.title = surface ? (in.wind.isConstant() ? "WIND" : "SURFACE WIND")
+                      : format("WIND AT %.0f ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
+  for (const WindLevel& l : windRows(in))
+    out.rows.push_back(format("%6.0f ft %5.0f m", metresToFeet(l.height_m), l.height_m) + "   " +
+                       (l.wind.speed() > kCalmWindMs ? format("%03.0f° %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()),
+                                                              msToKnots(l.wind.speed()), l.wind.speed())
+                                                     : std::string("calm")));
+  if (ctx.wind) out.notes = ctx.wind->warnings;
+  const size_t above = in.wind.levels().size() - in.wind.levelsBetween(0.0, in.start.h).size();
+  if (above > 0 && in.wind.levels().back().height_m > in.start.h)
+    out.notes.push_back(std::to_string(above) + " level" + (above == 1 ? "" : "s") +
+                        " above the opening not shown (the canopy does not fly there)");
+  return out;
+}
+
 std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& o) {
   const VerifiedPlan& p = o.plan;
   const CanopyParams& c = in.canopy;
@@ -436,7 +432,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   // Labels keep clear of the map furniture drawn over the map below.
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
-  placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, in, ctx)});
+  placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, windBoxText(in, ctx))});
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar
   placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});               // legend

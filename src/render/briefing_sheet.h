@@ -6,6 +6,7 @@
 #include <cairo.h>
 
 #include <string>
+#include <vector>
 
 #include "planner/landing_planner.h"
 #include "weather/wind_sources.h"
@@ -32,6 +33,16 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& out
 /// text from a file in them is escaped (exposed so that tests can parse them).
 std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& outcome);
 std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& outcome);
+
+/// What the sheet's wind box says: its title ("SURFACE WIND", or the lowest
+/// level when there is no surface wind), one row per level the descent
+/// passes through (lowest first, ft and m, kt and m/s) and its notes.
+struct WindBoxText {
+  std::string title;
+  std::vector<std::string> rows;
+  std::vector<std::string> notes;
+};
+WindBoxText windBoxText(const PlanInputs& in, const SheetContext& ctx);
 
 /// Where a point of the site lands on the sheet's map (for tests and overlays).
 void sheetMapPoint(const PlanInputs& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
