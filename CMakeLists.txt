@@ -53,6 +53,7 @@ add_library(dzbrief_lib STATIC
   src/planner/smoother.cpp
   src/planner/gates.cpp
   src/planner/landing_planner.cpp
+  src/verify/independent_check.cpp
   src/output/plan_files.cpp
   src/cli/args.cpp
   src/render/canvas.cpp
@@ -65,6 +66,7 @@ add_library(dzbrief_lib STATIC
   src/studies/map_scaling.cpp
   src/cli/compare_command.cpp
   src/cli/forecast_command.cpp
+  src/cli/verify_command.cpp
 )
 target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")

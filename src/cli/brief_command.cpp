@@ -169,6 +169,8 @@ int briefCommand(const std::vector<std::string>& argv) {
 
   std::vector<PlanInputs> inputs(winds.size(), base);
   std::vector<PlanOutcome> outcomes(winds.size());
+  std::vector<IndependentVerdict> independent(winds.size());
+  std::atomic<bool> disagreed{false};
   for (size_t i = 0; i < winds.size(); ++i) {
     inputs[i].wind = winds[i].wind;
     inputs[i].surface_spread = winds[i].spread;
@@ -181,6 +183,9 @@ int briefCommand(const std::vector<std::string>& argv) {
     for (size_t i; (i = next++) < winds.size();) {
       try {
         outcomes[i] = planLandingWithRetries(inputs[i], 2);  // a second seed if the first finds nothing
+        bool d = false;
+        independent[i] = checkIndependently(inputs[i], outcomes[i], d);
+        if (d) disagreed = true;
       } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
         outcomes[i] = PlanOutcome{};
         outcomes[i].reason = e.what();
@@ -202,7 +207,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   std::vector<SheetContext> contexts(winds.size());
   for (size_t i = 0; i < winds.size(); ++i)
     contexts[i] = {winds[i].valid_utc ? dateInZone(*winds[i].valid_utc, site->time_zone) : date, DZBRIEF_VERSION,
-                   &winds[i], site->time_zone};
+                   &winds[i], site->time_zone, &independent[i]};
   std::vector<std::pair<std::string, std::string>> files;
   PdfDocument pdf(842, 595, kSheetWidth, site->name + " landing patterns", contexts.front().date);
   nlohmann::json results = nlohmann::json::array();
@@ -216,7 +221,7 @@ int briefCommand(const std::vector<std::string>& argv) {
       files.emplace_back(names[i] + ".gpx", planGpx(outcomes[i].plan, *site, title));
     }
     pdf.addPage(draw, names[i]);
-    nlohmann::json r = planSummary(inputs[i], outcomes[i], winds[i]);
+    nlohmann::json r = planSummary(inputs[i], outcomes[i], winds[i], independent[i]);
     r.erase("schedule");
     r["condition"] = names[i];
     r["sheet"] = names[i] + ".png";
@@ -261,6 +266,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   folder.commit(std::move(files));
   std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", winds.size() - failed,
                winds.size(), wall, out->c_str());
+  if (disagreed) return kExitInternal;  // those conditions' sheets say NO SAFE PLAN, with both verdicts
   return failed == 0 ? kExitOk : kExitNoSafePlan;
 }
 

@@ -8,7 +8,8 @@
 
 #include "cli/args.h"
 #include "core/time.h"
-#include "planner/plan_types.h"
+#include "planner/landing_planner.h"
+#include "verify/independent_check.h"
 #include "weather/forecast_fetch.h"
 #include "weather/wind_sources.h"
 
@@ -38,11 +39,19 @@ WindCondition windConditionOfProfile(const WindProfile& wind, const std::string&
 /// --date as a calendar day; throws InputError on an impossible date.
 std::optional<UtcDay> dateFromFlags(const Args& args);
 
+/// Runs the independent check on a plan the planner verified. When the two
+/// disagree the plan is dropped (outcome.verified = false, with both verdicts
+/// in the reason) and `disagreed` is set, so that the command exits 3.
+IndependentVerdict checkIndependently(const PlanInputs& in, PlanOutcome& outcome, bool& disagreed);
+/// The rows of a verified plan, for the independent check.
+std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan);
+
 int planCommand(const std::vector<std::string>& argv);
 int briefCommand(const std::vector<std::string>& argv);
 int siteCommand(const std::vector<std::string>& argv);
 int benchCommand(const std::vector<std::string>& argv);
 int compareCommand(const std::vector<std::string>& argv);
 int forecastCommand(const std::vector<std::string>& argv);
+int verifyCommand(const std::vector<std::string>& argv);
 
 }  // namespace dzbrief

@@ -14,6 +14,7 @@
 #include "core/json_reader.h"
 #include "core/file_io.h"
 #include "core/output_folder.h"
+#include "output/plan_files.h"
 #include "core/units.h"
 #include "flysight/track.h"
 #include "planner/landing_planner.h"
@@ -131,6 +132,9 @@ int compareCommand(const std::vector<std::string>& argv) {
     }
   }
   in.settings.seed = best_seed;
+  bool disagreed = false;
+  const IndependentVerdict independent = checkIndependently(in, best, disagreed);
+  if (disagreed) return kExitInternal;
 
   std::vector<double> at_t, at_c, at_b;
   if (best.verified)
@@ -178,6 +182,7 @@ int compareCommand(const std::vector<std::string>& argv) {
       {"verified", best.verified},
   };
   if (!best.verified) summary["reason"] = best.reason;
+  if (best.verified) summary["independent_check"] = independentSummary(independent);
   const std::vector<std::string> dropped = track.droppedRowNotes();
   summary["dropped_rows"] = track.dropped_rows;
   summary["warnings"] = dropped;

@@ -25,6 +25,7 @@ commands:
   bench    the paper's runtime and sensitivity analyses, methods side by side
   compare  a FlySight canopy flight against the planner (cost and ROG)
   forecast download the day's Open-Meteo forecast for a site: dzbrief forecast --site S --out F
+  verify   put any trajectory through the independent safety check: dzbrief verify --site S --track plan.csv
 
 Run "dzbrief COMMAND --help" for a command's options.
 
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
     if (command == "bench") return benchCommand(args);
     if (command == "compare") return compareCommand(args);
     if (command == "forecast") return forecastCommand(args);
+    if (command == "verify") return verifyCommand(args);
     std::fprintf(stderr, "dzbrief: error: unknown command \"%s\" (see dzbrief --help)\n", command.c_str());
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -103,6 +103,28 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
   return selectValidTimes(std::move(winds), from, to, site.time_zone);
 }
 
+std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan) {
+  std::vector<TrackRow> rows;
+  for (const FlightSample& s : plan.samples)
+    rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+  return rows;
+}
+
+IndependentVerdict checkIndependently(const PlanInputs& in, PlanOutcome& outcome, bool& disagreed) {
+  IndependentVerdict v;
+  if (!outcome.verified) return v;
+  v = checkTrackIndependently(*in.site, in.canopy, in.wind, trackRowsOf(outcome.plan));
+  if (!v.verified) {
+    disagreed = true;
+    outcome.verified = false;
+    outcome.reason = "the planner's verifier passed this plan but the independent check did not: " +
+                     v.failure->describe() + ". The plan is withheld; please report this.";
+    std::fprintf(stderr, "dzbrief: internal error: the two safety checks disagree. Planner's verifier: verified. "
+                 "Independent check: %s\n", v.failure->describe().c_str());
+  }
+  return v;
+}
+
 WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source) {
   WindCondition c;
   c.wind = wind;
@@ -264,7 +286,10 @@ int planCommand(const std::vector<std::string>& argv) {
     for (const auto& w : wind.warnings) std::fprintf(stderr, "dzbrief: wind: %s\n", w.c_str());
   }
   PlanOutcome outcome = planLanding(in);
-  writePlanFiles(folder, in, outcome, wind);
+  bool disagreed = false;
+  const IndependentVerdict independent = checkIndependently(in, outcome, disagreed);
+  if (disagreed) return kExitInternal;  // nothing is written, and the folder's earlier plan is retracted
+  writePlanFiles(folder, in, outcome, wind, independent);
   printOutcome(in, outcome);
   return outcome.verified ? kExitOk : kExitNoSafePlan;
 }

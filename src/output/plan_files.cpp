@@ -117,7 +117,24 @@ json windSourceSummary(const WindCondition& w, const std::string& zone) {
   return s;
 }
 
-json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition& wind) {
+json independentSummary(const IndependentVerdict& v) {
+  json failure = nullptr;
+  if (v.failure)
+    failure = {{"rule", safetyRuleName(v.failure->rule)},
+               {"t_s", v.failure->t_s},
+               {"north_m", v.failure->north_m},
+               {"east_m", v.failure->east_m},
+               {"h_m", v.failure->h_m},
+               {"detail", v.failure->detail}};
+  return {{"verified", v.verified},
+          {"step_s", v.step_s},
+          {"failure", failure},
+          {"min_clearance_m", v.min_clearance_m},
+          {"max_track_deviation_m", v.max_track_deviation_m},
+          {"chord_bound_m", v.chord_bound_m}};
+}
+
+json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
   const Site& site = *in.site;
   WindVector surface = in.wind.surface();
   GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
@@ -207,6 +224,7 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition
     s["samples"] = p.samples.size();
     s["verification_step_s"] = kVerifyStep;
     s["max_chord_error_m"] = p.max_chord_error_m;
+    s["independent_check"] = independentSummary(independent);
     s["touchdown"] = {{"north_m", last.state.north},
                       {"east_m", last.state.east},
                       {"lat_deg", td.lat_deg},
@@ -224,8 +242,9 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition
   return s;
 }
 
-void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind) {
-  json summary = planSummary(in, outcome, wind);
+void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+                    const IndependentVerdict& independent) {
+  json summary = planSummary(in, outcome, wind, independent);
   std::vector<std::pair<std::string, std::string>> files;
   if (outcome.verified) {
     files.emplace_back("plan.csv", planCsv(outcome.plan, *in.site->frame, in.wind));

@@ -7,6 +7,7 @@
 
 #include "core/output_folder.h"
 #include "planner/landing_planner.h"
+#include "verify/independent_check.h"
 #include "weather/wind_sources.h"
 
 namespace dzbrief {
@@ -22,11 +23,16 @@ std::string planGpx(const VerifiedPlan& plan, const Site& site, const std::strin
 /// Where the wind came from: source, valid time (UTC and in the site's zone),
 /// gusts, variable direction and every warning about how it was read.
 nlohmann::json windSourceSummary(const WindCondition& wind, const std::string& time_zone);
-/// Result, figures and every input used, with the wind's source.
-nlohmann::json planSummary(const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind);
+/// The independent check's verdict, step, first failure and clearances.
+nlohmann::json independentSummary(const IndependentVerdict& verdict);
+/// Result, figures and every input used, with the wind's source and, for a
+/// verified plan, the independent check.
+nlohmann::json planSummary(const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+                           const IndependentVerdict& independent);
 
 /// Writes summary.json always, and plan.csv, plan.geojson, plan.kml and plan.gpx only for a
 /// verified plan (the folder's manifest removes those of an earlier run otherwise).
-void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind);
+void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+                    const IndependentVerdict& independent);
 
 }  // namespace dzbrief

@@ -478,6 +478,11 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
                                        " constraint volumes, the workspace and the final-approach rules"
                                  : "No plan on this sheet: nothing was verified";
   drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
+  if (o.verified && ctx.independent && ctx.independent->verified)
+    drawText(cr, kSheetWidth - 20, 1180,
+             format("and re-checked independently (RK4 every %.2f s, GEOS geometry; track within %.2f m of its re-flight)",
+                    ctx.independent->step_s, ctx.independent->max_track_deviation_m),
+             13, false, Align::kRight);
   bool estimated = false;
   for (const auto& feat : site.map.features) estimated = estimated || feat.source.rfind("estimated", 0) == 0;
   if (estimated) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "planner/landing_planner.h"
+#include "verify/independent_check.h"
 #include "weather/wind_sources.h"
 
 namespace dzbrief {
@@ -24,6 +25,8 @@ struct SheetContext {
   /// drawing. Null: the plan's own wind, with no source to name.
   const WindCondition* wind = nullptr;
   std::string time_zone = "UTC";  ///< the site's, for the valid time
+  /// The independent check's verdict for the footer; not owned. Null: not run.
+  const IndependentVerdict* independent = nullptr;
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

@@ -37,13 +37,23 @@ std::string height(double m) {
   return buf;
 }
 
+// Vertices closer than a fifth of a pixel to the last one drawn are skipped:
+// a 100,000-vertex outline then costs what its few thousand visible corners do.
 void tracePolygon(cairo_t* cr, const MapFrame& f, const Polygon2& p) {
+  constexpr double kMinStepPx = 0.2;
+  double last_x = 0, last_y = 0;
   bool first = true;
   for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) {
-    if (first)
-      cairo_move_to(cr, f.px(v->x()), f.py(v->y()));
-    else
-      cairo_line_to(cr, f.px(v->x()), f.py(v->y()));
+    const double x = f.px(v->x()), y = f.py(v->y());
+    if (first) {
+      cairo_move_to(cr, x, y);
+    } else if (std::abs(x - last_x) >= kMinStepPx || std::abs(y - last_y) >= kMinStepPx) {
+      cairo_line_to(cr, x, y);
+    } else {
+      continue;
+    }
+    last_x = x;
+    last_y = y;
     first = false;
   }
   cairo_close_path(cr);

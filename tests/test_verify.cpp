@@ -1,0 +1,192 @@
+// The independent check (src/verify): it accepts the planner's verified plans
+// and catches faults planted into copies of the planner's inputs and results,
+// each with its rule named. Plans are deterministic (seed + iterations).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/units.h"
+#include "output/plan_files.h"
+#include "planner/landing_planner.h"
+#include "site/constraints.h"
+#include "test_util.h"
+#include "verify/independent_check.h"
+
+using namespace dzbrief;
+using dzbrief::testing::readAll;
+using dzbrief::testing::runDzbrief;
+using dzbrief::testing::ScratchDir;
+using dzbrief::testing::sourcePath;
+
+namespace {
+
+struct Planned {
+  std::unique_ptr<Site> site;
+  PlanInputs in;
+  PlanOutcome outcome;
+  std::vector<TrackRow> rows;
+};
+
+Planned plan(const std::string& site_file, unsigned seed = 1) {
+  Planned p;
+  p.site = loadSiteOrThrow(sourcePath(site_file));
+  p.in = PlanInputs::forSite(*p.site);
+  p.in.settings.seed = seed;
+  p.in.settings.iterations = 2000;
+  p.in.settings.polish_evaluations = 800;
+  p.outcome = planLanding(p.in);
+  EXPECT_TRUE(p.outcome.verified) << p.outcome.reason;
+  for (const FlightSample& s : p.outcome.plan.samples)
+    p.rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+  return p;
+}
+
+IndependentVerdict check(const Planned& p, const std::vector<TrackRow>& rows) {
+  return checkTrackIndependently(*p.site, p.in.canopy, p.in.wind, rows);
+}
+
+}  // namespace
+
+TEST(IndependentCheck, AcceptsThePlannersVerifiedPlans) {
+  for (const char* site : {"sites/paper-sample.json", "sites/elsinore.json", "sites/prairie-strip.json"}) {
+    Planned p = plan(site);
+    IndependentVerdict v = check(p, p.rows);
+    EXPECT_TRUE(v.verified) << site << ": " << (v.failure ? v.failure->describe() : "");
+    EXPECT_LT(v.max_track_deviation_m, 0.1) << site;  // RK4 at 0.02 s against the closed form
+    EXPECT_FALSE(v.min_clearance_m.empty()) << site;
+    for (const auto& [volume, metres] : v.min_clearance_m) EXPECT_GE(metres, 0.0) << volume;
+  }
+}
+
+TEST(IndependentCheck, CatchesAFlippedBankSign) {
+  Planned p = plan("sites/paper-sample.json");
+  std::vector<TrackRow> rows = p.rows;
+  for (auto& r : rows) r.bank = -r.bank;
+  IndependentVerdict v = check(p, rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kModel) << v.failure->describe();
+}
+
+TEST(IndependentCheck, CatchesAWindDriftOfTheWrongSign) {
+  Planned p = plan("sites/paper-sample.json");  // wind from 045 at 4.2 m/s
+  const WindVector w = p.in.wind.surface();
+  ASSERT_GT(w.speed(), 1.0);
+  IndependentVerdict v = checkTrackIndependently(*p.site, p.in.canopy, WindProfile(WindVector{-w.north, -w.east}), p.rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kModel) << v.failure->describe();
+}
+
+TEST(IndependentCheck, CatchesAHeadingOffBy11DegreesBelowTheFinalHeight) {
+  Planned p = plan("sites/paper-sample.json");
+  std::vector<TrackRow> rows = p.rows;
+  for (auto& r : rows)
+    if (r.h < p.site->final_approach.final_m) r.heading = wrapPi(r.heading + degToRad(11));
+  IndependentVerdict v = check(p, rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kFinalHeading) << v.failure->describe();
+}
+
+TEST(IndependentCheck, CatchesATouchdownMoved1mInsideTheMargin) {
+  Planned p = plan("sites/elsinore.json");  // 10 m touchdown margin
+  ConstraintSet constraints(*p.site);
+  const TrackRow& td = p.rows.back();
+  // Move the whole track (the model cannot tell a translation) so that the
+  // touchdown lies 1 m closer to the edge than the margin allows.
+  ASSERT_EQ(constraints.touchdownMiss(td.north, td.east), 0.0);
+  double lo = 0, hi = 200;  // distance moved south-west, by bisection, until the miss is 1 m
+  for (int k = 0; k < 60; ++k) {
+    const double mid = (lo + hi) / 2;
+    (constraints.touchdownMiss(td.north - mid * 0.6, td.east - mid * 0.8) < 1.0 ? lo : hi) = mid;
+  }
+  std::vector<TrackRow> rows = p.rows;
+  for (auto& r : rows) {
+    r.north -= hi * 0.6;
+    r.east -= hi * 0.8;
+  }
+  ASSERT_NEAR(constraints.touchdownMiss(rows.back().north, rows.back().east), 1.0, 0.01);
+  IndependentVerdict v = check(p, rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_TRUE(v.failure->rule == SafetyRule::kTouchdown || v.failure->rule == SafetyRule::kVolume) << v.failure->describe();
+  // The last tenth of a second alone, away from the volumes: the touchdown rule itself.
+  IndependentVerdict end = check(p, std::vector<TrackRow>(rows.end() - 2, rows.end()));
+  ASSERT_FALSE(end.verified);
+  EXPECT_EQ(end.failure->rule, SafetyRule::kTouchdown) << end.failure->describe();
+}
+
+TEST(IndependentCheck, CatchesABandShiftedBy1m) {
+  // The plan grazes its constraints; against a site whose volume is 1 m
+  // bigger (band and outline) it must fail, on that volume.
+  Planned p = plan("sites/paper-sample.json");
+  IndependentVerdict ok = check(p, p.rows);
+  ASSERT_TRUE(ok.verified);
+  Site& site = *p.site;
+  for (auto& f : site.map.features)
+    if (f.kind == FeatureKind::kNoFly) {
+      f.band.floor_m -= 1.0;
+      f.band.ceiling_m += 1.0;
+      f.area = bufferArea(f.area, 1.0);
+    }
+  IndependentVerdict v = check(p, p.rows);
+  ASSERT_FALSE(v.verified) << "clearance was " << ok.min_clearance_m.begin()->second << " m";
+  EXPECT_EQ(v.failure->rule, SafetyRule::kVolume) << v.failure->describe();
+}
+
+TEST(IndependentCheck, BadTracksAreMalformed) {
+  Planned p = plan("sites/paper-sample.json");
+  EXPECT_EQ(check(p, {}).failure->rule, SafetyRule::kMalformed);
+  std::vector<TrackRow> rows = p.rows;
+  rows[5].t = rows[4].t;
+  EXPECT_EQ(check(p, rows).failure->rule, SafetyRule::kMalformed);
+  rows = p.rows;
+  rows[9].h = std::nan("");
+  EXPECT_EQ(check(p, rows).failure->rule, SafetyRule::kMalformed);
+}
+
+// dzbrief verify on files: the tool's own plan passes; each planted fault, written to a file, fails with its rule.
+TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
+  ScratchDir dir;
+  const std::string site = sourcePath("sites/paper-sample.json");
+  ASSERT_EQ(runDzbrief("plan --site " + site + " --iterations 2000 --out " + dir.file("p")).status, 0);
+  const std::string csv = dir.file("p/plan.csv");
+  auto r = runDzbrief("verify --site " + site + " --track " + csv);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(": safe: every rule"), std::string::npos) << r.err;
+  // Plant faults by editing columns of the file.
+  auto edit = [&](const std::string& name, auto change) {
+    std::istringstream in(readAll(csv));
+    std::string header, line, out;
+    std::getline(in, header);
+    out = "t_s,north_m,east_m,h_m,heading_deg,bank_deg\n";  // the six columns a track needs
+    while (std::getline(in, line)) {
+      std::vector<double> v;
+      std::stringstream cells(line);
+      for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+      change(v);
+      v.resize(6);
+      for (size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + std::to_string(v[i]);
+      out += "\n";
+    }
+    return dir.write(name, out);
+  };
+  // Columns: t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,...
+  const std::string flipped = edit("flipped.csv", [](std::vector<double>& v) { v[5] = -v[5]; });
+  r = runDzbrief("verify --site " + site + " --track " + flipped);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("NOT SAFE: the track does not follow the canopy model (model) at"), std::string::npos) << r.err;
+  const std::string turned = edit("turned.csv", [](std::vector<double>& v) { if (v[3] < 100) v[4] += 11; });
+  r = runDzbrief("verify --site " + site + " --track " + turned);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("(final_heading)"), std::string::npos) << r.err;
+  // A wrong wind given on the command line.
+  r = runDzbrief("verify --site " + site + " --track " + csv + " --wind-from 225 --wind-speed 8kt");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("(model)"), std::string::npos) << r.err;
+  // Bad input: a missing column.
+  const std::string bare = dir.write("bare.csv", "t_s,north_m\n0,0\n1,1\n");
+  r = runDzbrief("verify --site " + site + " --track " + bare);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("the header has no \"east_m\" column"), std::string::npos) << r.err;
+}
