@@ -14,6 +14,7 @@
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
+#include "render/site_layer.h"
 #include "site/geo_frame.h"
 #include "weather/wind_sources.h"
 #include "test_util.h"
@@ -253,7 +254,19 @@ TEST(CliSite, RenderWritesAPng) {
   ScratchDir out;
   CommandResult r = runDzbrief("site render " + sourcePath("sites/elsinore.json") + " --out " + out.file("map.png"));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(readAll(out.file("map.png")).substr(1, 3), "PNG");
+  // A real picture of the site: 1600 x 1200, the background in the map's corner, green inside the landing area.
+  cairo_surface_t* png = cairo_image_surface_create_from_png(out.file("map.png").c_str());
+  ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(png), 1600);
+  EXPECT_EQ(cairo_image_surface_get_height(png), 1200);
+  auto site = dzbrief::loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  const dzbrief::MapFrame f = dzbrief::siteRenderFrame(*site, 1600, 1200);
+  const dzbrief::SiteFeature& lz = site->map.features[0];
+  const auto c = lz.drawn.centroid(), v = *lz.drawn.parts()[0].outer_boundary().vertices_begin();
+  const int x = static_cast<int>(f.px(c.x() + 0.7 * (v.x() - c.x()))), y = static_cast<int>(f.py(c.y() + 0.7 * (v.y() - c.y())));
+  const uint32_t px = reinterpret_cast<const uint32_t*>(cairo_image_surface_get_data(png) + y * cairo_image_surface_get_stride(png))[x];
+  EXPECT_GT((px >> 8) & 255, (px >> 16) & 255) << "green over red inside " << lz.name;
+  cairo_surface_destroy(png);
 }
 
 // Issue #8: a plan under a wind profile verifies, its wind columns match the

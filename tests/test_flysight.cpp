@@ -76,8 +76,13 @@ TEST(FlySight, RealFlySight1Track) {
   CanopyFlight f = analyseCanopyFlight(t, p);
   EXPECT_NEAR(f.landing_lat, 37.83432, 0.001);
   EXPECT_NEAR(f.landing_lon, -121.63462, 0.001);
-  EXPECT_GT(f.airspeed_ms, 12.0);
-  EXPECT_LT(f.airspeed_ms, 22.0);
+  // Golden estimates (least squares on this track; a wind of the wrong sign
+  // would come from 187 deg): wind from 007 deg at 0.73 m/s, airspeed 17.8 m/s, L/D 2.76.
+  EXPECT_NEAR(f.wind.speed(), 0.726, 0.02);
+  EXPECT_NEAR(std::abs(wrapPi(f.wind.fromRad() - degToRad(6.64))), 0.0, degToRad(2.0));
+  EXPECT_NEAR(f.airspeed_ms, 17.785, 0.02);
+  EXPECT_NEAR(f.glide_ratio, 2.759, 0.01);
+  EXPECT_TRUE(t.dropped_rows.empty());
   EXPECT_GT(f.cost.back(), 0.0);
 }
 

@@ -67,9 +67,10 @@ TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
 TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
   PlanOutcome o = planLanding(in_);  // default method: sst-smooth
   ASSERT_TRUE(o.verified) << o.reason;
-  // Golden figures for seed 1, 3000 iterations, 3000 polishing flights
-  // (deterministic); the paper's SST plans cost about 10.
-  EXPECT_LT(o.plan.cost, 1.0);
+  // Seed 1, 3000 iterations, 3000 polishing flights (deterministic): 0.386 in
+  // tests/golden/plans.txt with one search; a smoother even 4% worse fails here.
+  // The paper's SST plans cost about 10.
+  EXPECT_LT(o.plan.cost, 0.40);
   EXPECT_LT(o.plan.cost, 0.2 * o.sst_cost);
   // No jumps between discrete bank angles; only the hand-over to the law,
   // which the smoother aims to reach already on the final heading, may step.
@@ -109,6 +110,7 @@ TEST_F(PaperSample, ASeedGivesTheSamePlan) {
   }
   in_.settings.seed = 2;
   PlanOutcome c = planLanding(in_);
+  ASSERT_TRUE(c.verified) << c.reason;  // else a cost of 0 would differ trivially
   EXPECT_NE(a.plan.cost, c.plan.cost);
 }
 

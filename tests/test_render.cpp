@@ -155,11 +155,44 @@ TEST_F(Sheets, ANoSafePlanSheetSaysSoInRed) {
   EXPECT_LT(banner.g, 0.2);
 }
 
-TEST_F(Sheets, SiteRenderIsAReadableMap) {
-  Image img(renderSitePng(*site_, 800, 600));
-  EXPECT_EQ(img.width(), 800);
-  EXPECT_EQ(img.height(), 600);
-  EXPECT_GT(img.distinctColours(), 20u);
+// Pixels that mean something: each volume's colour inside it, the landing
+// area's inside it, the background outside, and the title drawn as text (the
+// same pixels as that string rendered alone).
+TEST(SiteRender, IsAReadableMap) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  Image img(renderSitePng(*site, 1600, 1200));
+  ASSERT_EQ(img.width(), 1600);
+  ASSERT_EQ(img.height(), 1200);
+  const MapFrame f = siteRenderFrame(*site, 1600, 1200);
+  auto colourAt = [&](const SiteFeature& feat, double t) {  // a point between the centroid and a vertex
+    const Point2 c = feat.drawn.centroid(), v = *feat.drawn.parts()[0].outer_boundary().vertices_begin();
+    return img.at(static_cast<int>(f.px(c.x() + t * (v.x() - c.x()))), static_cast<int>(f.py(c.y() + t * (v.y() - c.y()))));
+  };
+  for (const auto& feat : site->map.features) {
+    const Rgb c = colourAt(feat, 0.7);  // labels sit near the centroid
+    const Rgb want = feat.kind == FeatureKind::kLandingArea ? kLandingColour
+                     : feat.band.floor_m <= 0           ? kGroundVolumeColour
+                                                         : kAloftVolumeColour;
+    // Fills are translucent over the background: the dominant channel matches.
+    auto dominant = [](const Rgb& x) { return x.r >= x.g && x.r >= x.b ? 0 : x.g >= x.b ? 1 : 2; };
+    EXPECT_EQ(dominant(c), dominant(want)) << feat.name << ": " << c.r << "," << c.g << "," << c.b;
+  }
+  const Rgb bg = img.at(static_cast<int>(f.x + 3), static_cast<int>(f.y + f.h / 2));
+  EXPECT_NEAR(bg.r, 0.96, 0.02);
+  const std::string title = site->name + " - site map";
+  Image alone(renderPng(1600, 1200, [&](cairo_t* cr) {
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, 20, 14, title, 26, true);
+  }));
+  size_t inked = 0, same = 0;
+  for (int y = 10; y < 48; ++y)
+    for (int x = 0; x < 1600; ++x) {
+      const Rgb a = img.at(x, y), b = alone.at(x, y);
+      if (b.r < 0.5) ++inked;
+      same += std::abs(a.r - b.r) < 0.01 && std::abs(a.g - b.g) < 0.01;
+    }
+  EXPECT_GT(inked, 2000u);              // the title is there ...
+  EXPECT_EQ(same, size_t(38) * 1600);   // ... pixel for pixel as written
 }
 
 // Text from a site file reaches the sheet as written, never as markup:

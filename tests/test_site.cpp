@@ -174,9 +174,21 @@ TEST(Site, AValidSmallSiteLoadsWithHolesAndMultiPolygons) {
   std::string multi = feature(R"("name": "Twins", "kind": "no_fly")",
                               "[" + ring(-700, -700, -600, -600) + ", " + ring(-700, 600, -600, 700) + "]",
                               "MultiPolygon");
-  bool loaded = false;
-  std::string text = problems(siteJson(), collection({kLanding, holed, multi}), &loaded);
-  EXPECT_TRUE(loaded) << text;
+  ScratchDir dir;
+  dir.write("map.geojson", collection({kLanding, holed, multi}));
+  auto site = loadSiteOrThrow(dir.write("site.json", siteJson()));
+  ASSERT_EQ(site->map.features.size(), 3u);
+  const SiteFeature& ring_f = site->map.features[1];
+  ASSERT_EQ(ring_f.drawn.parts().size(), 1u);
+  EXPECT_EQ(ring_f.drawn.parts()[0].number_of_holes(), 1u);
+  EXPECT_TRUE(ring_f.area.contains(350, 350));   // in the ring
+  EXPECT_FALSE(ring_f.area.contains(500, 500));  // in its hole
+  EXPECT_NEAR(ring_f.band.ceiling_m, 304.8, 1e-9);
+  const SiteFeature& twins = site->map.features[2];
+  ASSERT_EQ(twins.drawn.parts().size(), 2u);
+  EXPECT_TRUE(twins.area.contains(-650, -650));
+  EXPECT_TRUE(twins.area.contains(-650, 650));
+  EXPECT_FALSE(twins.area.contains(-650, 0));  // between the two parts
 }
 
 TEST(SiteErrors, InvalidJson) { expectRejected("{\"name\": ", collection({kLanding}), "invalid JSON at byte"); }

@@ -323,16 +323,20 @@ void drawScaleBar(cairo_t* cr, const MapFrame& f, double x, double y) {
   drawText(cr, x, y + 10, "0", 11);
 }
 
+MapFrame siteRenderFrame(const Site& site, int width, int height) {
+  double ext[4];
+  siteExtent(site, ext);
+  return MapFrame::fit(20, 80, width - 40, height - 100, ext[0], ext[1], ext[2], ext[3]);
+}
+
 std::string renderSitePng(const Site& site, int width, int height) {
   return renderPng(width, height, [&](cairo_t* cr) {
-    double ext[4];
-    siteExtent(site, ext);
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, 20, 14, site.name + " - site map", 26, true);
     drawText(cr, 20, 50, "Heights above the landing area (field elevation " +
                              std::to_string(static_cast<int>(std::lround(metresToFeet(site.field_elevation_m)))) +
                              " ft MSL). Dashed: the lateral safety buffer the planner uses.", 15);
-    MapFrame f = MapFrame::fit(20, 80, width - 40, height - 100, ext[0], ext[1], ext[2], ext[3]);
+    const MapFrame f = siteRenderFrame(site, width, height);
     drawSiteLayer(cr, f, site);
     drawNorthArrow(cr, f.x + f.w - 50, f.y + 20, 50);
     drawScaleBar(cr, f, f.x + 30, f.y + f.h - 40);

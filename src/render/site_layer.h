@@ -85,6 +85,8 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, Lab
 void drawNorthArrow(cairo_t* cr, double x, double y, double size);
 void drawScaleBar(cairo_t* cr, const MapFrame& frame, double x, double y);
 
+/// Where `renderSitePng` puts the map on its page (for tests and overlays).
+MapFrame siteRenderFrame(const Site& site, int width, int height);
 /// `dzbrief site render`: the site on its own, as PNG bytes.
 std::string renderSitePng(const Site& site, int width = 1600, int height = 1200);
 
