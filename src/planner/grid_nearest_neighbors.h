@@ -4,6 +4,7 @@
 // radius queries (SST's selection and pruning) touch only nearby cells.
 
 #include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/Exception.h>
 
 #include <algorithm>
 #include <array>

@@ -1,0 +1,154 @@
+// Unit tests of pieces that decide correctness and determinism but had none:
+// the nearest-neighbour grid (against brute force), AtomicFileSet's failure
+// path, JsonObject, and the final-approach gates.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "core/diagnostics.h"
+#include "core/file_io.h"
+#include "core/json_reader.h"
+#include "core/units.h"
+#include "planner/flight_check.h"
+#include "planner/gates.h"
+#include "planner/grid_nearest_neighbors.h"
+#include "planner/plan_types.h"
+#include "site/constraints.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::ScratchDir;
+using dzbrief::testing::sourcePath;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Cloud {
+  std::vector<std::array<double, 3>> points;
+  double dist(int a, int b) const {
+    const auto &p = points[a], &q = points[b];
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+  }
+};
+
+}  // namespace
+
+TEST(GridNearestNeighbors, AgreesWithBruteForceIncludingTiesAndCellBoundaries) {
+  constexpr double kCell = 20.0;
+  Cloud cloud;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-300, 300);
+  for (int i = 0; i < 800; ++i) cloud.points.push_back({pos(rng), pos(rng), pos(rng) / 3});
+  for (int i = -3; i <= 3; ++i)  // exactly on cell boundaries, and duplicated (ties)
+    for (int k = 0; k < 2; ++k) cloud.points.push_back({i * kCell, -i * kCell, 2 * kCell});
+  const int queries_from = static_cast<int>(cloud.points.size());
+  for (int i = 0; i < 200; ++i) cloud.points.push_back({pos(rng), pos(rng), pos(rng) / 3});
+  cloud.points.push_back({0, 0, 2 * kCell});        // equidistant from boundary points
+  cloud.points.push_back({kCell / 2, 0, 2 * kCell});
+  GridNearestNeighbors<int> nn([&](const int& i) { return cloud.points[i]; }, kCell);
+  nn.setDistanceFunction([&](const int& a, const int& b) { return cloud.dist(a, b); });
+  for (int i = 0; i < queries_from; ++i) nn.add(i);
+  ASSERT_EQ(nn.size(), static_cast<size_t>(queries_from));
+  for (int q = queries_from; q < static_cast<int>(cloud.points.size()); ++q) {
+    std::vector<double> brute;
+    for (int i = 0; i < queries_from; ++i) brute.push_back(cloud.dist(q, i));
+    std::vector<double> sorted = brute;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_DOUBLE_EQ(cloud.dist(q, nn.nearest(q)), sorted[0]) << q;
+    std::vector<int> k;
+    nn.nearestK(q, 7, k);
+    ASSERT_EQ(k.size(), 7u);
+    for (size_t j = 0; j < 7; ++j) EXPECT_DOUBLE_EQ(cloud.dist(q, k[j]), sorted[j]) << q << " #" << j;
+    for (double radius : {0.0, 15.0, 20.0, 45.0}) {
+      std::vector<int> r;
+      nn.nearestR(q, radius, r);
+      EXPECT_EQ(r.size(), static_cast<size_t>(std::count_if(brute.begin(), brute.end(), [&](double d) { return d <= radius; })))
+          << q << " r " << radius;
+      for (size_t j = 1; j < r.size(); ++j) EXPECT_LE(cloud.dist(q, r[j - 1]), cloud.dist(q, r[j]));
+    }
+  }
+  // Removing the boundary duplicates leaves their twins findable.
+  EXPECT_TRUE(nn.remove(800));
+  EXPECT_FALSE(nn.remove(800));
+  EXPECT_EQ(cloud.dist(nn.nearest(queries_from + 200), 801), cloud.dist(queries_from + 200, 801));
+  // The same adds give the same answers, in the same order (determinism).
+  GridNearestNeighbors<int> again([&](const int& i) { return cloud.points[i]; }, kCell);
+  again.setDistanceFunction([&](const int& a, const int& b) { return cloud.dist(a, b); });
+  for (int i = 0; i < queries_from; ++i)
+    if (i != 800) again.add(i);
+  std::vector<int> a, b;
+  nn.nearestK(queries_from + 201, 12, a);
+  again.nearestK(queries_from + 201, 12, b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(AtomicFileSet, AFailedWriteLeavesNothingAndRemovesItsTemporaries) {
+  ScratchDir dir;
+  {
+    AtomicFileSet files;
+    files.add(dir.file("first.txt"), "written first");
+    files.add(dir.file("no-such-folder/second.txt"), "cannot be written");
+    EXPECT_THROW(files.commit(), EnvironmentError);
+  }
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "the first file and every temporary are gone";
+  AtomicFileSet ok;
+  ok.add(dir.file("a.txt"), "a");
+  ok.add(dir.file("b.txt"), "b");
+  ok.commit();
+  EXPECT_EQ(dzbrief::testing::readAll(dir.file("b.txt")), "b");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 2);
+}
+
+TEST(JsonObject, TypesUnitsRequiredAndUnknownKeys) {
+  const nlohmann::json doc = nlohmann::json::parse(R"({"name": "x", "n": 3.5, "count": 4, "flag": true,
+      "height_ft": 1000, "both_m": 1, "both_ft": 2, "speed_kt": 10, "list": [1, 2, 3], "bad_list": [1, "two"],
+      "negative_count": -1, "word": 7, "inner": {"a": 1}, "extra": 0})");
+  DiagnosticList diags("f.json");
+  JsonObject o(doc, "", diags);
+  ASSERT_TRUE(o.valid());
+  EXPECT_EQ(o.string("name"), "x");
+  EXPECT_EQ(o.number("n"), 3.5);
+  EXPECT_EQ(o.count("count"), 4u);
+  EXPECT_EQ(o.boolean("flag"), true);
+  EXPECT_NEAR(*o.length("height"), 304.8, 1e-9);
+  EXPECT_FALSE(o.length("both"));
+  EXPECT_NEAR(*o.speed("speed"), 10 * 1852.0 / 3600.0, 1e-12);
+  EXPECT_EQ(*o.numbers("list"), (std::vector<double>{1, 2, 3}));
+  EXPECT_FALSE(o.numbers("bad_list"));
+  EXPECT_FALSE(o.count("negative_count"));
+  EXPECT_FALSE(o.string("word"));
+  EXPECT_FALSE(o.number("missing", true));
+  EXPECT_TRUE(o.object("inner"));
+  o.rejectUnknownKeys();
+  std::string all;
+  for (const auto& d : diags.items()) all += d.str() + "\n";
+  for (const char* expected : {"give \"both_m\" or \"both_ft\", not both", "\"bad_list\"", "\"negative_count\"", "\"word\" must be a string",
+                               "\"missing\" is required", "\"extra\" is not a known key"})
+    EXPECT_NE(all.find(expected), std::string::npos) << expected << " in\n" << all;
+}
+
+TEST(FindGates, EveryGateFliesTheLawIntoTheLandingArea) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanInputs in = PlanInputs::forSite(*site);
+  in.wind = WindProfile(WindVector::fromDirection(degToRad(270), 5.0));
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site->final_approach);
+  ConstraintSet constraints(*site);
+  FlightCheck check(constraints, sim);
+  const std::vector<Gate> gates = findGates(sim, check);
+  ASSERT_GT(gates.size(), 10u);
+  EXPECT_LT(gates.size(), 13u * 160u);  // at most ~150 touchdown points per heading
+  for (size_t i = 0; i < gates.size(); i += std::max<size_t>(1, gates.size() / 40)) {
+    const Gate& g = gates[i];
+    EXPECT_LE(std::abs(wrapPi(g.heading - sim.finalHeading())), degToRad(90) + 1e-9);
+    const auto flight = sim.trajectory({g.north, g.east, site->final_approach.handover_m, g.heading, 0.0}, {}, 0.1);
+    const FlightState& end = flight.back().state;
+    EXPECT_LE(end.h, site->final_approach.goal_height_m);
+    EXPECT_EQ(constraints.touchdownMiss(end.north, end.east), 0.0) << i;
+    for (size_t k = 1; k < flight.size(); ++k) EXPECT_TRUE(check.ok(flight[k - 1], flight[k])) << i << " at " << k;
+  }
+}
