@@ -10,6 +10,9 @@
 
 #include "core/units.h"
 #include "output/plan_files.h"
+
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include "planner/landing_planner.h"
 #include "site/constraints.h"
 #include "test_util.h"
@@ -184,6 +187,28 @@ TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
   r = runDzbrief("verify --site " + site + " --track " + csv + " --wind-from 225 --wind-speed 8kt");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("(model)"), std::string::npos) << r.err;
+  // The whole track moved 170 m east: the model cannot tell, the touchdown can (it leaves the 400 m square).
+  const std::string moved = edit("moved.csv", [](std::vector<double>& v) { v[2] += 170; });
+  r = runDzbrief("verify --site " + site + " --track " + moved);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(r.err.find("(touchdown)") != std::string::npos || r.err.find("(volume)") != std::string::npos) << r.err;
+  // The same plan against a site file whose no-fly band is 1 m deeper and
+  // 1 m wider than the plan's clearance to it (from its summary.json).
+  const nlohmann::json summary = nlohmann::json::parse(readAll(dir.file("p/summary.json")));
+  const double clearance = summary["independent_check"]["min_clearance_m"].begin().value().get<double>();
+  std::string map = readAll(sourcePath("geojson/paper-sample.geojson"));
+  const size_t floor_at = map.find("\"floor_m\"");
+  ASSERT_NE(floor_at, std::string::npos);
+  map.insert(floor_at, "\"buffer_m\": " + std::to_string(clearance + 1.0) + ", ");
+  auto swap = [&](const std::string& from, const std::string& to) { map.replace(map.find(from), from.size(), to); };
+  swap("\"floor_m\": 150", "\"floor_m\": 149");
+  swap("\"ceiling_m\": 300", "\"ceiling_m\": 301");
+  dir.write("bigger.geojson", map);
+  std::string site_text = readAll(site);
+  site_text.replace(site_text.find("../geojson/paper-sample.geojson"), 31, "bigger.geojson");
+  r = runDzbrief("verify --site " + dir.write("bigger-site.json", site_text) + " --track " + csv);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("(volume)"), std::string::npos) << r.err;
   // Bad input: a missing column.
   const std::string bare = dir.write("bare.csv", "t_s,north_m\n0,0\n1,1\n");
   r = runDzbrief("verify --site " + site + " --track " + bare);
