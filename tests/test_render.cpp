@@ -138,6 +138,19 @@ TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
   Rgb c = img.at(static_cast<int>(x), static_cast<int>(y));
   EXPECT_GT(c.g, c.r) << x << "," << y;  // landing-area green over the no-fly band
   EXPECT_GT(c.g, c.b);
+  // Along the track: the track's own colours (saturated, unlike the map's
+  // background, the white casing or black text) at most sampled points; labels
+  // keep off the track, so few may be covered.
+  size_t coloured = 0, sampled = 0;
+  for (size_t i = o.plan.samples.size() / 10; i < o.plan.samples.size(); i += o.plan.samples.size() / 10) {
+    const auto& st = o.plan.samples[i].state;
+    double tx, ty;
+    sheetMapPoint(in_, o, st.north, st.east, tx, ty);
+    const Rgb t = img.at(static_cast<int>(std::lround(tx)), static_cast<int>(std::lround(ty)));
+    coloured += std::max({t.r, t.g, t.b}) - std::min({t.r, t.g, t.b}) > 0.3;
+    ++sampled;
+  }
+  EXPECT_GE(coloured + 2, sampled) << coloured << " of " << sampled << " track points show the track's colour";
   // Just inside the map's left edge, half way down: the map's background
   // (the fit centres the content, and the boxes sit in the corners).
   Rgb bg = img.at(26, 104 + 1036 / 2);

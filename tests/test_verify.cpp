@@ -137,6 +137,16 @@ TEST(IndependentCheck, CatchesABandShiftedBy1m) {
   EXPECT_EQ(v.failure->rule, SafetyRule::kVolume) << v.failure->describe();
 }
 
+TEST(IndependentCheck, CatchesACrosswindAboveTheSitesLimit) {
+  Planned p = plan("sites/elsinore.json");  // landing along the runways, 12 kt crosswind limit
+  // A 15 kt wind straight across the runways: the plan as flown in it is refused before any geometry.
+  IndependentVerdict v = checkTrackIndependently(*p.site, p.in.canopy,
+                                                 WindProfile(WindVector::fromDirection(degToRad(38), knotsToMs(15))), p.rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kCrosswind) << v.failure->describe();
+  EXPECT_EQ(v.failure->t_s, p.rows.front().t);
+}
+
 TEST(IndependentCheck, BadTracksAreMalformed) {
   Planned p = plan("sites/paper-sample.json");
   EXPECT_EQ(check(p, {}).failure->rule, SafetyRule::kMalformed);

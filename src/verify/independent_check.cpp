@@ -137,7 +137,15 @@ double finalHeadingFor(const Site& site, const WindProfile& wind) {
 class Checker {
  public:
   Checker(const Site& site, const CanopyParams& canopy, const WindProfile& wind)
-      : site_(site), canopy_(canopy), final_heading_(finalHeadingFor(site, wind)) {}
+      : site_(site), canopy_(canopy), final_heading_(finalHeadingFor(site, wind)) {
+    const WindVector w = wind.at(0.0);
+    const double speed = std::hypot(w.north, w.east);
+    if (speed > kCalmWindMs) {
+      const double off = wrap(final_heading_ - std::atan2(-w.east, -w.north));
+      crosswind_ms_ = speed * std::abs(std::sin(off));
+      tailwind_ = std::cos(off) < 0;
+    }
+  }
 
   // The first rule `rows` break, if any; `chord` grows no-fly areas.
   std::optional<SafetyViolation> check(const std::vector<TrackRow>& rows, double chord,
@@ -148,6 +156,9 @@ class Checker {
     };
     const FinalApproachRules& r = site_.final_approach;
     const Workspace& ws = site_.workspace;
+    if (crosswind_ms_ > r.max_crosswind_ms + 1e-9 || tailwind_)
+      note(SafetyRule::kCrosswind, rows.front(),
+           fmt::format("{:.1f} kt across the final{}", crosswind_ms_ * 3600 / 1852, tailwind_ ? ", and a tailwind" : ""));
     for (const TrackRow& p : rows) {
       if (std::abs(p.bank) > canopy_.max_bank_rad + 1e-9)
         note(SafetyRule::kBankLimit, p, fmt::format("{:.1f} deg, limit {:.0f} deg", std::abs(p.bank) * 180 / kPiHere,
@@ -240,6 +251,8 @@ class Checker {
   const Site& site_;
   const CanopyParams& canopy_;
   double final_heading_;
+  double crosswind_ms_ = 0;
+  bool tailwind_ = false;
 };
 
 }  // namespace
@@ -254,6 +267,7 @@ const char* safetyRuleName(SafetyRule rule) {
     case SafetyRule::kFinalBank: return "final_bank";
     case SafetyRule::kNoTouchdown: return "no_touchdown";
     case SafetyRule::kTouchdown: return "touchdown";
+    case SafetyRule::kCrosswind: return "crosswind";
     case SafetyRule::kMalformed: return "malformed";
   }
   return "unknown";
@@ -269,6 +283,7 @@ std::string SafetyViolation::describe() const {
       {SafetyRule::kFinalBank, "banked more than the final-approach tolerance below the final height"},
       {SafetyRule::kNoTouchdown, "does not reach the ground"},
       {SafetyRule::kTouchdown, "touches down"},
+      {SafetyRule::kCrosswind, "the surface wind is outside the site's crosswind limit for the final"},
       {SafetyRule::kMalformed, "not a usable track"}};
   return fmt::format("{} ({}) at {:.1f} s, {:.0f} m {} {:.0f} m {} of the origin, {:.0f} ft ({:.0f} m){}", what.at(rule),
                      safetyRuleName(rule), t_s, std::abs(north_m), north_m < 0 ? "S" : "N", std::abs(east_m),

@@ -38,10 +38,11 @@ enum class SafetyRule {
   kFinalBank,     ///< below the final height, banked more than the tolerance
   kNoTouchdown,   ///< the track ends above the goal height
   kTouchdown,     ///< touches down outside the landing area or its margin
+  kCrosswind,     ///< the surface wind crosses the final by more than the site's limit, or is a tailwind
   kMalformed,     ///< too few rows, time not increasing, non-finite values
 };
 /// "model", "bank_limit", "workspace", "volume", "final_heading", "final_bank",
-/// "no_touchdown", "touchdown", "malformed".
+/// "no_touchdown", "touchdown", "crosswind", "malformed".
 const char* safetyRuleName(SafetyRule rule);
 
 struct SafetyViolation {
