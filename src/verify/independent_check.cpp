@@ -211,21 +211,37 @@ class Checker {
       const std::string key = std::to_string(f.index) + " " + f.name;
       if (pieces.empty()) continue;  // never within the volume's band
       const std::unique_ptr<OGRGeometry> exact = toOgr(f.area);
-      const double distance = exact->Distance(&inside_band);
-      if (clearance) (*clearance)[key] = std::max(0.0, distance);
-      if (distance > chord + 1e-6) continue;
-      // Within the chord bound of the volume: find the first piece that touches the grown area.
-      std::unique_ptr<OGRGeometry> grown(chord > 0 ? exact->Buffer(chord, 8) : exact->clone());
+      // The verdict: GEOS's prepared (indexed) test of each piece, grown by
+      // the chord bound, against the exact volume.
       std::unique_ptr<std::remove_pointer_t<OGRPreparedGeometryH>, OgrPreparedDeleter> prepared(
-          OGRCreatePreparedGeometry(OGRGeometry::ToHandle(grown.get())));
+          OGRCreatePreparedGeometry(OGRGeometry::ToHandle(exact.get())));
       for (const auto& [i, s] : pieces) {
+        if (std::min(s.x0, s.x1) - chord > b.xmax() || std::max(s.x0, s.x1) + chord < b.xmin() ||
+            std::min(s.y0, s.y1) - chord > b.ymax() || std::max(s.y0, s.y1) + chord < b.ymin())
+          continue;  // outside the volume's box, even grown by the chord bound
         OGRLineString line;
         line.addPoint(s.x0, s.y0);
         line.addPoint(s.x1, s.y1);
-        if (OGRPreparedGeometryIntersects(prepared.get(), OGRGeometry::ToHandle(&line))) {
+        std::unique_ptr<OGRGeometry> grown(chord > 0 ? line.Buffer(chord, 2) : line.clone());
+        if (OGRPreparedGeometryIntersects(prepared.get(), OGRGeometry::ToHandle(grown.get()))) {
           note(SafetyRule::kVolume, rows[i - 1], key);
+          if (clearance) (*clearance)[key] = 0.0;
           break;
         }
+      }
+      if (!clearance || clearance->count(key)) continue;
+      // The clearance, for the summary. GEOS's distance is brute force, so a
+      // very detailed outline is first simplified by kSimplifyM and the
+      // result lowered by as much: a lower bound, never an overstatement.
+      constexpr size_t kExactUpTo = 5000;
+      constexpr double kSimplifyM = 0.5;
+      size_t vertices = 0;
+      for (const auto& part : f.area.parts()) vertices += part.outer_boundary().size();
+      if (vertices <= kExactUpTo) {
+        (*clearance)[key] = std::max(0.0, exact->Distance(&inside_band));
+      } else {
+        std::unique_ptr<OGRGeometry> coarse(exact->SimplifyPreserveTopology(kSimplifyM));
+        (*clearance)[key] = std::max(0.0, (coarse ? coarse.get() : exact.get())->Distance(&inside_band) - kSimplifyM);
       }
     }
   }
