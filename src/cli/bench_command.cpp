@@ -186,7 +186,7 @@ std::string barChart(const std::string& title, const std::vector<std::string>& l
 }
 
 int mapScalingBench(const std::string& sample_site, const std::string& out) {
-  OutputFolder folder(out, "bench");
+  OutputFolder folder(out, "bench-maps");  // its own files: a runtime bench in the same folder keeps its own
   std::string scratch = (std::filesystem::temp_directory_path() / "dzbrief-maps-XXXXXX").string();
   if (!::mkdtemp(scratch.data())) throw EnvironmentError("bench --maps: cannot make a scratch folder");
   std::vector<MapScalingRow> rows;

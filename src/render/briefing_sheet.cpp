@@ -479,7 +479,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
                                  : "No plan on this sheet: nothing was verified";
   drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
   if (o.verified && ctx.independent && ctx.independent->verified)
-    drawText(cr, kSheetWidth - 20, 1180,
+    drawText(cr, kSheetWidth - 20, 1178,
              format("and re-checked independently (RK4 every %.2f s, GEOS geometry; track within %.2f m of its re-flight)",
                     ctx.independent->step_s, ctx.independent->max_track_deviation_m),
              13, false, Align::kRight);
@@ -487,13 +487,13 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   for (const auto& feat : site.map.features) estimated = estimated || feat.source.rfind("estimated", 0) == 0;
   if (estimated) {
     setColour(cr, {0.75, 0.05, 0.05});
-    drawText(cr, 20, 1192,
+    drawText(cr, 20, 1198,
              "Map includes ESTIMATED features (see the site file). Check the pattern against the dropzone's own "
              "landing-area map and brief before you fly it.",
              15, true);
   }
   setColour(cr, {0.3, 0.3, 0.3});
-  drawText(cr, kSheetWidth - 20, 1212, "A planning aid, not a substitute for the DZ brief or your judgement.", 13,
+  drawText(cr, kSheetWidth - 20, 1220, "A planning aid, not a substitute for the DZ brief or your judgement.", 13,
            false, Align::kRight);
 }
 
