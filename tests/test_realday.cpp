@@ -172,11 +172,11 @@ TEST(RealDay, ALockedFolderIsRefused) {
   const std::string cmd = std::string(DZBRIEF_EXE) + " brief --site " + kSample + " --wind-grid 0:315:45@5kt --iterations 3000 --jobs 1 --out " +
                           out.path() + " >/dev/null 2>&1 &";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  for (int i = 0; i < 100 && !fs::exists(out.file(".dzbrief.lock")); ++i) usleep(20000);
+  for (int i = 0; i < 3000 && !fs::exists(out.file(".dzbrief.lock")); ++i) usleep(20000);
   CommandResult r = runDzbrief("plan --site " + kSample + " --iterations 800 --out " + out.path());
   EXPECT_EQ(r.status, 4) << r.err;
   EXPECT_NE(r.err.find("another dzbrief run is writing to this folder"), std::string::npos) << r.err;
-  for (int i = 0; i < 1500 && fs::exists(out.file(".dzbrief.lock")); ++i) usleep(20000);
+  for (int i = 0; i < 30000 && fs::exists(out.file(".dzbrief.lock")); ++i) usleep(20000);  // up to 10 min (sanitizer builds are slow)
   EXPECT_TRUE(fs::exists(out.file("summary.json")));
 }
 
