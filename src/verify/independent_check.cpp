@@ -82,8 +82,10 @@ std::unique_ptr<OGRGeometry> toOgr(const Area& area) {
     OGRPolygon poly;
     auto ring = [](const Polygon2& p) {
       OGRLinearRing r;
-      for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) r.addPoint(CGAL::to_double(v->x()), CGAL::to_double(v->y()));
-      r.closeRings();
+      r.setNumPoints(static_cast<int>(p.size()) + 1, FALSE);  // once: growing point by point is quadratic
+      int i = 0;
+      for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) r.setPoint(i++, CGAL::to_double(v->x()), CGAL::to_double(v->y()));
+      r.setPoint(i, CGAL::to_double(p.vertex(0).x()), CGAL::to_double(p.vertex(0).y()));
       return r;
     };
     OGRLinearRing outer = ring(part.outer_boundary());
