@@ -49,6 +49,17 @@ std::optional<std::string> Args::get(const std::string& name) const {
   return it->second.back();
 }
 
+std::string Args::required(const std::string& name, const std::string& command, const std::string& placeholder) const {
+  auto v = get(name);
+  if (!v)
+    throw InputError(command + ": --" + name + " " + placeholder + " is required (see dzbrief " + command + " --help)");
+  return *v;
+}
+
+void Args::rejectPositional(const std::string& command) const {
+  if (!positional_.empty()) throw InputError(command + ": unexpected argument \"" + positional_[0] + "\"");
+}
+
 std::vector<std::string> Args::all(const std::string& name) const {
   auto it = values_.find(name);
   return it == values_.end() ? std::vector<std::string>{} : it->second;

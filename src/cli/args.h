@@ -26,6 +26,11 @@ class Args {
   /// Every value of a repeatable flag, in the order given.
   std::vector<std::string> all(const std::string& name) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  /// The value of a flag `command` cannot run without; throws InputError
+  /// "COMMAND: --NAME PLACEHOLDER is required (see dzbrief COMMAND --help)".
+  std::string required(const std::string& name, const std::string& command, const std::string& placeholder) const;
+  /// Throws InputError naming the first positional argument, if any.
+  void rejectPositional(const std::string& command) const;
 
   std::optional<double> number(const std::string& name) const;
   std::optional<unsigned> count(const std::string& name) const;

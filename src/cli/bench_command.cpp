@@ -224,9 +224,8 @@ int benchCommand(const std::vector<std::string>& argv) {
     std::fputs(kBenchHelp, stdout);
     return kExitOk;
   }
-  auto out = args.get("out");
-  if (!out) throw InputError("bench: --out DIR is required (see dzbrief bench --help)");
-  if (args.has("maps")) return mapScalingBench(args.get("site").value_or("sites/paper-sample.json"), *out);
+  const std::string out = args.required("out", "bench", "DIR");
+  if (args.has("maps")) return mapScalingBench(args.get("site").value_or("sites/paper-sample.json"), out);
   auto site = loadSiteOrThrow(args.get("site").value_or("sites/paper-sample.json"));
   std::vector<std::string> methods = splitList("methods", args.get("methods").value_or("sst,sst-smooth"));
   for (const auto& m : methods)
@@ -243,7 +242,7 @@ int benchCommand(const std::vector<std::string>& argv) {
   if (!(sens_time > 0 && sens_time <= 600)) throw InputError("--sensitivity-time: must be in (0, 600] seconds");
   unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
   if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
-  OutputFolder folder(*out, "bench");
+  OutputFolder folder(out, "bench");
   std::fprintf(stderr, "bench: %u search thread%s per plan, every method alike\n", threads, threads == 1 ? "" : "s");
   namespace fs = std::filesystem;
 
@@ -375,7 +374,7 @@ int benchCommand(const std::vector<std::string>& argv) {
                        rates, methods));
   }
   folder.commit(std::move(files));
-  std::fprintf(stderr, "bench: results in %s\n", out->c_str());
+  std::fprintf(stderr, "bench: results in %s\n", out.c_str());
   return kExitOk;
 }
 

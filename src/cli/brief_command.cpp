@@ -129,13 +129,11 @@ int briefCommand(const std::vector<std::string>& argv) {
     std::fputs(kBriefHelp, stdout);
     return kExitOk;
   }
-  if (!args.positional().empty()) throw InputError("brief: unexpected argument \"" + args.positional()[0] + "\"");
-  auto site_path = args.get("site");
-  if (!site_path) throw InputError("brief: --site SITE.json is required (see dzbrief brief --help)");
-  auto out = args.get("out");
-  if (!out) throw InputError("brief: --out DIR is required (see dzbrief brief --help)");
+  args.rejectPositional("brief");
+  const std::string site_path = args.required("site", "brief", "SITE.json");
+  const std::string out = args.required("out", "brief", "DIR");
   // First, so that any failure below retracts an earlier brief's files.
-  OutputFolder folder(*out, "brief");
+  OutputFolder folder(out, "brief");
   if ((args.has("winds") || args.has("forecast")) && args.has("wind-grid"))
     throw InputError("give --winds/--forecast or --wind-grid, not both");
   dateFromFlags(args);  // an impossible --date is refused before any work
@@ -145,7 +143,7 @@ int briefCommand(const std::vector<std::string>& argv) {
     jobs = *j;
   }
 
-  auto site = loadSiteOrThrow(*site_path);
+  auto site = loadSiteOrThrow(site_path);
   const std::string date = args.get("date").value_or(dateInZone(nowUtc(), site->time_zone));
   std::vector<WindCondition> winds = windsFromFlags(*site, args);
   std::vector<std::string> names;
@@ -265,7 +263,7 @@ int briefCommand(const std::vector<std::string>& argv) {
   files.emplace_back("summary.json", jsonFileText(summary));
   folder.commit(std::move(files));
   std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", winds.size() - failed,
-               winds.size(), wall, out->c_str());
+               winds.size(), wall, out.c_str());
   if (disagreed) return kExitInternal;  // those conditions' sheets say NO SAFE PLAN, with both verdicts
   return failed == 0 ? kExitOk : kExitNoSafePlan;
 }

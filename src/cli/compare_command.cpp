@@ -80,15 +80,14 @@ int compareCommand(const std::vector<std::string>& argv) {
     std::fputs(kCompareHelp, stdout);
     return kExitOk;
   }
-  auto track_path = args.get("track");
-  if (!track_path) throw InputError("compare: --track FILE is required (see dzbrief compare --help)");
+  const std::string track_path = args.required("track", "compare", "FILE");
   auto out = args.get("out");
   if (!out) throw InputError("compare: --out DIR is required");
   double budget = args.number("time").value_or(2.0);
   if (!(budget > 0 && budget <= 600)) throw InputError("--time: must be in (0, 600] seconds");
   unsigned first_seed = args.count("seed").value_or(1);
 
-  Track track = loadFlySight(*track_path);
+  Track track = loadFlySight(track_path);
   CanopyPhase phase = findCanopyPhase(track);
   CanopyFlight human = analyseCanopyFlight(track, phase);
 
@@ -100,7 +99,7 @@ int compareCommand(const std::vector<std::string>& argv) {
     LocalPoint lp = site->frame->toLocal({dp.lat, dp.lon});
     start = {lp.north, lp.east, dp.h_msl - site->field_elevation_m, human.heading.front(), 0};
   } else {
-    site = squareSite(human, *track_path);
+    site = squareSite(human, track_path);
     start = {human.north.front(), human.east.front(), human.h.front(), human.heading.front(), 0};
   }
   OutputFolder folder(*out, "compare");
@@ -158,7 +157,7 @@ int compareCommand(const std::vector<std::string>& argv) {
   }
   WindVector w = human.wind;
   nlohmann::json summary = {
-      {"track", *track_path},
+      {"track", track_path},
       {"format", track.format},
       {"site", args.get("site").value_or("")},
       {"canopy_phase",
@@ -186,14 +185,14 @@ int compareCommand(const std::vector<std::string>& argv) {
   const std::vector<std::string> dropped = track.droppedRowNotes();
   summary["dropped_rows"] = track.dropped_rows;
   summary["warnings"] = dropped;
-  for (const auto& n : dropped) std::fprintf(stderr, "dzbrief: %s: %s\n", track_path->c_str(), n.c_str());
+  for (const auto& n : dropped) std::fprintf(stderr, "dzbrief: %s: %s\n", track_path.c_str(), n.c_str());
 
   // Picture: both tracks top-down, the ROG curve (as the paper's Fig. 7) and the bank histories.
   std::string png = renderPng(1800, 700, [&](cairo_t* cr) {
     setColour(cr, {0.1, 0.1, 0.1});
     char title[256];
     std::snprintf(title, sizeof title, "%s: human %.2f vs planner %s rad\u00b2 s, ROG %s   (wind from %03.0f\u00b0 at %.1f m/s)",
-                  std::filesystem::path(*track_path).filename().c_str(), human_cost,
+                  std::filesystem::path(track_path).filename().c_str(), human_cost,
                   best.verified ? std::to_string(best.plan.cost).substr(0, 5).c_str() : "-",
                   best.verified ? std::to_string((human_cost - best.plan.cost) / human_cost).substr(0, 5).c_str() : "-",
                   headingDeg(w.fromRad()), w.speed());

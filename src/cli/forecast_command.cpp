@@ -40,12 +40,10 @@ int forecastCommand(const std::vector<std::string>& argv) {
     std::fputs(kForecastHelp, stdout);
     return kExitOk;
   }
-  if (!args.positional().empty()) throw InputError("forecast: unexpected argument \"" + args.positional()[0] + "\"");
-  auto site_path = args.get("site");
-  if (!site_path) throw InputError("forecast: --site SITE.json is required (see dzbrief forecast --help)");
-  auto out = args.get("out");
-  if (!out) throw InputError("forecast: --out FILE is required (see dzbrief forecast --help)");
-  auto site = loadSiteOrThrow(*site_path);
+  args.rejectPositional("forecast");
+  const std::string site_path = args.required("site", "forecast", "SITE.json");
+  const std::string out = args.required("out", "forecast", "FILE");
+  auto site = loadSiteOrThrow(site_path);
   ForecastRequest request = forecastRequestFor(*site, args);
   if (auto d = args.count("days")) {
     if (*d < 1 || *d > 16) throw InputError("--days: give 1 to 16 forecast days");
@@ -58,10 +56,10 @@ int forecastCommand(const std::vector<std::string>& argv) {
   o.time_zone = site->time_zone;
   const std::vector<WindCondition> hours = parseOpenMeteo(body, "the forecast from " + request.base_url, o);
   AtomicFileSet files;
-  files.add(*out, body);
+  files.add(out, body);
   files.commit();
   std::fprintf(stderr, "dzbrief: saved %zu forecast hours for %s (%s) to %s\n", hours.size(), site->name.c_str(),
-               hours.front().source.c_str(), out->c_str());
+               hours.front().source.c_str(), out.c_str());
   return kExitOk;
 }
 

@@ -263,15 +263,13 @@ int planCommand(const std::vector<std::string>& argv) {
     std::fputs(kPlanHelp, stdout);
     return kExitOk;
   }
-  if (!args.positional().empty()) throw InputError("plan: unexpected argument \"" + args.positional()[0] + "\"");
-  auto site_path = args.get("site");
-  if (!site_path) throw InputError("plan: --site SITE.json is required (see dzbrief plan --help)");
-  auto out = args.get("out");
-  if (!out) throw InputError("plan: --out DIR is required (see dzbrief plan --help)");
+  args.rejectPositional("plan");
+  const std::string site_path = args.required("site", "plan", "SITE.json");
+  const std::string out = args.required("out", "plan", "DIR");
   // First, so that any failure below retracts this command's earlier output.
-  OutputFolder folder(*out, "plan");
+  OutputFolder folder(out, "plan");
 
-  auto site = loadSiteOrThrow(*site_path);
+  auto site = loadSiteOrThrow(site_path);
   PlanInputs in = inputsFromFlags(*site, args);
   WindCondition wind = windConditionOfProfile(
       in.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)" : "the site file's default wind");

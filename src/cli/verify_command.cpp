@@ -114,14 +114,12 @@ int verifyCommand(const std::vector<std::string>& argv) {
     std::fputs(kVerifyHelp, stdout);
     return kExitOk;
   }
-  if (!args.positional().empty()) throw InputError("verify: unexpected argument \"" + args.positional()[0] + "\"");
-  auto site_path = args.get("site");
-  if (!site_path) throw InputError("verify: --site SITE.json is required (see dzbrief verify --help)");
-  auto track_path = args.get("track");
-  if (!track_path) throw InputError("verify: --track FILE is required (see dzbrief verify --help)");
-  auto site = loadSiteOrThrow(*site_path);
+  args.rejectPositional("verify");
+  const std::string site_path = args.required("site", "verify", "SITE.json");
+  const std::string track_path = args.required("track", "verify", "FILE");
+  auto site = loadSiteOrThrow(site_path);
   PlanInputs in = inputsFromFlags(*site, args);
-  const TrackFile track = readTrack(*track_path, *site->frame);
+  const TrackFile track = readTrack(track_path, *site->frame);
   if (std::vector<WindCondition> winds = windsFromFlags(*site, args); !winds.empty()) {
     if (winds.size() != 1) throw InputError("the winds hold " + std::to_string(winds.size()) + " times; pick one with --hour or --from/--to");
     in.wind = winds.front().wind;
@@ -131,10 +129,10 @@ int verifyCommand(const std::vector<std::string>& argv) {
   const IndependentVerdict v = checkTrackIndependently(*site, in.canopy, in.wind, track.rows);
   if (v.verified) {
     std::printf("%s: safe: every rule of %s holds (re-flown by RK4 every %.2f s; the track is within %.2f m of it)\n",
-                track_path->c_str(), site->name.c_str(), v.step_s, v.max_track_deviation_m);
+                track_path.c_str(), site->name.c_str(), v.step_s, v.max_track_deviation_m);
     return kExitOk;
   }
-  std::printf("%s: NOT SAFE: %s\n", track_path->c_str(), v.failure->describe().c_str());
+  std::printf("%s: NOT SAFE: %s\n", track_path.c_str(), v.failure->describe().c_str());
   return kExitNoSafePlan;
 }
 

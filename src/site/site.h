@@ -10,6 +10,7 @@
 #include "canopy/flight.h"
 #include "canopy/wind.h"
 #include "core/diagnostics.h"
+#include "core/units.h"
 #include "site/geo_frame.h"
 #include "site/site_map.h"
 
@@ -78,7 +79,7 @@ struct Site {
   std::string time_zone = "UTC";  ///< IANA name: forecast times are shown in it
   /// A surface wind of unknown direction (METAR VRB) up to this speed is
   /// planned as calm; above it there is no plan.
-  double max_variable_wind_ms = 6.0 * 1852.0 / 3600.0;
+  double max_variable_wind_ms = knotsToMs(6.0);
 
   /// The opening state for a wind (the upwind rule needs it).
   FlightState openingState(const WindProfile& wind) const;
