@@ -21,62 +21,20 @@ find_package(Threads REQUIRED)
 find_package(date REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CURL REQUIRED)
+find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo-pdf)
 
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 if(DZBRIEF_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g -O1)
+  # The fuzz targets link the same module targets, built with coverage and
+  # sanitizers; only the modules they need are built (see fuzz/).
+  add_subdirectory(src EXCLUDE_FROM_ALL)
   add_subdirectory(fuzz)
   return()
 endif()
-
-add_library(dzbrief_lib STATIC
-  src/core/diagnostics.cpp
-  src/core/file_io.cpp
-  src/core/json_reader.cpp
-  src/core/time.cpp
-  src/core/output_folder.cpp
-  src/canopy/wind.cpp
-  src/canopy/canopy_model.cpp
-  src/canopy/flight.cpp
-  src/weather/wind_sources.cpp
-  src/weather/forecast_fetch.cpp
-  src/flysight/track.cpp
-  src/site/volumes.cpp
-  src/site/geo_frame.cpp
-  src/site/site_map.cpp
-  src/site/buffer.cpp
-  src/site/site.cpp
-  src/site/constraints.cpp
-  src/planner/flight_check.cpp
-  src/planner/sst_planner.cpp
-  src/planner/verifier.cpp
-  src/planner/smoother.cpp
-  src/planner/gates.cpp
-  src/planner/landing_planner.cpp
-  src/verify/independent_check.cpp
-  src/output/plan_files.cpp
-  src/cli/args.cpp
-  src/render/canvas.cpp
-  src/render/site_layer.cpp
-  src/render/briefing_sheet.cpp
-  src/cli/plan_command.cpp
-  src/cli/brief_command.cpp
-  src/cli/site_command.cpp
-  src/cli/bench_command.cpp
-  src/studies/map_scaling.cpp
-  src/cli/compare_command.cpp
-  src/cli/forecast_command.cpp
-  src/cli/verify_command.cpp
-)
-target_include_directories(dzbrief_lib PUBLIC src ${OMPL_INCLUDE_DIRS})
-target_compile_definitions(dzbrief_lib PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
-target_compile_options(dzbrief_lib PRIVATE -Wall -Wextra)
-target_link_libraries(dzbrief_lib PUBLIC ${OMPL_LIBRARIES} CGAL::CGAL GDAL::GDAL Eigen3::Eigen
-                      nlohmann_json::nlohmann_json Threads::Threads PkgConfig::PANGOCAIRO
-                      date::date-tz fmt::fmt CURL::libcurl)
-
-add_executable(dzbrief src/cli/main.cpp)
-target_link_libraries(dzbrief PRIVATE dzbrief_lib)
+add_subdirectory(src)
 
 if(DZBRIEF_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,11 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per module; tests read the project's real site files.
-set(DZBRIEF_TEST_DATA "${PROJECT_SOURCE_DIR}")
-foreach(module canopy units volumes site weather forecast realday flysight planner verify golden render cli corpus property)
+# One test binary per topic, linked to the highest module it exercises (the
+# modules below come with it); tests read the project's real site files.
+set(test_modules
+  canopy:canopy units:planner volumes:site site:site weather:weather forecast:cli realday:output
+  flysight:flysight planner:planner verify:output golden:planner render:render cli:cli corpus:cli
+  property:planner)
+foreach(entry IN LISTS test_modules)
+  string(REPLACE ":" ";" pair "${entry}")
+  list(GET pair 0 module)
+  list(GET pair 1 links)
   add_executable(test_${module} test_${module}.cpp)
-  target_link_libraries(test_${module} PRIVATE dzbrief_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${module} PRIVATE dzbrief_${links} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     DZBRIEF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DZBRIEF_EXE="$<TARGET_FILE:dzbrief>")

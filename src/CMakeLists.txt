@@ -1,0 +1,66 @@
+# The modules, lowest first. Each links only the modules below it (see
+# cmake/DzbriefModule.cmake: an include of a module not listed in DEPENDS
+# does not compile):
+#
+#   core -> canopy -> site, weather -> planner, verify, flysight
+#        -> output, render -> studies -> cli
+include(DzbriefModule)
+
+dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
+  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp
+  LIBS nlohmann_json::nlohmann_json date::date-tz fmt::fmt)
+target_compile_definitions(dzbrief_core PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
+
+dzbrief_module(canopy DIR ${CMAKE_CURRENT_SOURCE_DIR}/canopy
+  SOURCES canopy/wind.cpp canopy/canopy_model.cpp canopy/flight.cpp
+  DEPENDS core)
+
+dzbrief_module(site DIR ${CMAKE_CURRENT_SOURCE_DIR}/site
+  SOURCES site/volumes.cpp site/geo_frame.cpp site/site_map.cpp site/buffer.cpp site/site.cpp site/constraints.cpp
+  DEPENDS canopy core
+  LIBS CGAL::CGAL GDAL::GDAL)
+
+dzbrief_module(weather DIR ${CMAKE_CURRENT_SOURCE_DIR}/weather
+  SOURCES weather/wind_sources.cpp weather/forecast_fetch.cpp
+  DEPENDS canopy core
+  LIBS CURL::libcurl)
+
+dzbrief_module(planner DIR ${CMAKE_CURRENT_SOURCE_DIR}/planner
+  SOURCES planner/flight_check.cpp planner/sst_planner.cpp planner/verifier.cpp planner/smoother.cpp
+          planner/gates.cpp planner/landing_planner.cpp
+  DEPENDS site canopy core
+  LIBS ${OMPL_LIBRARIES} Eigen3::Eigen Threads::Threads)
+target_include_directories(dzbrief_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+
+# Shares nothing with the planner on purpose (see verify/independent_check.h).
+dzbrief_module(verify DIR ${CMAKE_CURRENT_SOURCE_DIR}/verify
+  SOURCES verify/independent_check.cpp
+  DEPENDS site canopy core
+  LIBS GDAL::GDAL)
+
+dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
+  SOURCES flysight/track.cpp
+  DEPENDS site canopy core
+  LIBS Eigen3::Eigen)
+
+dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
+  SOURCES output/plan_files.cpp
+  DEPENDS planner verify weather core)
+
+dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
+  SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
+          ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp
+  DEPENDS planner verify weather site core
+  LIBS PkgConfig::PANGOCAIRO)
+
+dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
+  SOURCES studies/map_scaling.cpp
+  DEPENDS render output flysight planner verify weather site core)
+
+dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
+  SOURCES cli/args.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
+          cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
+  DEPENDS studies render output flysight planner verify weather site core)
+
+add_executable(dzbrief cli/main.cpp)
+target_link_libraries(dzbrief PRIVATE dzbrief_cli)
