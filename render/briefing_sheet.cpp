@@ -8,6 +8,7 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "render/canvas.h"
+#include "render/plot.h"
 #include "render/site_layer.h"
 
 namespace dzbrief {
@@ -33,7 +34,7 @@ Rgb altitudeColour(double fraction) {
           stops[i].b + (stops[i + 1].b - stops[i].b) * u};
 }
 
-MapFrame sheetFrame(const PlanInputs& in, const PlanOutcome& o) {
+MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
   double ext[4];
   siteExtent(*in.site, ext);
   auto include = [&](double n, double e) {
@@ -89,7 +90,7 @@ std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToF
 constexpr double kWindBoxW = 390;
 constexpr size_t kMaxWindRows = 10;
 
-std::vector<WindLevel> windRows(const PlanInputs& in) {
+std::vector<WindLevel> windRows(const PlanRequest& in) {
   std::vector<WindLevel> levels = in.wind.levelsBetween(0.0, in.start.h);
   if (levels.size() <= 1 && in.wind.isConstant()) return {};
   if (levels.size() > kMaxWindRows) {  // evenly spaced, keeping the lowest and highest
@@ -106,7 +107,7 @@ double windBoxHeight(cairo_t* cr, const WindBoxText& text) {
   return h + 6;
 }
 
-void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, const MapFrame& f) {
+void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, const MapFrame& f) {
   const WindVector w = in.wind.surface();
   const WindBoxText text = windBoxText(in, ctx);
   const double x = f.x + 14, y = f.y + 14, box_h = windBoxHeight(cr, text);
@@ -134,7 +135,7 @@ void drawWindBox(cairo_t* cr, const PlanInputs& in, const SheetContext& ctx, con
   setColour(cr, {0.1, 0.1, 0.1});
   const double gust = ctx.wind ? ctx.wind->spread.gust_ms : 0.0;
   double cx = x + 60, cy = y + 60;
-  if (w.speed() > kCalmWindMs) {
+  if (!w.isCalm()) {
     double to = w.fromRad() + kPi;  // arrow points downwind
     double dx = std::sin(to), dy = -std::cos(to);
     cairo_set_line_width(cr, 6);
@@ -193,7 +194,7 @@ void drawLegend(cairo_t* cr, const MapFrame& f, double top_h) {
   drawText(cr, x + 252, y + 140, "0 ft", 13, false, Align::kRight);
 }
 
-void drawTrack(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const MapFrame& f, LabelPlacer& placer) {
+void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& f, LabelPlacer& placer) {
   const auto& s = o.plan.samples;
   const FinalApproachRules& rules = in.site->final_approach;
   // Halo under the final approach, then a white casing, then the coloured track.
@@ -278,63 +279,32 @@ struct Series {
   std::vector<double> t, v;
 };
 
-void drawPlot(cairo_t* cr, double x, double y, double w, double h, const std::string& title, const Series& s,
-              double vmin, double vmax, double tick, const std::string& unit,
-              const std::vector<std::pair<double, std::string>>& guides) {
+/// A panel of the sheet: a series against time, with ticks every `tick`
+/// and dashed guides (the hand-over and final heights).
+void drawTimePanel(cairo_t* cr, double x, double y, double w, double h, const std::string& title, const Series& s,
+                   double vmin, double vmax, double tick, const std::string& unit,
+                   const std::vector<std::pair<double, std::string>>& guides) {
+  const double tmax = s.t.empty() ? 1.0 : std::max(1.0, s.t.back());
+  const PlotPanel panel(x + 64, y + 30, w - 74, h - 62, {0.0, tmax}, {vmin, vmax});
   setColour(cr, {0.1, 0.1, 0.1});
   drawText(cr, x, y, title, 18, true);
-  double px = x + 64, py = y + 30, pw = w - 74, ph = h - 62;
-  cairo_set_source_rgb(cr, 0.97, 0.97, 0.97);
-  cairo_rectangle(cr, px, py, pw, ph);
-  cairo_fill(cr);
-  double tmax = s.t.empty() ? 1.0 : std::max(1.0, s.t.back());
-  auto X = [&](double t) { return px + t / tmax * pw; };
-  auto Y = [&](double v) { return py + ph - (v - vmin) / (vmax - vmin) * ph; };
-  cairo_set_line_width(cr, 1);
-  for (double v = std::ceil(vmin / tick) * tick; v <= vmax + 1e-9; v += tick) {
-    cairo_set_source_rgb(cr, 0.82, 0.82, 0.82);
-    cairo_move_to(cr, px, Y(v));
-    cairo_line_to(cr, px + pw, Y(v));
-    cairo_stroke(cr);
-    setColour(cr, {0.2, 0.2, 0.2});
-    drawText(cr, px - 6, Y(v) - 8, format("%.0f", v + 0.0), 12, false, Align::kRight);
-  }
-  for (const auto& [v, text] : guides) {
-    setColour(cr, {0.9, 0.5, 0.0});
-    double dash[] = {5, 4};
-    cairo_set_dash(cr, dash, 2, 0);
-    cairo_move_to(cr, px, Y(v));
-    cairo_line_to(cr, px + pw, Y(v));
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
-    drawText(cr, px + pw - 4, Y(v) - 16, text, 11, false, Align::kRight);
-  }
-  double step = tmax > 150 ? 30 : tmax > 60 ? 20 : 10;
-  for (double t = 0; t <= tmax + 1e-9; t += step) {
-    setColour(cr, {0.2, 0.2, 0.2});
-    drawText(cr, X(t), py + ph + 4, format("%.0f", t), 12, false, Align::kCentre);
-  }
-  drawText(cr, px + pw, py + ph + 18, "time, s", 12, false, Align::kRight);
-  drawText(cr, x, py + 4, unit, 12);
-  setColour(cr, {0.15, 0.35, 0.75});
-  cairo_set_line_width(cr, 2.2);
-  for (size_t i = 0; i < s.t.size(); ++i) {
-    if (i == 0) cairo_move_to(cr, X(s.t[i]), Y(s.v[i]));
-    else cairo_line_to(cr, X(s.t[i]), Y(s.v[i]));
-  }
-  cairo_stroke(cr);
-  setColour(cr, {0.3, 0.3, 0.3});
-  cairo_rectangle(cr, px, py, pw, ph);
-  cairo_stroke(cr);
+  panel.drawBackground(cr);
+  panel.drawYGrid(cr, axisTicks(vmin, vmax, tick), [](double v) { return format("%.0f", v); });
+  for (const auto& [v, text] : guides) panel.drawGuide(cr, v, text);
+  panel.drawXLabels(cr, axisTicks(0.0, tmax, tmax > 150 ? 30 : tmax > 60 ? 20 : 10),
+                    [](double t) { return format("%.0f", t); }, "time, s");
+  drawText(cr, x, panel.top() + 4, unit, 12);
+  panel.drawLine(cr, s.t, s.v, {0.15, 0.35, 0.75}, 2.2);
+  panel.drawBorder(cr);
 }
 
-void drawSummary(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+void drawSummary(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w) {
   setColour(cr, {0.1, 0.1, 0.1});
   drawText(cr, x, y, "Plan summary", 18, true);
   drawText(cr, x, y + 30, summaryMarkup(in, o), 15, false, Align::kLeft, w, true);
 }
 
-void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double x, double y, double w) {
+void drawNoPlan(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w) {
   setColour(cr, {0.75, 0.05, 0.05});
   cairo_rectangle(cr, x, y, w, 110);
   cairo_fill(cr);
@@ -351,14 +321,14 @@ void drawNoPlan(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, double 
 
 }  // namespace
 
-WindBoxText windBoxText(const PlanInputs& in, const SheetContext& ctx) {
+WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx) {
   WindBoxText out;
   const bool surface = !ctx.wind || ctx.wind->surface_measured;
   out.title = surface ? (in.wind.isConstant() ? "WIND" : "SURFACE WIND")
                       : format("WIND AT %.0f ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
   for (const WindLevel& l : windRows(in))
     out.rows.push_back(format("%6.0f ft %5.0f m", metresToFeet(l.height_m), l.height_m) + "   " +
-                       (l.wind.speed() > kCalmWindMs ? format("%03.0f° %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()),
+                       (!l.wind.isCalm() ? format("%03.0f° %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()),
                                                               msToKnots(l.wind.speed()), l.wind.speed())
                                                      : std::string("calm")));
   if (ctx.wind) out.notes = ctx.wind->warnings;
@@ -369,7 +339,7 @@ WindBoxText windBoxText(const PlanInputs& in, const SheetContext& ctx) {
   return out;
 }
 
-std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& o) {
+std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
   const VerifiedPlan& p = o.plan;
   const CanopyParams& c = in.canopy;
   GeoPoint g = in.site->frame->toGeo({in.start.north, in.start.east});
@@ -393,7 +363,7 @@ std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& o) {
   return text;
 }
 
-std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& o) {
+std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& o) {
   std::string text = "<b>Why:</b> " + escapeMarkup(o.reason) +
                      "\n\n<b>Do not fly a pattern from this sheet.</b> Hold upwind, high and clear of every no-fly "
                      "area, and land at the alternate: ";
@@ -401,20 +371,20 @@ std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& o) {
   return text;
 }
 
-void sheetMapPoint(const PlanInputs& in, const PlanOutcome& o, double north, double east, double& x, double& y) {
+void sheetMapPoint(const PlanRequest& in, const PlanOutcome& o, double north, double east, double& x, double& y) {
   MapFrame f = sheetFrame(in, o);
   x = f.px(east);
   y = f.py(north);
 }
 
-void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, const SheetContext& ctx) {
+void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   const Site& site = *in.site;
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   setColour(cr, {0.1, 0.1, 0.1});
   drawTextLine(cr, 20, 14, site.name + " \u2014 landing pattern", 30, true, kSheetWidth - 300);
   WindVector w = in.wind.surface();
-  std::string cond = w.speed() > kCalmWindMs ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
+  std::string cond = !w.isCalm() ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
                                                msToKnots(w.speed()), w.speed())
                                       : std::string("Calm wind");
   drawText(cr, 20, 52, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
@@ -456,10 +426,12 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
     alt.t.push_back(last.t);
     alt.v.push_back(0);
     double top_ft = std::ceil(metresToFeet(in.start.h) / 500) * 500;
-    drawPlot(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
+    drawTimePanel(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
              {{metresToFeet(site.final_approach.handover_m), "hand-over"},
               {metresToFeet(site.final_approach.final_m), "final"}});
-    drawPlot(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -30, 30, 10, "deg", {});
+    // The axis reaches the canopy's bank limit, so that no plan draws off it.
+    const double bank_top = std::max(30.0, std::ceil(radToDeg(in.canopy.max_bank_rad) / 10.0) * 10.0);
+    drawTimePanel(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", {});
     drawSummary(cr, in, o, kPanelX, 680, kPanelW);
   } else {
     drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
@@ -472,7 +444,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   cairo_line_to(cr, kSheetWidth - 20, 1150);
   cairo_stroke(cr);
   std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
-                     in.settings.method + "   \u00b7   dzbrief " + ctx.version;
+                     methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
   drawTextLine(cr, 20, 1160, left, 15, false, 700);
   std::string right = o.verified ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
                                        " constraint volumes, the workspace and the final-approach rules"
@@ -495,6 +467,27 @@ void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& o, 
   setColour(cr, {0.3, 0.3, 0.3});
   drawText(cr, kSheetWidth - 20, 1220, "A planning aid, not a substitute for the DZ brief or your judgement.", 13,
            false, Align::kRight);
+}
+
+std::string renderContactSheetPng(const std::string& title, size_t sheets,
+                                  const std::function<void(cairo_t*, size_t)>& draw) {
+  const int cols = 4, rows = static_cast<int>((sheets + cols - 1) / cols);
+  const double thumb = 0.25;
+  const int width = static_cast<int>(kSheetWidth * thumb * cols) + 50;
+  const int height = static_cast<int>(kSheetHeight * thumb * rows) + 10 * rows + 70;
+  return renderPng(width, height, [&](cairo_t* cr) {
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, 10, 10, title, 26, true);
+    for (size_t i = 0; i < sheets; ++i) {
+      cairo_save(cr);
+      cairo_translate(cr, 10 + (i % cols) * (kSheetWidth * thumb + 10), 60 + (i / cols) * (kSheetHeight * thumb + 10));
+      cairo_scale(cr, thumb, thumb);
+      cairo_rectangle(cr, 0, 0, kSheetWidth, kSheetHeight);
+      cairo_clip(cr);  // the sheet paints its own background
+      draw(cr, i);
+      cairo_restore(cr);
+    }
+  });
 }
 
 }  // namespace dzbrief

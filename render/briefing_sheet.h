@@ -5,6 +5,7 @@
 
 #include <cairo.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,12 +31,12 @@ struct SheetContext {
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.
-void drawBriefingSheet(cairo_t* cr, const PlanInputs& in, const PlanOutcome& outcome, const SheetContext& ctx);
+void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx);
 
 /// The Pango markup of the plan summary and of the no-safe-plan advice; every
 /// text from a file in them is escaped (exposed so that tests can parse them).
-std::string summaryMarkup(const PlanInputs& in, const PlanOutcome& outcome);
-std::string noPlanMarkup(const PlanInputs& in, const PlanOutcome& outcome);
+std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& outcome);
+std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& outcome);
 
 /// What the sheet's wind box says: its title ("SURFACE WIND", or the lowest
 /// level when there is no surface wind), one row per level the descent
@@ -45,9 +46,14 @@ struct WindBoxText {
   std::vector<std::string> rows;
   std::vector<std::string> notes;
 };
-WindBoxText windBoxText(const PlanInputs& in, const SheetContext& ctx);
+WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx);
 
 /// Where a point of the site lands on the sheet's map (for tests and overlays).
-void sheetMapPoint(const PlanInputs& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
+void sheetMapPoint(const PlanRequest& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
+
+/// The index of a briefing: a title line, then every sheet at a quarter of
+/// its size, four to a row; draw(cr, i) draws sheet i at full size.
+std::string renderContactSheetPng(const std::string& title, size_t sheets,
+                                  const std::function<void(cairo_t*, size_t)>& draw);
 
 }  // namespace dzbrief

@@ -7,7 +7,7 @@
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
-  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp
+  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp core/progress.cpp
   LIBS nlohmann_json::nlohmann_json date::date-tz fmt::fmt)
 target_compile_definitions(dzbrief_core PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
 
@@ -26,7 +26,7 @@ dzbrief_module(weather DIR ${CMAKE_CURRENT_SOURCE_DIR}/weather
   LIBS CURL::libcurl)
 
 dzbrief_module(planner DIR ${CMAKE_CURRENT_SOURCE_DIR}/planner
-  SOURCES planner/flight_check.cpp planner/sst_planner.cpp planner/verifier.cpp planner/smoother.cpp
+  SOURCES planner/flight_check.cpp planner/plan_request.cpp planner/sst_planner.cpp planner/verifier.cpp planner/smoother.cpp
           planner/gates.cpp planner/landing_planner.cpp
   DEPENDS site canopy core
   LIBS ${OMPL_LIBRARIES} Eigen3::Eigen Threads::Threads)
@@ -49,18 +49,23 @@ dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
 
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
-          ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp
+          ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
+          ${PROJECT_SOURCE_DIR}/render/charts.cpp
   DEPENDS planner verify weather site core
   LIBS PkgConfig::PANGOCAIRO)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
-  SOURCES studies/map_scaling.cpp
+  SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
+          studies/map_scaling.cpp
   DEPENDS render output flysight planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
-  SOURCES cli/args.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
+  SOURCES cli/args.cpp cli/command_line.cpp cli/request_flags.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
           cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
-  DEPENDS studies render output flysight planner verify weather site core)
+  DEPENDS studies render output flysight planner verify weather site core
+  LIBS CLI11::CLI11)
 
 add_executable(dzbrief cli/main.cpp)
 target_link_libraries(dzbrief PRIVATE dzbrief_cli)
+# ./build/dzbrief, as the README says.
+set_target_properties(dzbrief PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

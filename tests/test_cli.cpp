@@ -94,7 +94,7 @@ TEST(Cli, SameSeedAndIterationsGiveAByteIdenticalPlan) {
 TEST(Cli, FlagsOverrideTheSite) {
   ScratchDir out;
   CommandResult r = runDzbrief("plan --site " + kSample + " --out " + out.path() +
-                  " --iterations 3000 --wind-from 270 --wind-speed 8kt --speed 15 --glide 3 --start -1000,0,900,90");
+                  " --iterations 3000 --wind-from 270 --wind-speed 8kt --speed 15ms --glide 3 --start -1000,0,900,90");
   ASSERT_EQ(r.status, 0) << r.err;
   auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
   EXPECT_NEAR(s["wind"]["from_deg"].get<double>(), 270.0, 1e-9);
@@ -134,7 +134,12 @@ TEST(Cli, BadFlagsAndValuesAreClearErrors) {
       {base + "--start 0,0,200,0", "inside no-fly volume 1"},
       {base + "--start -1000,0,-20,0", "below the ground"},
       {base + "--method rrt", "unknown method \"rrt\""},
-      {base + "--speed -1", "--speed: the airspeed must be"},
+      {base + "--speed -1ms", "--speed: \"-1ms\" must not be negative"},
+      {base + "--speed 70ms", "--speed: the airspeed must be more than 0 and at most 60 m/s"},
+      {base + "--speed 15", "--speed: \"15\" needs a unit"},
+      {base + "--sed 3", "unknown option --sed (did you mean --seed?)"},
+      {base + "--seed 1 --seed 2", "--seed is given twice"},
+      {"plna --site " + kSample, "unknown command \"plna\" (did you mean plan?)"},
       {base + "--threads 0", "--threads: must be from 1 to 64"},
       {base + "--threads many", "--threads: \"many\" is not a whole number"},
       {"plan --out " + out.path(), "--site SITE.json is required"},

@@ -56,7 +56,7 @@ TEST(Corpus, SiteFiles) {
   const Case cases[] = {
       {"site check " + corpus("truncated-site.json"), 2, "truncated-site.json: invalid JSON at byte 61"},
       {"site check " + corpus("wrong-type-site.json"), 2, "\"canopy.airspeed_ms\" must be a number"},
-      {"site check " + corpus("huge-number-site.json"), 2, "\"canopy.airspeed\" must be more than 0 and at most 60 m/s"},
+      {"site check " + corpus("huge-number-site.json"), 2, "\"canopy.airspeed\": the airspeed must be more than 0 and at most 60 m/s"},
       {"site check " + corpus("nan-site.json"), 2, "nan-site.json: invalid JSON"},
       {"site check " + corpus("inf-site.json"), 2, "inf-site.json: invalid JSON"},
       {"site check " + corpus("non-utf8-site.json"), 2, "ill-formed UTF-8"},
@@ -101,7 +101,7 @@ TEST(Corpus, StartsFlagsAndOutputs) {
       {"plan --site " + site + " --out /proc/version/plans", 2, "cannot create the directory"},
       {"plan --site " + site + " --out " + site, 2, "exists and is not a directory"},
       {"bench --out OUT --runs 0", 2, "--runs: must be from 1 to 1000"},
-      {"site frob " + site, 2, "unknown action"},
+      {"site frob " + site, 2, "unknown command \"frob\""},
   };
   for (const auto& c : cases) run(c);
 }

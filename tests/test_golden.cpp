@@ -69,13 +69,12 @@ TEST(Golden, PlansMatchTheirRecordedValues) {
   const bool update = std::getenv("DZBRIEF_UPDATE_GOLDEN") != nullptr;
   for (GoldenRow& r : rows) {
     auto site = loadSiteOrThrow(sourcePath(r.site));
-    PlanInputs in = PlanInputs::forSite(*site);
-    in.settings.method = r.method;
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.settings.method = *methodNamed(r.method);
     in.settings.seed = r.seed;
     in.settings.iterations = r.iterations;
     in.settings.threads = 1;
-    if (r.wind_from_deg >= 0) in.wind = WindProfile(WindVector::fromDirection(degToRad(r.wind_from_deg), knotsToMs(r.wind_kt)));
-    in.start = site->openingState(in.wind);
+    if (r.wind_from_deg >= 0) in.setWind(WindProfile(WindVector::fromDirection(degToRad(r.wind_from_deg), knotsToMs(r.wind_kt))));
     PlanOutcome o = planLanding(in);
     ASSERT_TRUE(o.verified) << r.site << " " << r.method << ": " << o.reason;
     const FlightState& td = o.plan.samples.back().state;

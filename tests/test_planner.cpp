@@ -19,15 +19,15 @@ class PaperSample : public ::testing::Test {
  protected:
   void SetUp() override {
     site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_ = PlanInputs::forSite(*site_);
+    in_ = PlanRequest::forSite(*site_);
     in_.settings.iterations = 3000;
   }
   std::unique_ptr<Site> site_;
-  PlanInputs in_;
+  PlanRequest in_;
 };
 
 // Flies a schedule through the verifier with the sample's rules.
-VerifiedPlan fly(const PlanInputs& in, const BankSchedule& schedule) {
+VerifiedPlan fly(const PlanRequest& in, const BankSchedule& schedule) {
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, in.site->final_approach);
   ConstraintSet constraints(*in.site);
@@ -38,8 +38,9 @@ VerifiedPlan fly(const PlanInputs& in, const BankSchedule& schedule) {
 }  // namespace
 
 TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
-  for (const char* method : kMethods) {
-    in_.settings.method = method;
+  for (Method m : kAllMethods) {
+    const std::string method = methodName(m);
+    in_.settings.method = m;
     in_.settings.iterations = std::string(method) == "sst" ? 20000 : 3000;
     PlanOutcome o = planLanding(in_);
     ASSERT_TRUE(o.search.found) << method;
@@ -87,7 +88,7 @@ TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
 }
 
 TEST_F(PaperSample, TheWitnessCapBoundsTheTreeAndStillPlans) {
-  in_.settings.method = "sst-gate";
+  in_.settings.method = Method::kSstGate;
   in_.settings.iterations = 6000;
   PlanOutcome uncapped = planLanding(in_);
   in_.settings.max_witnesses = 300;
@@ -185,9 +186,6 @@ TEST_F(PaperSample, StartsInsideAVolumeOrUnderGroundAreInputErrors) {
   EXPECT_THROW(planLanding(in_), InputError);
   in_.start = {-1000, 0, std::nan(""), 0, 0};
   EXPECT_THROW(planLanding(in_), InputError);
-  in_.start = site_->openingState(site_->wind);
-  in_.settings.method = "rrt";
-  EXPECT_THROW(planLanding(in_), InputError);
 }
 
 // Issue #3: verified Elsinore plans for winds from 000, 090, 180 and 270 at
@@ -197,14 +195,10 @@ TEST_F(PaperSample, StartsInsideAVolumeOrUnderGroundAreInputErrors) {
 TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   for (double from : {0.0, 90.0, 180.0, 270.0}) {
-    PlanInputs in;
-    in.site = site.get();
-    in.canopy = site->canopy;
+    PlanRequest in = PlanRequest::forSite(*site);
     in.canopy.airspeed_ms = 15.0;
     in.canopy.glide_ratio = 3.0;
-    in.wind = WindProfile(WindVector::fromDirection(degToRad(from), knotsToMs(10)));
-    in.start = site->openingState(in.wind);
-    in.settings = site->planner;
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(from), knotsToMs(10))));
     in.settings.iterations = 15000;
     in.settings.polish_evaluations = 1000;
     PlanOutcome o = planLandingWithRetries(in, 2);
@@ -217,7 +211,7 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
 
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
-  PlanInputs in = PlanInputs::forSite(*site);
+  PlanRequest in = PlanRequest::forSite(*site);
   in.settings.iterations = 3000;
   in.settings.polish_evaluations = 1000;
   PlanOutcome o = planLanding(in);

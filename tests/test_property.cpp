@@ -44,7 +44,7 @@ struct Independent {
 
 // Flies the plan's controls (its bank schedule, then the final-approach law
 // from the hand-over height) with our own RK4, and checks every 2 ms.
-Independent reflyAndCheck(const PlanInputs& in, const BankSchedule& schedule, const VerifiedPlan& plan) {
+Independent reflyAndCheck(const PlanRequest& in, const BankSchedule& schedule, const VerifiedPlan& plan) {
   Independent out;
   const Site& site = *in.site;
   const auto& samples = plan.samples;
@@ -145,14 +145,11 @@ void property(const std::string& site_file, int cases, unsigned iterations, unsi
   std::uniform_real_distribution<double> dir(0, 360), speed(0, 8), unit(-1, 1), hdg(0, 360);
   int verified = 0;
   for (int i = 0; i < cases; ++i) {
-    PlanInputs in;
-    in.site = site.get();
-    in.canopy = site->canopy;
-    in.wind = WindProfile(WindVector::fromDirection(degToRad(dir(rng)), speed(rng)));
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(dir(rng)), speed(rng))));
     const Workspace& ws = site->workspace;
-    in.start = {0.7 * ws.north_max * unit(rng), 0.7 * ws.east_max * unit(rng), 900 + 100 * unit(rng),
-                degToRad(hdg(rng)), 0};
-    in.settings = site->planner;
+    in.setOpening({0.7 * ws.north_max * unit(rng), 0.7 * ws.east_max * unit(rng), 900 + 100 * unit(rng),
+                   degToRad(hdg(rng)), 0});
     in.settings.seed = static_cast<unsigned>(i + 1);
     in.settings.iterations = iterations;
     in.settings.polish_evaluations = 400;

@@ -97,7 +97,7 @@ class Sheets : public ::testing::Test {
  protected:
   void SetUp() override {
     site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_ = PlanInputs::forSite(*site_);
+    in_ = PlanRequest::forSite(*site_);
     in_.settings.iterations = 2000;
     in_.settings.polish_evaluations = 500;
   }
@@ -106,7 +106,7 @@ class Sheets : public ::testing::Test {
                      [&](cairo_t* cr) { drawBriefingSheet(cr, in_, o, {"2026-12-12", "test"}); });
   }
   std::unique_ptr<Site> site_;
-  PlanInputs in_;
+  PlanRequest in_;
 };
 
 }  // namespace
@@ -260,7 +260,7 @@ TEST(WindBox, ListsTheDescentsLevelsLowestFirstAndNamesTheSurfaceOnlyWhenItIsOne
   o.station = "ONT";
   o.time_zone = site->time_zone;
   auto fb = combineWinds({loadWinds(sourcePath("tests/data/winds/fb-winds-aloft.txt"), o)}, {"fb"});
-  PlanInputs in = PlanInputs::forSite(*site);
+  PlanRequest in = PlanRequest::forSite(*site);
   in.wind = fb[0].wind;
   SheetContext ctx{"2026-12-12", "test", &fb[0], site->time_zone};
   WindBoxText box = windBoxText(in, ctx);

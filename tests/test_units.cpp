@@ -133,7 +133,7 @@ TEST(JsonObject, TypesUnitsRequiredAndUnknownKeys) {
 
 TEST(FindGates, EveryGateFliesTheLawIntoTheLandingArea) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
-  PlanInputs in = PlanInputs::forSite(*site);
+  PlanRequest in = PlanRequest::forSite(*site);
   in.wind = WindProfile(WindVector::fromDirection(degToRad(270), 5.0));
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site->final_approach);

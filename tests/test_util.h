@@ -48,7 +48,8 @@ inline std::string readAll(const std::string& path) {
 struct CommandResult {
   int status;
   int signal;
-  std::string err;
+  std::string err;  ///< stdout and stderr, in that order
+  std::string out;  ///< stdout alone
 };
 
 inline CommandResult runDzbrief(const std::string& args) {
@@ -56,7 +57,7 @@ inline CommandResult runDzbrief(const std::string& args) {
   std::string cmd = std::string(DZBRIEF_EXE) + " " + args + " >" + logs.file("out") + " 2>" + logs.file("err");
   int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, WIFSIGNALED(raw) ? WTERMSIG(raw) : 0,
-          readAll(logs.file("out")) + readAll(logs.file("err"))};
+          readAll(logs.file("out")) + readAll(logs.file("err")), readAll(logs.file("out"))};
 }
 #endif
 

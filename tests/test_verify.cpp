@@ -28,7 +28,7 @@ namespace {
 
 struct Planned {
   std::unique_ptr<Site> site;
-  PlanInputs in;
+  PlanRequest in;
   PlanOutcome outcome;
   std::vector<TrackRow> rows;
 };
@@ -36,7 +36,7 @@ struct Planned {
 Planned plan(const std::string& site_file, unsigned seed = 1) {
   Planned p;
   p.site = loadSiteOrThrow(sourcePath(site_file));
-  p.in = PlanInputs::forSite(*p.site);
+  p.in = PlanRequest::forSite(*p.site);
   p.in.settings.seed = seed;
   p.in.settings.iterations = 2000;
   p.in.settings.polish_evaluations = 800;

@@ -4,18 +4,31 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/units.h"
 
 namespace dzbrief {
 
+std::string airspeedProblem(double v) {
+  if (std::isfinite(v) && v > 0.0 && v <= 60.0) return "";
+  return "the airspeed must be more than 0 and at most 60 m/s (117 kt), not " + fmt::format("{:g}", v) + " m/s";
+}
+
+std::string glideRatioProblem(double ld) {
+  if (std::isfinite(ld) && ld > 0.0 && ld < 20.0) return "";
+  return "the glide ratio must be between 0 and 20, not " + fmt::format("{:g}", ld);
+}
+
+std::string bankLimitProblem(double bank) {
+  if (std::isfinite(bank) && bank > 0.0 && bank < degToRad(80.0)) return "";
+  return "the bank limit must be between 0 and 80 degrees, not " + fmt::format("{:g}", radToDeg(bank));
+}
+
 CanopyModel::CanopyModel(CanopyParams params) : params_(std::move(params)) {
-  if (!(std::isfinite(params_.airspeed_ms) && params_.airspeed_ms > 0.0))
-    throw std::invalid_argument("canopy airspeed must be a positive number of m/s");
-  if (!(std::isfinite(params_.glide_ratio) && params_.glide_ratio > 0.0))
-    throw std::invalid_argument("canopy glide ratio must be positive");
-  if (!(std::isfinite(params_.max_bank_rad) && params_.max_bank_rad > 0.0 &&
-        params_.max_bank_rad < degToRad(90.0)))
-    throw std::invalid_argument("maximum bank must be between 0 and 90 degrees");
+  for (const std::string& why : {airspeedProblem(params_.airspeed_ms), glideRatioProblem(params_.glide_ratio),
+                                 bankLimitProblem(params_.max_bank_rad)})
+    if (!why.empty()) throw std::invalid_argument("canopy \"" + params_.name + "\": " + why);
 }
 
 double CanopyModel::glideAngle(double bank) const {

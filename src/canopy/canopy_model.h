@@ -19,6 +19,13 @@ struct CanopyParams {
   double max_bank_rad = 0.5235987755982988;  // 30 deg
 };
 
+/// Why a canopy's figures cannot be flown, or "" when they can. The one set
+/// of bounds that site files, flags and the model itself use; the text
+/// describes the value, and the caller names where it came from.
+std::string airspeedProblem(double airspeed_ms);
+std::string glideRatioProblem(double glide_ratio);
+std::string bankLimitProblem(double max_bank_rad);
+
 /// Position in the site frame (metres from the origin, height above the
 /// landing area), compass heading (radians) and the running cost of bank.
 struct FlightState {
@@ -36,7 +43,7 @@ struct FlightRates {
 
 class CanopyModel {
  public:
-  /// Throws std::invalid_argument unless V > 0, L/D > 0 and 0 < max bank < 90 deg.
+  /// Throws std::invalid_argument for figures the *Problem functions refuse.
   explicit CanopyModel(CanopyParams params);
 
   const CanopyParams& params() const { return params_; }

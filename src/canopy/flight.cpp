@@ -14,7 +14,7 @@ FlightSimulator::FlightSimulator(const CanopyModel& canopy, const WindProfile& w
 }
 
 double FinalApproachRules::finalHeading(const WindVector& surface) const {
-  const bool calm = surface.speed() <= kCalmWindMs;
+  const bool calm = surface.isCalm();
   const double into = calm ? calm_heading_rad : surface.fromRad();
   if (landing_headings_rad.empty()) return wrapPi(into);
   double best = landing_headings_rad.front();

@@ -16,6 +16,8 @@ struct WindVector {
   double east = 0.0;
 
   double speed() const;
+  /// At or below kCalmWindMs: no usable direction.
+  bool isCalm() const { return speed() <= kCalmWindMs; }
   /// Compass direction the wind blows *from*, radians in [0, 2 pi). Calm gives 0.
   double fromRad() const;
   static WindVector fromDirection(double from_rad, double speed_ms);

@@ -1,68 +1,72 @@
 #include "cli/args.h"
 
+#include <CLI/CLI.hpp>
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "core/diagnostics.h"
 #include "core/units.h"
 
 namespace dzbrief {
 
-Args::Args(const std::vector<std::string>& argv, const std::vector<FlagSpec>& specs) {
-  for (size_t i = 0; i < argv.size(); ++i) {
-    const std::string& a = argv[i];
-    if (a.rfind("--", 0) != 0 || a == "--") {
-      if (!a.empty() && a[0] == '-' && a.size() > 1 && !std::isdigit(static_cast<unsigned char>(a[1])))
-        throw InputError("unknown option " + a + " (see --help)");
-      positional_.push_back(a);
-      continue;
-    }
-    std::string name = a.substr(2), value;
-    bool inline_value = false;
-    if (auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
-    }
-    const FlagSpec* spec = nullptr;
-    for (const auto& s : specs)
-      if (s.name == name) spec = &s;
-    if (!spec) throw InputError("unknown option --" + name + " (see --help)");
-    if (values_.count(name) && !spec->repeatable) throw InputError("--" + name + " is given twice");
-    if (spec->takes_value && !inline_value) {
-      if (i + 1 >= argv.size() || argv[i + 1].rfind("--", 0) == 0)
-        throw InputError("--" + name + " needs a value");
-      value = argv[++i];
-    } else if (!spec->takes_value && inline_value) {
-      throw InputError("--" + name + " takes no value");
-    }
-    if (spec->takes_value && value.empty()) throw InputError("--" + name + " needs a value");
-    values_[name].push_back(value);
-  }
+namespace {
+
+std::string commandPath(const CLI::App& app) {
+  std::string path = app.get_name();
+  for (const CLI::App* p = app.get_parent(); p && p->get_parent(); p = p->get_parent()) path = p->get_name() + " " + path;
+  return path;
 }
+
+struct Unit {
+  const char* suffix;
+  double factor;
+};
+
+/// The number before one of `units` (longest suffix first), times its factor.
+std::optional<double> withUnit(const std::string& what, const std::string& text, const std::vector<Unit>& units) {
+  for (const Unit& u : units) {
+    const std::string suffix = u.suffix;
+    if (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return parseNumber(what, text.substr(0, text.size() - suffix.size())) * u.factor;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Args::Args(const CLI::App& command) : app_(command), name_(commandPath(command)) {}
+
+const CLI::Option* Args::option(const std::string& name) const {
+  const CLI::Option* o = app_.get_option_no_throw("--" + name);
+  if (!o) o = app_.get_option_no_throw(name);  // a positional
+  if (!o) throw std::logic_error(name_ + " reads --" + name + ", which it does not declare");
+  return o;
+}
+
+bool Args::declares(const std::string& name) const {
+  return app_.get_option_no_throw("--" + name) || app_.get_option_no_throw(name);
+}
+
+bool Args::has(const std::string& name) const { return option(name)->count() > 0; }
 
 std::optional<std::string> Args::get(const std::string& name) const {
-  auto it = values_.find(name);
-  if (it == values_.end()) return std::nullopt;
-  return it->second.back();
+  const CLI::Option* o = option(name);
+  if (o->count() == 0 || o->results().empty()) return std::nullopt;
+  return o->results().back();
 }
 
-std::string Args::required(const std::string& name, const std::string& command, const std::string& placeholder) const {
+std::vector<std::string> Args::all(const std::string& name) const { return option(name)->results(); }
+
+std::string Args::required(const std::string& name) const {
   auto v = get(name);
   if (!v)
-    throw InputError(command + ": --" + name + " " + placeholder + " is required (see dzbrief " + command + " --help)");
+    throw InputError(name_ + ": --" + name + " " + option(name)->get_type_name() + " is required (see dzbrief " + name_ +
+                     " --help)");
   return *v;
-}
-
-void Args::rejectPositional(const std::string& command) const {
-  if (!positional_.empty()) throw InputError(command + ": unexpected argument \"" + positional_[0] + "\"");
-}
-
-std::vector<std::string> Args::all(const std::string& name) const {
-  auto it = values_.find(name);
-  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 double parseNumber(const std::string& what, const std::string& text) {
@@ -75,22 +79,34 @@ double parseNumber(const std::string& what, const std::string& text) {
 }
 
 double parseSpeed(const std::string& what, const std::string& text) {
-  struct Unit {
-    const char* suffix;
-    double to_ms;
-  };
-  const Unit units[] = {{"m/s", 1.0}, {"kmh", kMsPerKmh}, {"km/h", kMsPerKmh}, {"mph", kMsPerMph},
-                        {"kts", kMsPerKnot}, {"kt", kMsPerKnot}, {"ms", 1.0}};
-  for (const auto& u : units) {
-    std::string suffix = u.suffix;
-    if (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      double v = parseNumber(what, text.substr(0, text.size() - suffix.size()));
-      if (v < 0) throw InputError(what + ": \"" + text + "\" must not be negative");
-      if (v * u.to_ms > 100.0) throw InputError(what + ": \"" + text + "\" is not a plausible wind (over 100 m/s)");
-      return v * u.to_ms;
-    }
+  static const std::vector<Unit> units = {{"m/s", 1.0},         {"km/h", kMsPerKmh}, {"kmh", kMsPerKmh},
+                                          {"mph", kMsPerMph},   {"kts", kMsPerKnot}, {"KTS", kMsPerKnot},
+                                          {"kt", kMsPerKnot},   {"KT", kMsPerKnot},  {"kn", kMsPerKnot},
+                                          {"ms", 1.0}};
+  auto v = withUnit(what, text, units);
+  if (!v) throw InputError(what + ": \"" + text + "\" needs a unit: kt, ms (m/s), mph or kmh, e.g. 10kt");
+  if (*v < 0) throw InputError(what + ": \"" + text + "\" must not be negative");
+  if (*v > 100.0) throw InputError(what + ": \"" + text + "\" is not a plausible speed (over 100 m/s, 194 kt)");
+  return *v;
+}
+
+double parseLength(const std::string& what, const std::string& text) {
+  static const std::vector<Unit> units = {{"ft", kMetresPerFoot}, {"m", 1.0}};
+  if (auto v = withUnit(what, text, units)) return *v;
+  return parseNumber(what, text);
+}
+
+std::vector<std::string> splitList(const std::string& what, const std::string& text) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  while (true) {
+    size_t comma = text.find(',', pos);
+    std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (item.empty()) throw InputError(what + ": \"" + text + "\" has an empty item");
+    out.push_back(item);
+    if (comma == std::string::npos) return out;
+    pos = comma + 1;
   }
-  throw InputError(what + ": \"" + text + "\" needs a unit: kt, ms (m/s), mph or kmh, e.g. 10kt");
 }
 
 std::optional<double> Args::number(const std::string& name) const {
@@ -120,13 +136,7 @@ std::optional<std::vector<double>> Args::numbers(const std::string& name, size_t
   auto v = get(name);
   if (!v) return std::nullopt;
   std::vector<double> out;
-  size_t pos = 0;
-  while (true) {
-    size_t comma = v->find(',', pos);
-    out.push_back(parseNumber("--" + name, v->substr(pos, comma == std::string::npos ? std::string::npos : comma - pos)));
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
+  for (const std::string& item : splitList("--" + name, *v)) out.push_back(parseNumber("--" + name, item));
   if (out.size() != n)
     throw InputError("--" + name + ": expected " + std::to_string(n) + " comma-separated numbers, got " +
                      std::to_string(out.size()));

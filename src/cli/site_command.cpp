@@ -1,62 +1,77 @@
+// dzbrief site check / site render.
+
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
+#include "planner/plan_request.h"
 #include "render/site_layer.h"
 
 namespace dzbrief {
 
 namespace {
-const char* kSiteHelp = R"(usage: dzbrief site check SITE.json
-       dzbrief site render SITE.json --out MAP.png
 
-check   validates the site file and its GeoJSON map and reports every problem
-        with its file, feature and reason (exit 2 if any is an error)
-render  draws the site top-down: volumes labelled with their bands in ft and m,
-        the landing area, a north arrow and a scale bar
-)";
+/// Every problem of one site file, printed; whether it has no error.
+bool checkOne(const std::string& path) {
+  DiagnosticList diags(path);
+  auto site = loadSite(path, diags);
+  if (site) readPlannerSettings(site->planner_section, diags);
+  for (const auto& d : diags.items()) std::fprintf(stderr, "%s\n", d.str().c_str());
+  if (!site || diags.hasErrors()) {
+    size_t errors = 0;
+    for (const auto& d : diags.items()) errors += d.severity == Diagnostic::Severity::kError;
+    std::fprintf(stderr, "dzbrief: %s: %zu error%s\n", path.c_str(), errors, errors == 1 ? "" : "s");
+    return false;
+  }
+  std::printf("%s: OK: %s, %zu features (%zu no-fly volumes), map %s\n", path.c_str(), site->name.c_str(),
+              site->map.features.size(), site->noFlyCount(), site->map_path.c_str());
+  return true;
+}
+
+int runCheck(const Args& args) {
+  bool all_ok = true;
+  for (const std::string& path : args.all("sites")) all_ok = checkOne(path) && all_ok;
+  return all_ok ? kExitOk : kExitBadInput;
+}
+
+int runRender(const Args& args) {
+  const std::string out = args.required("out");
+  auto site = loadSiteForCommand(*args.get("site-file"));
+  AtomicFileSet files;
+  files.add(out, renderSitePng(*site));
+  try {
+    files.commit();
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--out: ") + e.what());
+  }
+  std::fprintf(stderr, "dzbrief: wrote %s\n", out.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
-int siteCommand(const std::vector<std::string>& argv) {
-  Args args(argv, {{"out"}, {"help", false}});
-  if (args.has("help") || args.positional().empty()) {
-    std::fputs(kSiteHelp, args.has("help") ? stdout : stderr);
-    return args.has("help") ? kExitOk : kExitBadInput;
-  }
-  const std::string& action = args.positional()[0];
-  if (args.positional().size() != 2) throw InputError("site " + action + ": give exactly one SITE.json");
-  const std::string& path = args.positional()[1];
-  if (action == "check") {
-    if (args.has("out")) throw InputError("site check writes nothing: --out is not used");
-    DiagnosticList diags(path);
-    auto site = loadSite(path, diags);
-    for (const auto& d : diags.items()) std::fprintf(stderr, "%s\n", d.str().c_str());
-    if (!site) {
-      size_t errors = 0;
-      for (const auto& d : diags.items()) errors += d.severity == Diagnostic::Severity::kError;
-      std::fprintf(stderr, "dzbrief: %s: %zu error%s\n", path.c_str(), errors, errors == 1 ? "" : "s");
-      return kExitBadInput;
-    }
-    std::printf("%s: OK: %s, %zu features (%zu no-fly volumes), map %s\n", path.c_str(), site->name.c_str(),
-                site->map.features.size(), site->noFlyCount(), site->map_path.c_str());
-    return kExitOk;
-  }
-  if (action == "render") {
-    auto out = args.get("out");
-    if (!out) throw InputError("site render: --out MAP.png is required");
-    auto site = loadSiteOrThrow(path);
-    AtomicFileSet files;
-    files.add(*out, renderSitePng(*site));
-    try {
-      files.commit();
-    } catch (const std::runtime_error& e) {
-      throw InputError(std::string("--out: ") + e.what());
-    }
-    std::fprintf(stderr, "dzbrief: wrote %s\n", out->c_str());
-    return kExitOk;
-  }
-  throw InputError("site: unknown action \"" + action + "\" (use check or render)");
+std::vector<Subcommand> declareSiteCommands(CLI::App& root) {
+  CLI::App* site = addSubcommand(root, "site", "Check or render sites: dzbrief site check sites/elsinore.json",
+                                 "Checks or renders site definitions.", "");
+  site->require_subcommand(1);
+  CLI::App* check = addSubcommand(*site, "check", "Validate site files and their maps",
+                                  "Validates site files and their maps and reports every problem with its file,\n"
+                                  "feature and reason.",
+                                  "exit status of site check: 0 every site is usable; 2 some site has an error");
+  check->add_option("sites", "Site files, e.g. sites/elsinore.json")->type_name("SITE.json")
+      ->required()
+      ->expected(1, CLI::detail::expected_max_vector_size)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args();
+  CLI::App* render = addSubcommand(*site, "render", "Draw a site top-down as a PNG",
+                                   "Draws the site top-down: volumes labelled with their bands in ft and m,\n"
+                                   "the landing area, a north arrow and a scale bar.",
+                                   "exit status of site render: 0 written; 2 bad input; 4 the machine");
+  render->add_option("site-file", "The site file")->type_name("SITE.json")->required();
+  addValueFlag(*render, "out", "MAP.png", "Where to write the picture (required)", "Required");
+  return {{check, runCheck}, {render, runRender}};
 }
 
 }  // namespace dzbrief

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "core/diagnostics.h"
 #include "core/file_io.h"
 #include "core/units.h"
@@ -13,36 +14,24 @@ namespace dzbrief {
 
 namespace {
 
-const char* kVerifyHelp = R"(usage: dzbrief verify --site SITE.json --track FILE [wind flags] [--speed V] [--glide LD]
+const char* kDescription =
+    "Puts any trajectory in the plan.csv contract through the independent safety\n"
+    "check: a plan from dzbrief or another tool, a pattern drawn by hand, an edited\n"
+    "plan. It re-flies the track with RK4 from its first row with its own bank\n"
+    "(the canopy model must reproduce it within 0.5 m and 1 deg), and checks the\n"
+    "track and the re-flight against every rule of the site: the canopy's bank\n"
+    "limit, the workspace, every no-fly volume (GEOS), the final-approach heading\n"
+    "and bank below the final height, and touchdown in the landing area at least\n"
+    "the site's margin inside its edge. Writes nothing.\n\n"
+    "The track: a CSV with the columns t_s,north_m,east_m,h_m,heading_deg,bank_deg\n"
+    "(metres from the site origin and above the landing area, compass degrees,\n"
+    "bank positive right, held from each row on); lat_deg,lon_deg are checked\n"
+    "against north/east when present; wind_north_ms,wind_east_ms give the wind by\n"
+    "height when no wind flag does (default: those columns, else the site's wind).";
 
-Puts any trajectory in the plan.csv contract through the independent safety
-check: a plan from dzbrief or another tool, a pattern drawn by hand, an edited
-plan. It re-flies the track with RK4 from its first row with its own bank
-(the canopy model must reproduce it within 0.5 m and 1 deg), and checks the
-track and the re-flight against every rule of the site: the canopy's bank
-limit, the workspace, every no-fly volume (GEOS), the final-approach heading
-and bank below the final height, and touchdown in the landing area at least
-the site's margin inside its edge. Writes nothing.
-
-The track: a CSV with the columns t_s,north_m,east_m,h_m,heading_deg,bank_deg
-(metres from the site origin and above the landing area, compass degrees,
-bank positive right, held from each row on); lat_deg,lon_deg are checked
-against north/east when present; wind_north_ms,wind_east_ms give the wind by
-height when no wind flag does.
-
-options:
-  --site SITE.json      the site file (required)
-  --track FILE          the trajectory (required)
-  --wind-from DEG --wind-speed VALUE, or --winds FILE [...] with --station,
-  --hour, --from, --to, --date: the wind, as for dzbrief plan (default: the
-                        track's wind columns, else the site's wind)
-  --speed V  --glide LD the canopy (default: the site's)
-
-exit status:
-  0  the track is safe
-  1  it is not: the first broken rule, with its time and place, is printed
-  2  bad input
-)";
+const char* kExits =
+    "exit status of verify: 0 the track is safe; 1 it is not (the first broken\n"
+    "rule, with its time and place, is printed); 2 bad input";
 
 std::vector<std::string> cellsOf(const std::string& line) {
   std::vector<std::string> out;
@@ -99,26 +88,11 @@ TrackFile readTrack(const std::string& path, const LocalFrame& frame) {
   return out;
 }
 
-}  // namespace
-
-int verifyCommand(const std::vector<std::string>& argv) {
-  std::vector<FlagSpec> flags;
-  for (const auto& f : kConditionFlags)
-    if (f.name == "site" || f.name == "wind-from" || f.name == "wind-speed" || f.name == "speed" || f.name == "glide" ||
-        f.name == "help" || f.name == "winds" || f.name == "station" || f.name == "hour" || f.name == "from" ||
-        f.name == "to" || f.name == "date")
-      flags.push_back(f);
-  flags.push_back({"track"});
-  Args args(argv, flags);
-  if (args.has("help")) {
-    std::fputs(kVerifyHelp, stdout);
-    return kExitOk;
-  }
-  args.rejectPositional("verify");
-  const std::string site_path = args.required("site", "verify", "SITE.json");
-  const std::string track_path = args.required("track", "verify", "FILE");
-  auto site = loadSiteOrThrow(site_path);
-  PlanInputs in = inputsFromFlags(*site, args);
+int runVerify(const Args& args) {
+  const std::string site_path = args.required("site");
+  const std::string track_path = args.required("track");
+  auto site = loadSiteForCommand(site_path);
+  PlanRequest in = requestFromFlags(*site, args);
   const TrackFile track = readTrack(track_path, *site->frame);
   if (std::vector<WindCondition> winds = windsFromFlags(*site, args); !winds.empty()) {
     if (winds.size() != 1) throw InputError("the winds hold " + std::to_string(winds.size()) + " times; pick one with --hour or --from/--to");
@@ -134,6 +108,18 @@ int verifyCommand(const std::vector<std::string>& argv) {
   }
   std::printf("%s: NOT SAFE: %s\n", track_path.c_str(), v.failure->describe().c_str());
   return kExitNoSafePlan;
+}
+
+}  // namespace
+
+Subcommand declareVerifyCommand(CLI::App& root) {
+  CLI::App* app = addSubcommand(root, "verify", "Put any trajectory through the independent safety check: dzbrief verify --site S --track F", kDescription, kExits);
+  declareSiteFlag(*app);
+  addValueFlag(*app, "track", "FILE", "The trajectory (required)", "Required");
+  declareCanopyFlags(*app);
+  declarePointWindFlags(*app);
+  declareForecastWindFlags(*app, false);
+  return {app, runVerify};
 }
 
 }  // namespace dzbrief

@@ -95,4 +95,15 @@ void AtomicFileSet::commit() {
   pending_.clear();
 }
 
+TemporaryFolder::TemporaryFolder(const std::string& prefix) {
+  std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (!::mkdtemp(pattern.data())) throw EnvironmentError("cannot make a temporary folder " + pattern);
+  path_ = pattern;
+}
+
+TemporaryFolder::~TemporaryFolder() {
+  std::error_code ignored;  // a folder already gone is no reason to fail
+  std::filesystem::remove_all(path_, ignored);
+}
+
 }  // namespace dzbrief

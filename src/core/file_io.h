@@ -29,4 +29,19 @@ class AtomicFileSet {
   std::vector<Pending> pending_;
 };
 
+/// A fresh folder under the system's temporary directory, removed with
+/// everything in it when this goes out of scope. Throws EnvironmentError
+/// when it cannot be made.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& prefix);
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 }  // namespace dzbrief

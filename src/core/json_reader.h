@@ -37,6 +37,8 @@ class JsonObject {
   std::optional<JsonObject> object(const std::string& key, bool required = false);
 
   std::string where() const { return where_; }
+  /// The object as written, for a reader in a higher module.
+  const nlohmann::json& asJson() const { return value_; }
 
  private:
   const nlohmann::json* raw(const std::string& key, bool required);

@@ -134,7 +134,7 @@ json independentSummary(const IndependentVerdict& v) {
           {"chord_bound_m", v.chord_bound_m}};
 }
 
-json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
+json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
   const Site& site = *in.site;
   WindVector surface = in.wind.surface();
   GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
@@ -152,7 +152,7 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition
       {"dzbrief_version", DZBRIEF_VERSION},
       {"solved", o.search.found},
       {"verified", o.verified},
-      {"method", in.settings.method},
+      {"method", methodName(in.settings.method)},
       {"seed", in.settings.seed},
       {"threads", in.settings.threads},
       {"search_seed", o.search_seed},
@@ -242,7 +242,7 @@ json planSummary(const PlanInputs& in, const PlanOutcome& o, const WindCondition
   return s;
 }
 
-void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutcome& outcome, const WindCondition& wind,
                     const IndependentVerdict& independent) {
   json summary = planSummary(in, outcome, wind, independent);
   std::vector<std::pair<std::string, std::string>> files;

@@ -27,12 +27,12 @@ nlohmann::json windSourceSummary(const WindCondition& wind, const std::string& t
 nlohmann::json independentSummary(const IndependentVerdict& verdict);
 /// Result, figures and every input used, with the wind's source and, for a
 /// verified plan, the independent check.
-nlohmann::json planSummary(const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+nlohmann::json planSummary(const PlanRequest& in, const PlanOutcome& outcome, const WindCondition& wind,
                            const IndependentVerdict& independent);
 
 /// Writes summary.json always, and plan.csv, plan.geojson, plan.kml and plan.gpx only for a
 /// verified plan (the folder's manifest removes those of an earlier run otherwise).
-void writePlanFiles(OutputFolder& folder, const PlanInputs& in, const PlanOutcome& outcome, const WindCondition& wind,
+void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutcome& outcome, const WindCondition& wind,
                     const IndependentVerdict& independent);
 
 }  // namespace dzbrief

@@ -16,7 +16,7 @@
 
 namespace dzbrief {
 
-PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts) {
+PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts) {
   const unsigned first = in.settings.seed;
   PlanOutcome out;
   for (unsigned a = 0; a < std::max(1u, attempts); ++a) {
@@ -28,12 +28,6 @@ PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts) {
   return out;
 }
 
-bool isKnownMethod(const std::string& name) {
-  for (const char* m : kMethods)
-    if (name == m) return true;
-  return false;
-}
-
 namespace {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -43,7 +37,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 // the air the canopy flies through counts: from the ground to the opening
 // (a winds-aloft level at 39,000 ft is no reason). The surface wind's gusts
 // and variable direction are checked as well as its mean.
-std::string surfaceWindProblem(const PlanInputs& in, const FlightSimulator& sim, const CanopyModel& canopy) {
+std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim, const CanopyModel& canopy) {
   const double airspeed = canopy.horizontalAirspeed(0.0);
   const SurfaceWindSpread& spread = in.surface_spread;
   const double top = std::max(0.0, in.start.h);
@@ -59,7 +53,7 @@ std::string surfaceWindProblem(const PlanInputs& in, const FlightSimulator& sim,
 
   // Every surface wind the final must accept: the mean and the gust, over the direction's range.
   const WindVector mean = in.wind.surface();
-  if (mean.speed() <= kCalmWindMs) return "";
+  if (mean.isCalm()) return "";
   std::vector<double> speeds{mean.speed()};
   if (spread.gust_ms > mean.speed()) speeds.push_back(spread.gust_ms);
   std::vector<double> directions{mean.fromRad()};
@@ -86,10 +80,8 @@ std::string surfaceWindProblem(const PlanInputs& in, const FlightSimulator& sim,
   return "";
 }
 
-PlanOutcome planOnce(const PlanInputs& in) {
+PlanOutcome planOnce(const PlanRequest& in) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (!isKnownMethod(in.settings.method))
-    throw InputError("--method: unknown method \"" + in.settings.method + "\" (use sst-smooth, sst-gate or sst)");
   const Site& site = *in.site;
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
@@ -116,9 +108,9 @@ PlanOutcome planOnce(const PlanInputs& in) {
     return out;
   }
 
-  const bool smooth = in.settings.method == "sst-smooth";
+  const bool smooth = in.settings.method == Method::kSstSmooth;
   SstOptions options;
-  options.gate = in.settings.method != "sst";
+  options.gate = in.settings.method != Method::kSst;
   const std::vector<Gate> gates = options.gate ? findGates(sim, check) : std::vector<Gate>{};
   options.gates = &gates;
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
@@ -126,7 +118,7 @@ PlanOutcome planOnce(const PlanInputs& in) {
   options.max_witnesses = in.settings.max_witnesses;
   // The budget covers finding the gates too.
   const double gates_s = secondsSince(t_start);
-  PlanInputs sst_in = in;
+  PlanRequest sst_in = in;
   if (in.settings.iterations == 0) {
     sst_in.settings.time_s = std::max(0.0, in.settings.time_s - gates_s);
     if (smooth) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
@@ -174,14 +166,14 @@ PlanOutcome planOnce(const PlanInputs& in) {
 
 }  // namespace
 
-PlanOutcome planLanding(const PlanInputs& in) {
+PlanOutcome planLanding(const PlanRequest& in) {
   const unsigned threads = std::clamp(in.settings.threads, 1u, 64u);
   if (threads == 1) return planOnce(in);
   std::vector<PlanOutcome> outcomes(threads);
   std::vector<std::exception_ptr> errors(threads);
   auto run = [&](unsigned i) {
     try {
-      PlanInputs mine = in;
+      PlanRequest mine = in;
       mine.settings.threads = 1;
       mine.settings.seed = in.settings.seed + i * kSeedStride;
       outcomes[i] = planOnce(mine);

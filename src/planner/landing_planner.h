@@ -9,13 +9,6 @@
 
 namespace dzbrief {
 
-/// Planning methods, selectable with --method.
-///   sst-smooth  sst-gate, then its plan polished into a smooth, cheaper one (default)
-///   sst-gate    SST whose propagator flies the law from the hand-over crossing to touchdown
-///   sst         the paper's method: plain SST, law flown step by step below the hand-over
-const char* const kMethods[] = {"sst-smooth", "sst-gate", "sst"};
-bool isKnownMethod(const std::string& name);
-
 struct PlanOutcome {
   bool verified = false;
   std::string reason;  ///< why there is no safe plan
@@ -40,10 +33,10 @@ constexpr unsigned kSeedStride = 100000;
 /// With settings.threads > 1, that many searches run in parallel (each with the
 /// whole budget) and the cheapest verified plan wins; deterministic for a seed
 /// and an iteration limit all the same.
-PlanOutcome planLanding(const PlanInputs& in);
+PlanOutcome planLanding(const PlanRequest& in);
 
 /// planLanding with seeds seed, seed + 1, ... until a search finds a solution,
 /// at most `attempts` times; `in.settings.seed` is left at the seed used.
-PlanOutcome planLandingWithRetries(PlanInputs& in, unsigned attempts);
+PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts);
 
 }  // namespace dzbrief

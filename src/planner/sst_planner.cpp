@@ -407,7 +407,7 @@ class SeededSst : public oc::SST {
 
 }  // namespace
 
-SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const FlightCheck& check,
+SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
                     const SstOptions& options) {
   const PlannerSettings& cfg = in.settings;
   const Workspace& ws = check.constraints().workspace();

@@ -30,7 +30,7 @@ struct SstOptions {
 };
 
 /// Runs SST on the inputs. Deterministic for a seed and an iteration limit.
-SearchResult runSst(const PlanInputs& in, const FlightSimulator& sim, const FlightCheck& check,
+SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
                     const SstOptions& options);
 
 }  // namespace dzbrief

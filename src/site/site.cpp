@@ -31,10 +31,9 @@ void readCanopy(JsonObject& o, CanopyParams& c, DiagnosticList& diags) {
   if (auto v = o.number("glide_ratio")) c.glide_ratio = *v;
   if (auto v = o.number("max_bank_deg")) c.max_bank_rad = degToRad(*v);
   o.rejectUnknownKeys();
-  if (!(c.airspeed_ms > 0.0 && c.airspeed_ms <= 60.0)) diags.error("\"canopy.airspeed\" must be more than 0 and at most 60 m/s");
-  if (!(c.glide_ratio > 0.0 && c.glide_ratio < 20.0)) diags.error("\"canopy.glide_ratio\" must be between 0 and 20");
-  if (!(c.max_bank_rad > 0.0 && c.max_bank_rad < degToRad(80.0)))
-    diags.error("\"canopy.max_bank_deg\" must be between 0 and 80");
+  if (std::string why = airspeedProblem(c.airspeed_ms); !why.empty()) diags.error("\"canopy.airspeed\": " + why);
+  if (std::string why = glideRatioProblem(c.glide_ratio); !why.empty()) diags.error("\"canopy.glide_ratio\": " + why);
+  if (std::string why = bankLimitProblem(c.max_bank_rad); !why.empty()) diags.error("\"canopy.max_bank_deg\": " + why);
 }
 
 }  // namespace
@@ -74,7 +73,7 @@ FlightState Site::openingState(const WindProfile& wind) const {
   }
   // Upwind of the target, heading into the wind (the jump run's direction).
   WindVector surface = wind.surface();
-  double into = surface.speed() > kCalmWindMs ? surface.fromRad() : final_approach.calm_heading_rad;
+  double into = !surface.isCalm() ? surface.fromRad() : final_approach.calm_heading_rad;
   LocalPoint target = landingTarget();
   s.north = target.north + opening.upwind_distance_m * std::cos(into);
   s.east = target.east + opening.upwind_distance_m * std::sin(into);
@@ -207,29 +206,7 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
       diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
   }
 
-  if (auto p = root.object("planner")) {
-    PlannerSettings& s = site->planner;
-    if (auto v = p->string("method")) s.method = *v;
-    if (auto v = p->number("time_s")) s.time_s = *v;
-    if (auto v = p->count("iterations")) s.iterations = *v;
-    if (auto v = p->count("seed")) s.seed = *v;
-    if (auto v = p->number("step_s")) s.step_s = *v;
-    if (auto v = p->count("min_steps")) s.min_steps = *v;
-    if (auto v = p->count("max_steps")) s.max_steps = *v;
-    if (auto v = p->length("selection_radius")) s.selection_radius_m = *v;
-    if (auto v = p->length("pruning_radius")) s.pruning_radius_m = *v;
-    if (auto v = p->count("polish_evaluations")) s.polish_evaluations = *v;
-    if (auto v = p->number("polish_share")) s.polish_share = *v;
-    if (auto v = p->number("goal_bias")) s.goal_bias = *v;
-    if (auto v = p->boolean("prune")) s.prune = *v;
-    if (auto v = p->count("max_witnesses")) s.max_witnesses = *v;
-    p->rejectUnknownKeys();
-    if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
-    if (!(s.goal_bias >= 0.0 && s.goal_bias < 1.0)) diags.error("\"planner.goal_bias\" must be in [0, 1)");
-    if (!(s.polish_share >= 0.0 && s.polish_share < 1.0)) diags.error("\"planner.polish_share\" must be in [0, 1)");
-    if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps))
-      diags.error("\"planner\": need 1 <= min_steps <= max_steps");
-  }
+  if (auto p = root.object("planner")) site->planner_section = p->asJson();  // the planner reads it
   if (auto v = root.string("alternate")) {
     site->alternate = *v;
     if (std::string why = textProblem(*v, true); !why.empty()) diags.error("\"alternate\" " + why);
@@ -269,6 +246,31 @@ std::unique_ptr<Site> loadSiteOrThrow(const std::string& path) {
   if (!site) throw InputError(diags);
   for (const auto& d : diags.items())
     if (d.severity == Diagnostic::Severity::kWarning) std::fprintf(stderr, "%s\n", d.str().c_str());
+  return site;
+}
+
+std::unique_ptr<Site> squareLandingSite(const std::string& file, const std::string& name, GeoPoint centre,
+                                        double elevation_m, double half_width_m, double reach_m, double ceiling_m) {
+  auto site = std::make_unique<Site>();
+  site->file = file;
+  site->name = name;
+  site->origin = centre;
+  site->field_elevation_m = elevation_m;
+  site->frame = std::make_unique<LocalFrame>(site->origin);
+  SiteFeature lz;
+  lz.name = "Landing square";
+  lz.kind = FeatureKind::kLandingArea;
+  const double a = half_width_m;
+  Polygon2 square;
+  for (auto [x, y] : {std::pair{-a, -a}, {a, -a}, {a, a}, {-a, a}}) square.push_back(Point2(x, y));
+  lz.drawn = lz.area = Area({PolygonWithHoles2(square)});
+  site->map.path = file;
+  site->map.features.push_back(lz);
+  site->workspace = {-reach_m, reach_m, -reach_m, reach_m, ceiling_m};
+  site->opening.height_m = ceiling_m / 2;  // a placeholder inside the workspace: the caller gives the opening
+  DiagnosticList diags(file);
+  checkSiteConsistency(*site, diags);
+  if (diags.hasErrors()) throw InputError(diags);
   return site;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // A site definition (sites/NAME.json): where the site is, its map, and the
-// defaults for the canopy, the wind, the opening point and the planner.
+// defaults for the canopy, the wind and the opening point.
 
 #include <memory>
 #include <optional>
@@ -9,6 +9,8 @@
 #include "canopy/canopy_model.h"
 #include "canopy/flight.h"
 #include "canopy/wind.h"
+#include <nlohmann/json.hpp>
+
 #include "core/diagnostics.h"
 #include "core/units.h"
 #include "site/geo_frame.h"
@@ -37,30 +39,6 @@ struct Workspace {
   }
 };
 
-/// Planner defaults a site may set; flags override them.
-struct PlannerSettings {
-  std::string method = "sst-smooth";
-  double time_s = 5.0;
-  unsigned iterations = 0;  ///< 0: no iteration limit
-  unsigned seed = 1;
-  double step_s = 1.0;
-  unsigned min_steps = 1;
-  unsigned max_steps = 10;
-  double selection_radius_m = 60.0;
-  double pruning_radius_m = 20.0;
-  double goal_bias = 0.2;
-  bool prune = true;  ///< sst-gate and sst-smooth: free dominated SST nodes
-  /// sst-gate and sst-smooth: at most this many SST witnesses (0: no limit).
-  /// Once reached, new samples compete with the nearest witness's node, so
-  /// the tree and the memory stop growing.
-  unsigned max_witnesses = 20000;
-  unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
-  double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
-  /// Independent searches run in parallel, search i with seed + i * kSeedStride;
-  /// the cheapest verified plan wins. Set from the command line, not the site.
-  unsigned threads = 1;
-};
-
 struct Site {
   std::string file;  ///< as given
   std::string name;
@@ -74,7 +52,9 @@ struct Site {
   WindProfile wind;
   FinalApproachRules final_approach;
   Workspace workspace;
-  PlannerSettings planner;
+  /// The site file's "planner" section as written (null: none); the
+  /// planner reads it (see planner/plan_request.h).
+  nlohmann::json planner_section;
   std::string alternate;  ///< advice when no safe plan exists
   std::string time_zone = "UTC";  ///< IANA name: forecast times are shown in it
   /// A surface wind of unknown direction (METAR VRB) up to this speed is
@@ -96,6 +76,13 @@ std::optional<WindVector> readWindObject(class JsonObject& o, DiagnosticList& di
 std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& diags);
 /// As above, throwing InputError with all errors.
 std::unique_ptr<Site> loadSiteOrThrow(const std::string& path);
+
+/// A site of nothing but a square landing area, for a flight recorded where
+/// dzbrief has no site file (dzbrief compare). The origin is the square's
+/// centre; the workspace reaches `reach_m` each way up to `ceiling_m`. Checked
+/// like any loaded site (checkSiteConsistency); throws InputError otherwise.
+std::unique_ptr<Site> squareLandingSite(const std::string& file, const std::string& name, GeoPoint centre,
+                                        double elevation_m, double half_width_m, double reach_m, double ceiling_m);
 
 /// Checks that need the whole site: a landing area exists and is usable, the
 /// opening point is clear (for an upwind rule, for every wind direction in 5

@@ -90,7 +90,7 @@ std::vector<MapScalingRow> runMapScaling(const std::string& sample_site, const s
     for (const auto& f : site->map.features)
       for (const auto& part : f.area.parts()) row.vertices += part.outer_boundary().size();
     row.render_s = secondsOf([&] { renderSitePng(*site); });
-    PlanInputs in = PlanInputs::forSite(*site);
+    PlanRequest in = PlanRequest::forSite(*site);
     in.settings.iterations = iterations;
     in.settings.threads = 1;
     PlanOutcome outcome;

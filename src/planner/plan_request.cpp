@@ -1,0 +1,82 @@
+#include "planner/plan_request.h"
+
+#include "core/json_reader.h"
+
+namespace dzbrief {
+
+const char* methodName(Method method) {
+  switch (method) {
+    case Method::kSstSmooth:
+      return "sst-smooth";
+    case Method::kSstGate:
+      return "sst-gate";
+    case Method::kSst:
+      return "sst";
+  }
+  return "?";
+}
+
+std::optional<Method> methodNamed(const std::string& name) {
+  for (Method m : kAllMethods)
+    if (name == methodName(m)) return m;
+  return std::nullopt;
+}
+
+std::string methodNames() { return "sst-smooth, sst-gate or sst"; }
+
+PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticList& diags) {
+  PlannerSettings s;
+  if (section.is_null()) return s;
+  JsonObject p(section, "planner", diags);
+  if (!p.valid()) return s;
+  if (auto v = p.string("method")) {
+    if (auto m = methodNamed(*v))
+      s.method = *m;
+    else
+      diags.error("\"planner.method\": unknown method \"" + *v + "\" (use " + methodNames() + ")");
+  }
+  if (auto v = p.number("time_s")) s.time_s = *v;
+  if (auto v = p.count("iterations")) s.iterations = *v;
+  if (auto v = p.count("seed")) s.seed = *v;
+  if (auto v = p.number("step_s")) s.step_s = *v;
+  if (auto v = p.count("min_steps")) s.min_steps = *v;
+  if (auto v = p.count("max_steps")) s.max_steps = *v;
+  if (auto v = p.length("selection_radius")) s.selection_radius_m = *v;
+  if (auto v = p.length("pruning_radius")) s.pruning_radius_m = *v;
+  if (auto v = p.count("polish_evaluations")) s.polish_evaluations = *v;
+  if (auto v = p.number("polish_share")) s.polish_share = *v;
+  if (auto v = p.number("goal_bias")) s.goal_bias = *v;
+  if (auto v = p.boolean("prune")) s.prune = *v;
+  if (auto v = p.count("max_witnesses")) s.max_witnesses = *v;
+  p.rejectUnknownKeys();
+  if (!(s.time_s > 0.0 && s.time_s <= 3600.0)) diags.error("\"planner.time_s\" must be more than 0 and at most 3600");
+  if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
+  if (!(s.goal_bias >= 0.0 && s.goal_bias < 1.0)) diags.error("\"planner.goal_bias\" must be in [0, 1)");
+  if (!(s.polish_share >= 0.0 && s.polish_share < 1.0)) diags.error("\"planner.polish_share\" must be in [0, 1)");
+  if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps)) diags.error("\"planner\": need 1 <= min_steps <= max_steps");
+  return s;
+}
+
+PlanRequest PlanRequest::forSite(const Site& site) {
+  PlanRequest r;
+  r.site = &site;
+  r.canopy = site.canopy;
+  DiagnosticList diags(site.file);
+  r.settings = readPlannerSettings(site.planner_section, diags);
+  if (diags.hasErrors()) throw InputError(diags);
+  r.setWind(site.wind);
+  return r;
+}
+
+void PlanRequest::setWind(const WindProfile& w, const SurfaceWindSpread& spread) {
+  wind = w;
+  surface_spread = spread;
+  if (!opening_given_) start = site->openingState(wind);
+}
+
+void PlanRequest::setOpening(const FlightState& opening) {
+  start = opening;
+  opening_given_ = true;
+}
+
+}  // namespace dzbrief

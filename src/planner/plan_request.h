@@ -1,0 +1,87 @@
+#pragma once
+// One planning problem, built in one place and validated once: the site model
+// (geometry, frame and rules), the conditions of the flight (canopy, wind,
+// opening) and the planner's configuration. Every command and study plans
+// from a PlanRequest; none recomputes the opening by hand.
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "canopy/canopy_model.h"
+#include "canopy/flight.h"
+#include "canopy/wind.h"
+#include "core/diagnostics.h"
+#include "site/site.h"
+
+namespace dzbrief {
+
+/// How the search flies below the hand-over, and whether its plan is polished.
+enum class Method {
+  kSstSmooth,  ///< sst-gate, then its plan polished into a smooth, cheaper one (default)
+  kSstGate,    ///< SST whose propagator flies the law from the hand-over crossing to touchdown
+  kSst,        ///< the paper's method: plain SST, law flown step by step below the hand-over
+};
+constexpr Method kAllMethods[] = {Method::kSstSmooth, Method::kSstGate, Method::kSst};
+/// "sst-smooth", "sst-gate" or "sst".
+const char* methodName(Method method);
+/// The method called `name`; nullopt for any other text.
+std::optional<Method> methodNamed(const std::string& name);
+/// The names, for messages: "sst-smooth, sst-gate or sst".
+std::string methodNames();
+
+/// The planner's configuration. A site file's "planner" section sets the
+/// defaults, and the command line overrides them.
+struct PlannerSettings {
+  Method method = Method::kSstSmooth;
+  double time_s = 5.0;
+  unsigned iterations = 0;  ///< 0: no iteration limit
+  unsigned seed = 1;
+  double step_s = 1.0;
+  unsigned min_steps = 1;
+  unsigned max_steps = 10;
+  double selection_radius_m = 60.0;
+  double pruning_radius_m = 20.0;
+  double goal_bias = 0.2;
+  bool prune = true;  ///< sst-gate and sst-smooth: free dominated SST nodes
+  /// sst-gate and sst-smooth: at most this many SST witnesses (0: no limit).
+  /// Once reached, new samples compete with the nearest witness's node, so
+  /// the tree and the memory stop growing.
+  unsigned max_witnesses = 20000;
+  unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
+  double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
+  /// Independent searches run in parallel, search i with seed + i * kSeedStride;
+  /// the cheapest verified plan wins.
+  unsigned threads = 1;
+};
+
+/// Reads a site file's "planner" section (null: none) over the defaults.
+/// Every problem goes to diags, named "planner.KEY".
+PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticList& diags);
+
+struct PlanRequest {
+  const Site* site = nullptr;  ///< not owned; outlives the request and every plan of it
+  CanopyParams canopy;
+  WindProfile wind;
+  SurfaceWindSpread surface_spread;  ///< gusts and a variable direction: checked, not flown
+  FlightState start;                 ///< see setWind and setOpening
+  PlannerSettings settings;
+
+  /// The site's defaults: its canopy, its wind, the opening its rule gives
+  /// for that wind, and its planner section. Throws InputError naming the
+  /// site file if the planner section is wrong.
+  static PlanRequest forSite(const Site& site);
+
+  /// The wind of the flight. Unless setOpening fixed the opening, it follows
+  /// the site's opening rule for this wind.
+  void setWind(const WindProfile& wind, const SurfaceWindSpread& spread = {});
+  /// A fixed opening state, kept whatever the wind.
+  void setOpening(const FlightState& opening);
+  bool openingGiven() const { return opening_given_; }
+
+ private:
+  bool opening_given_ = false;
+};
+
+}  // namespace dzbrief

@@ -1,0 +1,142 @@
+#include "studies/briefing.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/diagnostics.h"
+#include "core/json_reader.h"
+#include "core/time.h"
+#include "core/units.h"
+#include "output/plan_files.h"
+#include "render/briefing_sheet.h"
+#include "render/canvas.h"
+
+namespace dzbrief {
+
+std::vector<BriefingCondition> windGridConditions(const std::vector<double>& from_deg,
+                                                  const std::vector<double>& speeds_ms) {
+  std::vector<BriefingCondition> out;
+  for (double s : speeds_ms)
+    for (double d : from_deg) {
+      WindCondition w;
+      w.wind = WindProfile(WindVector::fromDirection(degToRad(d), s));
+      w.source = "wind grid (a what-if, not a forecast)";
+      w.surface_measured = true;
+      w.label = fmt::format("wind-{:03.0f}-{:02.0f}kt", d, msToKnots(s));
+      out.push_back({w.label, w});
+    }
+  return out;
+}
+
+std::vector<BriefingCondition> forecastConditions(const std::vector<WindCondition>& winds) {
+  std::vector<BriefingCondition> out;
+  auto taken = [&](const std::string& name) {
+    return std::any_of(out.begin(), out.end(), [&](const BriefingCondition& c) { return c.name == name; });
+  };
+  for (const WindCondition& w : winds) {
+    std::string name = w.label;
+    for (int k = 2; taken(name); ++k) name = w.label + "-" + std::to_string(k);
+    out.push_back({name, w});
+  }
+  return out;
+}
+
+size_t Briefing::verifiedCount() const {
+  return std::count_if(plans.begin(), plans.end(), [](const CheckedPlan& p) { return p.outcome.verified; });
+}
+
+bool Briefing::checksDisagree() const {
+  return std::any_of(plans.begin(), plans.end(), [](const CheckedPlan& p) { return p.checks_disagree; });
+}
+
+Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> conditions, unsigned jobs,
+                      const BriefingProgress& progress) {
+  Briefing b;
+  b.conditions = std::move(conditions);
+  const size_t n = b.conditions.size();
+  b.requests.assign(n, base);
+  b.plans.resize(n);
+  for (size_t i = 0; i < n; ++i) b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
+  std::atomic<size_t> next{0};
+  size_t done = 0;
+  std::mutex progress_mutex;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (size_t i; (i = next++) < n;) {
+      try {
+        b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
+      } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
+        b.plans[i] = CheckedPlan{};
+        b.plans[i].outcome.reason = e.what();
+      }
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (progress) progress(++done, n, b.conditions[i], b.plans[i]);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b, const std::string& date,
+                                                               unsigned jobs) {
+  const size_t n = b.conditions.size();
+  const Site& site = *b.requests.front().site;
+  std::vector<SheetContext> contexts(n);
+  for (size_t i = 0; i < n; ++i) {
+    const WindCondition& w = b.conditions[i].wind;
+    contexts[i] = {w.valid_utc ? dateInZone(*w.valid_utc, site.time_zone) : date, DZBRIEF_VERSION, &w, site.time_zone,
+                   &b.plans[i].independent};
+  }
+  auto drawSheet = [&](cairo_t* cr, size_t i) {
+    drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
+  };
+  std::vector<std::pair<std::string, std::string>> files;
+  PdfDocument pdf(842, 595, kSheetWidth, site.name + " landing patterns", contexts.front().date);
+  nlohmann::json results = nlohmann::json::array();
+  for (size_t i = 0; i < n; ++i) {
+    const std::string& name = b.conditions[i].name;
+    const PlanOutcome& o = b.plans[i].outcome;
+    auto draw = [&](cairo_t* cr) { drawSheet(cr, i); };
+    files.emplace_back(name + ".png", renderPng(kSheetWidth, kSheetHeight, draw));
+    if (o.verified) {
+      files.emplace_back(name + ".kml", planKml(o.plan, site, site.name + " " + name));
+      files.emplace_back(name + ".gpx", planGpx(o.plan, site, site.name + " " + name));
+    }
+    pdf.addPage(draw, name);
+    nlohmann::json r = planSummary(b.requests[i], o, b.conditions[i].wind, b.plans[i].independent);
+    r.erase("schedule");
+    r["condition"] = name;
+    r["sheet"] = name + ".png";
+    r["date"] = contexts[i].date;
+    results.push_back(r);
+  }
+  const size_t verified = b.verifiedCount();
+  files.emplace_back("index.png",
+                     renderContactSheetPng(fmt::format("{} \u2014 {}: {} of {} conditions have a verified plan",
+                                                       site.name, contexts.front().date, verified, n),
+                                           n, drawSheet));
+  files.emplace_back("briefing.pdf", pdf.finish());
+  const nlohmann::json summary = {{"dzbrief_version", DZBRIEF_VERSION},
+                                  {"site", site.file},
+                                  {"date", contexts.front().date},
+                                  {"time_zone", site.time_zone},
+                                  {"conditions_total", n},
+                                  {"conditions_verified", verified},
+                                  {"wall_time_s", b.wall_s},
+                                  {"jobs", jobs},
+                                  {"searches_per_condition", b.requests.front().settings.threads},
+                                  {"conditions", results}};
+  files.emplace_back("summary.json", jsonFileText(summary));
+  return files;
+}
+
+}  // namespace dzbrief

@@ -1,0 +1,54 @@
+#pragma once
+// A day's briefing: one checked plan per wind condition, planned in
+// parallel, and the files that show them (a sheet per condition, the index,
+// the PDF, KML/GPX per verified plan and summary.json).
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "planner/plan_request.h"
+#include "studies/checked_plan.h"
+#include "weather/wind_sources.h"
+
+namespace dzbrief {
+
+struct BriefingCondition {
+  std::string name;  ///< file stem of its sheet, e.g. wind-270-10kt
+  WindCondition wind;
+};
+
+/// Every direction at every speed (speeds outer), named wind-DDD-SSkt, each
+/// marked as a what-if rather than a forecast.
+std::vector<BriefingCondition> windGridConditions(const std::vector<double>& from_deg,
+                                                  const std::vector<double>& speeds_ms);
+/// The forecast's conditions, named by their labels (made unique with -2, -3).
+std::vector<BriefingCondition> forecastConditions(const std::vector<WindCondition>& winds);
+
+struct Briefing {
+  std::vector<BriefingCondition> conditions;
+  std::vector<PlanRequest> requests;  ///< one per condition
+  std::vector<CheckedPlan> plans;     ///< one per condition
+  double wall_s = 0.0;
+
+  size_t verifiedCount() const;
+  bool checksDisagree() const;
+};
+
+/// Called once per finished condition (from the planning threads, one at a time).
+using BriefingProgress = std::function<void(size_t done, size_t total, const BriefingCondition&, const CheckedPlan&)>;
+
+/// Plans every condition from `base` with its wind (`jobs` at a time); a
+/// condition whose search finds nothing is tried once more with the next seed.
+/// A condition the inputs rule out (e.g. an opening inside a volume for that
+/// wind) gets no plan, with the reason.
+Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> conditions, unsigned jobs,
+                      const BriefingProgress& progress);
+
+/// The files of a briefing, by name. `date` is printed on sheets whose wind
+/// has no valid time of its own.
+std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& briefing, const std::string& date,
+                                                               unsigned jobs);
+
+}  // namespace dzbrief

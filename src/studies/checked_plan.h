@@ -1,0 +1,31 @@
+#pragma once
+// A plan as dzbrief shows it: searched, verified by the planner, then put
+// through the independent check, which shares no code with the search. A
+// plan is shown as safe only when both passed it.
+
+#include <vector>
+
+#include "planner/landing_planner.h"
+#include "verify/independent_check.h"
+
+namespace dzbrief {
+
+struct CheckedPlan {
+  PlanOutcome outcome;  ///< outcome.verified: both checks passed the plan
+  IndependentVerdict independent;
+  /// The planner's verifier passed the plan and the independent check did
+  /// not: a bug. The plan is withheld (outcome.verified is false and
+  /// outcome.reason gives both verdicts); commands exit 3.
+  bool checks_disagree = false;
+};
+
+/// planLandingWithRetries (attempts seeds), then the independent check.
+/// `request.settings.seed` is left at the seed used.
+CheckedPlan planAndCheck(PlanRequest& request, unsigned attempts = 1);
+/// Puts an outcome of the planner through the independent check (as planAndCheck).
+CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome);
+
+/// The rows of a verified plan, for the independent check.
+std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan);
+
+}  // namespace dzbrief
