@@ -44,7 +44,7 @@ MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
     ext[3] = std::max(ext[3], e);
   };
   include(in.start.north, in.start.east);
-  if (o.verified)
+  if (o.verified())
     for (const auto& s : o.plan.samples) include(s.state.north, s.state.east);
   return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
 }
@@ -357,7 +357,7 @@ std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
       format("ground speed %.0f kt (%.1f m/s)\n", msToKnots(p.final_ground_speed_ms), p.final_ground_speed_ms) +
       format("<b>Hand-over</b> at %.0f ft: from there fly straight at the final heading, wings level by %.0f ft",
              metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
-  if (const double margin = in.site->final_approach.touchdown_margin_m; margin > 0)
+  if (const double margin = in.site->landing_rules.touchdown_margin_m; margin > 0)
     text += format("\n<b>Touchdown</b> at least %.0f ft (%.0f m) inside the landing area's edge", metresToFeet(margin),
                    margin);
   return text;
@@ -395,7 +395,7 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
                 formatInZone(*ctx.wind->valid_utc, "UTC", "%H:%MZ") + ")";
     drawTextLine(cr, 20, 78, source, 14, false, kSheetWidth - 40);
   }
-  drawText(cr, kSheetWidth - 20, 22, o.verified ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
+  drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
 
   MapFrame f = sheetFrame(in, o);
   drawSiteLayer(cr, f, site, false);
@@ -406,14 +406,14 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar
   placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});               // legend
-  if (o.verified) drawTrack(cr, in, o, f, placer);
+  if (o.verified()) drawTrack(cr, in, o, f, placer);
   drawFeatureLabels(cr, f, site, placer);
   drawWindBox(cr, in, ctx, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
   drawLegend(cr, f, in.start.h);
 
-  if (o.verified) {
+  if (o.verified()) {
     Series alt, bank;
     for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
       const auto& s = o.plan.samples[i];
@@ -446,11 +446,11 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
   std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
                      methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
   drawTextLine(cr, 20, 1160, left, 15, false, 700);
-  std::string right = o.verified ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
+  std::string right = o.verified() ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
                                        " constraint volumes, the workspace and the final-approach rules"
                                  : "No plan on this sheet: nothing was verified";
   drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
-  if (o.verified && ctx.independent && ctx.independent->verified)
+  if (o.verified() && ctx.independent && ctx.independent->verified)
     drawText(cr, kSheetWidth - 20, 1178,
              format("and re-checked independently (RK4 every %.2f s, GEOS geometry; track within %.2f m of its re-flight)",
                     ctx.independent->step_s, ctx.independent->max_track_deviation_m),

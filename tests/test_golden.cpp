@@ -76,7 +76,7 @@ TEST(Golden, PlansMatchTheirRecordedValues) {
     in.settings.threads = 1;
     if (r.wind_from_deg >= 0) in.setWind(WindProfile(WindVector::fromDirection(degToRad(r.wind_from_deg), knotsToMs(r.wind_kt))));
     PlanOutcome o = planLanding(in);
-    ASSERT_TRUE(o.verified) << r.site << " " << r.method << ": " << o.reason;
+    ASSERT_TRUE(o.verified()) << r.site << " " << r.method << ": " << o.reason;
     const FlightState& td = o.plan.samples.back().state;
     if (update) {
       r.cost = o.plan.cost;

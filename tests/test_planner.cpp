@@ -44,7 +44,7 @@ TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
     in_.settings.iterations = std::string(method) == "sst" ? 20000 : 3000;
     PlanOutcome o = planLanding(in_);
     ASSERT_TRUE(o.search.found) << method;
-    ASSERT_TRUE(o.verified) << method << ": " << o.reason;
+    ASSERT_TRUE(o.verified()) << method << ": " << o.reason;
     EXPECT_EQ(o.search.iterations, in_.settings.iterations);
     const VerifiedPlan& p = o.plan;
     if (std::string(method) == "sst-smooth") {
@@ -67,7 +67,7 @@ TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
 
 TEST_F(PaperSample, SmoothPlansAreContinuousAndFarCheaperThanSst) {
   PlanOutcome o = planLanding(in_);  // default method: sst-smooth
-  ASSERT_TRUE(o.verified) << o.reason;
+  ASSERT_TRUE(o.verified()) << o.reason;
   // Seed 1, 3000 iterations, 3000 polishing flights (deterministic): 0.386 in
   // tests/golden/plans.txt with one search; a smoother even 4% worse fails here.
   // The paper's SST plans cost about 10.
@@ -93,7 +93,7 @@ TEST_F(PaperSample, TheWitnessCapBoundsTheTreeAndStillPlans) {
   PlanOutcome uncapped = planLanding(in_);
   in_.settings.max_witnesses = 300;
   PlanOutcome capped = planLanding(in_);
-  ASSERT_TRUE(capped.verified) << capped.reason;
+  ASSERT_TRUE(capped.verified()) << capped.reason;
   EXPECT_EQ(capped.search.witnesses, 300u);
   EXPECT_GT(uncapped.search.witnesses, 1000u);
   // Each witness holds one active node; only ancestors of active nodes survive pruning.
@@ -103,7 +103,7 @@ TEST_F(PaperSample, TheWitnessCapBoundsTheTreeAndStillPlans) {
 TEST_F(PaperSample, ASeedGivesTheSamePlan) {
   PlanOutcome a = planLanding(in_);
   PlanOutcome b = planLanding(in_);
-  ASSERT_TRUE(a.verified);
+  ASSERT_TRUE(a.verified());
   ASSERT_EQ(a.search.schedule.size(), b.search.schedule.size());
   for (size_t i = 0; i < a.search.schedule.size(); ++i) {
     EXPECT_EQ(a.search.schedule[i].bank_start, b.search.schedule[i].bank_start);
@@ -111,7 +111,7 @@ TEST_F(PaperSample, ASeedGivesTheSamePlan) {
   }
   in_.settings.seed = 2;
   PlanOutcome c = planLanding(in_);
-  ASSERT_TRUE(c.verified) << c.reason;  // else a cost of 0 would differ trivially
+  ASSERT_TRUE(c.verified()) << c.reason;  // else a cost of 0 would differ trivially
   EXPECT_NE(a.plan.cost, c.plan.cost);
 }
 
@@ -122,7 +122,7 @@ TEST_F(PaperSample, ParallelSearchesAreDeterministicAndNeverWorse) {
   in_.settings.threads = 2;
   PlanOutcome a = planLanding(in_);
   PlanOutcome b = planLanding(in_);
-  ASSERT_TRUE(one.verified && a.verified && b.verified);
+  ASSERT_TRUE(one.verified() && a.verified() && b.verified());
   EXPECT_EQ(a.plan.cost, b.plan.cost);
   EXPECT_EQ(a.search_seed, b.search_seed);
   EXPECT_LE(a.plan.cost, one.plan.cost);  // search 0 is the single-thread search itself
@@ -131,16 +131,16 @@ TEST_F(PaperSample, ParallelSearchesAreDeterministicAndNeverWorse) {
 
 TEST_F(PaperSample, TheTouchdownMarginIsPlannedForAndEnforced) {
   PlanOutcome free = planLanding(in_);
-  ASSERT_TRUE(free.verified) << free.reason;
+  ASSERT_TRUE(free.verified()) << free.reason;
   const FlightState& td = free.plan.samples.back().state;
   const double edge = 200.0 - std::max(std::abs(td.north), std::abs(td.east));  // the square's nearest edge
   ASSERT_LT(edge, 25.0) << "the cheapest touchdown lies near an edge";
-  site_->final_approach.touchdown_margin_m = 30.0;
+  site_->landing_rules.touchdown_margin_m = 30.0;
   VerifiedPlan same = fly(in_, free.search.schedule);
   EXPECT_FALSE(same.verified);
   EXPECT_NE(same.failure.find("within 30 m of its edge"), std::string::npos) << same.failure;
   PlanOutcome kept = planLanding(in_);
-  ASSERT_TRUE(kept.verified) << kept.reason;
+  ASSERT_TRUE(kept.verified()) << kept.reason;
   const FlightState& k = kept.plan.samples.back().state;
   EXPECT_GE(200.0 - std::max(std::abs(k.north), std::abs(k.east)), 30.0);
 }
@@ -175,7 +175,7 @@ TEST_F(PaperSample, VerifierRejectsLeavingTheWorkspace) {
 TEST_F(PaperSample, WindAtTheAirspeedHasNoSafePlan) {
   in_.wind = WindProfile(WindVector::fromDirection(degToRad(270), 19.0));
   PlanOutcome o = planLanding(in_);
-  EXPECT_FALSE(o.verified);
+  EXPECT_FALSE(o.verified());
   EXPECT_NE(o.reason.find("at or above the canopy's airspeed"), std::string::npos) << o.reason;
 }
 
@@ -202,7 +202,7 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
     in.settings.iterations = 15000;
     in.settings.polish_evaluations = 1000;
     PlanOutcome o = planLandingWithRetries(in, 2);
-    ASSERT_TRUE(o.verified) << "wind from " << from << ": " << o.reason;
+    ASSERT_TRUE(o.verified()) << "wind from " << from << ": " << o.reason;
     EXPECT_EQ(o.volumes_checked, 4u);
     const FlightSample& td = o.plan.samples.back();
     EXPECT_TRUE(ConstraintSet(*site).landingAreaAt(td.state.north, td.state.east));
@@ -215,5 +215,5 @@ TEST(PrairieStrip, TheExampleSitePlans) {
   in.settings.iterations = 3000;
   in.settings.polish_evaluations = 1000;
   PlanOutcome o = planLanding(in);
-  EXPECT_TRUE(o.verified) << o.reason;
+  EXPECT_TRUE(o.verified()) << o.reason;
 }

@@ -159,7 +159,7 @@ void property(const std::string& site_file, int cases, unsigned iterations, unsi
     } catch (const InputError&) {
       continue;  // a random start inside a volume: not a plan
     }
-    if (!o.verified) continue;
+    if (!o.verified()) continue;
     ++verified;
     Independent check = reflyAndCheck(in, o.search.schedule, o.plan);
     EXPECT_TRUE(check.ok) << site_file << " case " << i << ": " << check.why;

@@ -113,7 +113,7 @@ class Sheets : public ::testing::Test {
 
 TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
   PlanOutcome o = planLanding(in_);
-  ASSERT_TRUE(o.verified) << o.reason;
+  ASSERT_TRUE(o.verified()) << o.reason;
   Image img(sheet(o));
   ASSERT_EQ(cairo_surface_status(img.surface), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(img.width(), kSheetWidth);
@@ -161,7 +161,7 @@ TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
 TEST_F(Sheets, ANoSafePlanSheetSaysSoInRed) {
   in_.wind = WindProfile(WindVector::fromDirection(0.0, 25.0));
   PlanOutcome o = planLanding(in_);
-  ASSERT_FALSE(o.verified);
+  ASSERT_FALSE(o.verified());
   Image img(sheet(o));
   Rgb banner = img.at(1140, 120);  // inside the red banner of the right panel
   EXPECT_GT(banner.r, 0.6);
@@ -224,7 +224,7 @@ TEST_F(Sheets, SiteTextIsDrawnAsWritten) {
   Image blank(sheet(none));
   EXPECT_GT(blank.distinctColours(), 20u);
   PlanOutcome o = planLanding(in_);
-  ASSERT_TRUE(o.verified) << o.reason;
+  ASSERT_TRUE(o.verified()) << o.reason;
   EXPECT_NE(drawnText(summaryMarkup(in_, o)).find("Sabre & <i>Co</i> 170 \u00e9"), std::string::npos);
   sheet(o);
 }

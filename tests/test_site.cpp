@@ -157,7 +157,7 @@ TEST(Site, TouchdownMissCountsTheEdgeMargin) {
     EXPECT_DOUBLE_EQ(c.touchdownMiss(199.5, 0), 0.0);
     EXPECT_NEAR(c.touchdownMiss(230, 0), 30.0, 0.02);
   }
-  site->final_approach.touchdown_margin_m = 10;
+  site->landing_rules.touchdown_margin_m = 10;
   ConstraintSet c(*site);
   EXPECT_DOUBLE_EQ(c.touchdownMiss(150, -20), 0.0);
   EXPECT_NEAR(c.touchdownMiss(195, 0), 5.0, 0.02);   // inside, 5 m from the north edge

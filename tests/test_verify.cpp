@@ -41,7 +41,7 @@ Planned plan(const std::string& site_file, unsigned seed = 1) {
   p.in.settings.iterations = 2000;
   p.in.settings.polish_evaluations = 800;
   p.outcome = planLanding(p.in);
-  EXPECT_TRUE(p.outcome.verified) << p.outcome.reason;
+  EXPECT_TRUE(p.outcome.verified()) << p.outcome.reason;
   for (const FlightSample& s : p.outcome.plan.samples)
     p.rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
   return p;

@@ -19,15 +19,12 @@ struct FinalApproachRules {
   double heading_tolerance_rad = 0.17453292519943295;  ///< 10 deg, below final_m
   double bank_tolerance_rad = 0.08726646259971647;     ///< 5 deg, below final_m
   double goal_height_m = 5.0;  ///< the landing area is reached at or below this height
-  double touchdown_margin_m = 0.0;  ///< touchdown at least this far inside a landing area's edge
   /// Final heading when the surface wind is calm (e.g. the runway direction).
   double calm_heading_rad = 0.0;
   /// The landing directions a site allows (e.g. along its runways). Empty:
   /// always straight into the wind, as in the paper. Otherwise the final is
   /// flown on the allowed direction closest to into-wind.
   std::vector<double> landing_headings_rad;
-  /// Largest crosswind on the final a site accepts, m/s.
-  double max_crosswind_ms = std::numeric_limits<double>::infinity();
 
   /// The heading of the final approach for a surface wind, radians in (-pi, pi].
   double finalHeading(const WindVector& surface) const;

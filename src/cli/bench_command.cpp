@@ -37,8 +37,8 @@ const char* kFooter =
     "Google Benchmark binary build/bench/dzbrief_micro.\n\n"
     "exit status of bench: 0 done; 2 bad input; 4 the machine";
 
-int runMapScalingBench(const std::string& sample_site, const std::string& out) {
-  OutputFolder folder(out, "bench-maps");  // its own files: a runtime bench in the same folder keeps its own
+int runMapScalingBench(const std::string& sample_site, const Args& args) {
+  auto folder = outputFolderFlag(args, "bench-maps");  // its own files: a runtime bench in the same folder keeps its own
   const TemporaryFolder scratch("dzbrief-maps");
   const std::vector<MapScalingRow> rows = runMapScaling(sample_site, scratch.path());
   const MapScalingRow& base = rows.front();
@@ -53,7 +53,7 @@ int runMapScalingBench(const std::string& sample_site, const std::string& out) {
     csv += fmt::format("{},{},{},{:.4f},{:.4f},{:.4f},{:d}\n", r.map, r.features, r.vertices, r.check_s, r.render_s,
                        r.plan_s, r.verified);
   }
-  folder.commit({{"maps.csv", csv}});
+  folder->commit({{"maps.csv", csv}});
   return kExitOk;
 }
 
@@ -107,7 +107,7 @@ void printSensitivityTable(const std::vector<std::string>& names, const Sensitiv
 int runBench(const Args& args) {
   const std::string out = args.required("out");
   const std::string site_path = args.get("site").value_or("sites/paper-sample.json");
-  if (args.has("maps")) return runMapScalingBench(site_path, out);
+  if (args.has("maps")) return runMapScalingBench(site_path, args);
   auto site = loadSiteForCommand(site_path);
   RuntimeStudy study;
   study.methods = methodsFlag(args);
@@ -118,7 +118,7 @@ int runBench(const Args& args) {
   if (!(sensitivity_s > 0 && sensitivity_s <= 600)) throw InputError("--sensitivity-time: must be in (0, 600] seconds");
   const unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
   if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
-  OutputFolder folder(out, "bench");
+  auto folder = outputFolderFlag(args, "bench");
   progress(fmt::format("bench: {} search thread{} per plan, every method alike", threads, threads == 1 ? "" : "s"));
 
   PlanRequest base = PlanRequest::forSite(*site);
@@ -137,7 +137,7 @@ int runBench(const Args& args) {
                        successBarChartPng("Success rate by wind speed and direction, opening heading and start point",
                                           s.labels, s.rates, names));
   }
-  folder.commit(std::move(files));
+  folder->commit(std::move(files));
   progress("bench: results in " + out);
   return kExitOk;
 }

@@ -67,7 +67,7 @@ unsigned jobsFlag(const Args& args) {
 void printProgress(size_t done, size_t total, const BriefingCondition& c, const CheckedPlan& p) {
   const PlanOutcome& o = p.outcome;
   progress(fmt::format("[{}/{}] {}: {}", done, total, c.name,
-                       o.verified ? fmt::format("verified, cost {:.3f}, flight {:.0f} s", o.plan.cost, o.plan.flight_time_s)
+                       o.verified() ? fmt::format("verified, cost {:.3f}, flight {:.0f} s", o.plan.cost, o.plan.flight_time_s)
                                   : "NO SAFE PLAN: " + o.reason));
   if (p.checks_disagree)
     std::fprintf(stderr, "dzbrief: internal error: %s: the two safety checks disagree. %s\n", c.name.c_str(),
@@ -78,7 +78,7 @@ int runBrief(const Args& args) {
   const std::string site_path = args.required("site");
   const std::string out = args.required("out");
   // First, so that any failure below retracts an earlier brief's files.
-  OutputFolder folder(out, "brief");
+  auto folder = outputFolderFlag(args, "brief");
   if ((args.has("winds") || args.has("forecast")) && args.has("wind-grid"))
     throw InputError("give --winds/--forecast or --wind-grid, not both");
   dateFromFlags(args);  // an impossible --date is refused before any work
@@ -97,7 +97,7 @@ int runBrief(const Args& args) {
   if (!args.has("threads")) base.settings.threads = 1;
 
   const Briefing briefing = planBriefing(base, std::move(conditions), jobs, printProgress);
-  folder.commit(briefingFiles(briefing, date, jobs));
+  folder->commit(briefingFiles(briefing, date, jobs));
   const size_t n = briefing.conditions.size(), verified = briefing.verifiedCount();
   std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", verified, n,
                briefing.wall_s, out.c_str());

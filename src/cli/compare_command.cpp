@@ -34,7 +34,7 @@ const char* kExits = "exit status of compare: 0 written, with a verified plan; 1
 nlohmann::json comparisonSummary(const FlightComparison& c, const std::string& track_path, const Args& args) {
   using nlohmann::json;
   const WindVector w = c.human.wind;
-  const bool ok = c.best.outcome.verified;
+  const bool ok = c.best.outcome.verified();
   json s = {
       {"track", track_path},
       {"format", c.track.format},
@@ -83,12 +83,12 @@ int runCompare(const Args& args) {
   setup.estimated_canopy = args.has("estimated");
   std::unique_ptr<Site> site;
   if (auto s = args.get("site")) site = loadSiteForCommand(*s);
-  OutputFolder folder(out, "compare");
+  auto folder = outputFolderFlag(args, "compare");
 
   const FlightComparison c =
       compareFlight(track_path, std::move(site), setup, [&](unsigned k, unsigned seed, const PlanOutcome& o) {
         progress(fmt::format("[{}/{}] seed {}: {}", k, setup.runs, seed,
-                             o.verified ? fmt::format("cost {:.3f}", o.plan.cost) : o.reason));
+                             o.verified() ? fmt::format("cost {:.3f}", o.plan.cost) : o.reason));
       });
   if (c.best.checks_disagree) {
     std::fprintf(stderr, "dzbrief: internal error: the two safety checks disagree. %s\n", c.best.outcome.reason.c_str());
@@ -97,7 +97,7 @@ int runCompare(const Args& args) {
   const std::vector<std::string> dropped = c.track.droppedRowNotes();
   for (const auto& n : dropped) std::fprintf(stderr, "dzbrief: %s: %s\n", track_path.c_str(), n.c_str());
   const WindVector w = c.human.wind;
-  const bool ok = c.best.outcome.verified;
+  const bool ok = c.best.outcome.verified();
   const std::string cost = ok ? fmt::format("{:.3f}", c.best.outcome.plan.cost) : "-";
   const std::string rog = ok ? fmt::format("{:.3f}", c.finalRog()) : "-";
   const std::string title =
@@ -106,7 +106,7 @@ int runCompare(const Args& args) {
                   headingDeg(w.fromRad()), w.speed());
   std::string warning;
   for (const auto& n : dropped) warning += (warning.empty() ? "Track: " : "; ") + n;
-  folder.commit({{"summary.json", jsonFileText(comparisonSummary(c, track_path, args))},
+  folder->commit({{"summary.json", jsonFileText(comparisonSummary(c, track_path, args))},
                  {"rog.csv", rogCsv(c)},
                  {"compare.png", comparisonPng(comparisonFigure(c, title, warning))}});
   std::fprintf(stderr, "dzbrief: wind from %03.0f at %.1f m/s; human cost %.3f; planner %s; ROG %s\n",

@@ -29,7 +29,7 @@ const char* kExits =
     "plan's files are removed); 3 internal error; 4 the machine";
 
 void printOutcome(const PlanRequest& in, const PlanOutcome& o) {
-  if (!o.verified) {
+  if (!o.verified()) {
     std::fprintf(stderr, "dzbrief: no safe plan: %s\n", o.reason.c_str());
     return;
   }
@@ -59,7 +59,7 @@ WindCondition planWind(const Site& site, const Args& args, PlanRequest& request)
 int runPlan(const Args& args) {
   const std::string site_path = args.required("site");
   // First, so that any failure below retracts this command's earlier output.
-  OutputFolder folder(args.required("out"), "plan");
+  auto folder = outputFolderFlag(args, "plan");
   auto site = loadSiteForCommand(site_path);
   PlanRequest request = requestFromFlags(*site, args);
   const WindCondition wind = planWind(*site, args, request);
@@ -68,9 +68,9 @@ int runPlan(const Args& args) {
     std::fprintf(stderr, "dzbrief: internal error: the two safety checks disagree. %s\n", plan.outcome.reason.c_str());
     return kExitInternal;  // nothing is written, and the folder's earlier plan is retracted
   }
-  writePlanFiles(folder, request, plan.outcome, wind, plan.independent);
+  writePlanFiles(*folder, request, plan.outcome, wind, plan.independent);
   printOutcome(request, plan.outcome);
-  return plan.outcome.verified ? kExitOk : kExitNoSafePlan;
+  return plan.outcome.verified() ? kExitOk : kExitNoSafePlan;
 }
 
 }  // namespace

@@ -91,12 +91,15 @@ void declareOpeningFlag(CLI::App& app) {
            kPlanning);
 }
 
+std::unique_ptr<OutputFolder> outputFolderFlag(const Args& args, const std::string& command_key) {
+  const std::string dir = args.required("out");
+  return namingFlag("--out", [&] { return std::make_unique<OutputFolder>(dir, command_key); });
+}
+
 std::unique_ptr<Site> loadSiteForCommand(const std::string& path) {
-  DiagnosticList diags(path);
-  auto site = loadSite(path, diags);
-  if (!site) throw InputError(diags);
-  for (const auto& d : diags.items())
-    if (d.severity == Diagnostic::Severity::kWarning) std::fprintf(stderr, "%s\n", d.str().c_str());
+  std::vector<Diagnostic> warnings;
+  auto site = loadSiteOrThrow(path, &warnings);
+  for (const auto& d : warnings) std::fprintf(stderr, "%s\n", d.str().c_str());
   return site;
 }
 
@@ -178,7 +181,7 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
     sources.push_back(parseOpenMeteo(fetchForecast(r), "the forecast downloaded from " + r.base_url, o));
     names.push_back("--forecast");
   }
-  std::vector<WindCondition> winds = combineWinds(sources, names);
+  std::vector<WindCondition> winds = namingFlag("--winds:", [&] { return combineWinds(sources, names); });
 
   std::optional<UtcTime> from = localTimeFlag(site, args, "from"), to = localTimeFlag(site, args, "to");
   if (auto h = args.count("hour")) {
@@ -186,7 +189,8 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
     from = to = hourFlag(site, args, *h, winds);
   }
   if (from && to && *to < *from) throw InputError("--from must not be after --to");
-  return selectValidTimes(std::move(winds), from, to, site.time_zone);
+  return namingFlag(args.has("hour") ? "--hour:" : "--from/--to:",
+                    [&] { return selectValidTimes(std::move(winds), from, to, site.time_zone); });
 }
 
 WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source) {

@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/args.h"
+#include "core/diagnostics.h"
+#include "core/output_folder.h"
 #include "core/time.h"
 #include "planner/plan_request.h"
 #include "weather/forecast_fetch.h"
@@ -20,6 +22,23 @@ namespace dzbrief {
 /// A flag that takes one value, given at most once, in a --help group.
 CLI::Option* addValueFlag(CLI::App& command, const std::string& name, const std::string& type, const std::string& help,
                           const std::string& group);
+/// Runs `work`; an InputError or EnvironmentError from it comes out with
+/// `flag` in front ("--out DIR: ..."), so that the library underneath need
+/// only describe the value.
+template <class Work>
+auto namingFlag(const std::string& flag, Work&& work) -> decltype(work()) {
+  try {
+    return work();
+  } catch (const InputError& e) {
+    throw InputError(flag + " " + e.what());
+  } catch (const EnvironmentError& e) {
+    throw EnvironmentError(flag + " " + e.what());
+  }
+}
+
+/// The output folder of --out, for `command_key` (see OutputFolder).
+std::unique_ptr<OutputFolder> outputFolderFlag(const Args& args, const std::string& command_key);
+
 /// --site SITE.json.
 void declareSiteFlag(CLI::App& command);
 /// --seed, --time, --iterations, --method, --threads.

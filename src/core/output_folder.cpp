@@ -40,29 +40,29 @@ bool plainName(const std::string& name) {
 }  // namespace
 
 OutputFolder::OutputFolder(std::string dir, std::string command) : dir_(std::move(dir)), command_(std::move(command)) {
-  if (dir_.empty()) throw InputError("--out: an output folder is required");
+  if (dir_.empty()) throw InputError("an output folder is required");
   std::error_code ec;
   if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec))
-    throw InputError("--out " + dir_ + ": exists and is not a directory");
+    throw InputError(dir_ + ": exists and is not a directory");
   if (!fs::exists(dir_, ec)) {
     created_ = fs::create_directories(dir_, ec);
     // A path through a file is the user's to fix; no permission or space is the machine's.
     if (ec == std::errc::not_a_directory || ec == std::errc::file_exists || ec == std::errc::filename_too_long ||
         ec == std::errc::no_such_file_or_directory)
-      throw InputError("--out " + dir_ + ": cannot create the directory: " + ec.message());
-    if (ec) throw EnvironmentError("--out " + dir_ + ": cannot create the directory: " + ec.message());
+      throw InputError(dir_ + ": cannot create the directory: " + ec.message());
+    if (ec) throw EnvironmentError(dir_ + ": cannot create the directory: " + ec.message());
   }
   if (::access(dir_.c_str(), W_OK | X_OK) != 0)
-    throw EnvironmentError("--out " + dir_ + ": the directory is not writable: " + std::strerror(errno));
+    throw EnvironmentError(dir_ + ": the directory is not writable: " + std::strerror(errno));
   // The lock file is removed when a run ends, so after taking the lock check
   // that the name still leads to the file locked (else another run removed it
   // in between, and we try again with the new one).
   for (int attempt = 0; lock_fd_ < 0 && attempt < 5; ++attempt) {
     const int fd = ::open(path(kLock).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw EnvironmentError("--out " + dir_ + ": cannot create its lock file: " + std::strerror(errno));
+    if (fd < 0) throw EnvironmentError(dir_ + ": cannot create its lock file: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd);
-      throw EnvironmentError("--out " + dir_ + ": another dzbrief run is writing to this folder; wait for it to "
+      throw EnvironmentError(dir_ + ": another dzbrief run is writing to this folder; wait for it to "
                              "finish or choose another --out");
     }
     struct stat held, named;
@@ -72,7 +72,7 @@ OutputFolder::OutputFolder(std::string dir, std::string command) : dir_(std::mov
     else
       ::close(fd);
   }
-  if (lock_fd_ < 0) throw EnvironmentError("--out " + dir_ + ": cannot take the folder's lock");
+  if (lock_fd_ < 0) throw EnvironmentError(dir_ + ": cannot take the folder's lock");
   // Temporaries of AtomicFileSet (".NAME.tmp.PID") whose run has died. We
   // hold the lock, so no live run of ours is writing here.
   static const std::regex kTemp(R"(\..+\.tmp\.(\d+))");

@@ -150,8 +150,9 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
                            {"east_ms", l.wind.east}});
   json s = {
       {"dzbrief_version", DZBRIEF_VERSION},
+      {"status", planStatusName(o.status)},
       {"solved", o.search.found},
-      {"verified", o.verified},
+      {"verified", o.verified()},
       {"method", methodName(in.settings.method)},
       {"seed", in.settings.seed},
       {"threads", in.settings.threads},
@@ -198,7 +199,7 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
         {"heading_tolerance_deg", radToDeg(site.final_approach.heading_tolerance_rad)},
         {"bank_tolerance_deg", radToDeg(site.final_approach.bank_tolerance_rad)},
         {"goal_height_m", site.final_approach.goal_height_m},
-        {"touchdown_margin_m", site.final_approach.touchdown_margin_m}}},
+        {"touchdown_margin_m", site.landing_rules.touchdown_margin_m}}},
       {"planner",
        {{"step_s", in.settings.step_s},
         {"min_steps", in.settings.min_steps},
@@ -210,7 +211,7 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
       {"sst_cost", o.sst_cost > 0 ? json(o.sst_cost) : json(nullptr)},
       {"polish_evaluations", o.polish_evaluations},
   };
-  if (o.verified) {
+  if (o.verified()) {
     const VerifiedPlan& p = o.plan;
     const FlightSample& last = p.samples.back();
     GeoPoint td = site.frame->toGeo({last.state.north, last.state.east});
@@ -246,7 +247,7 @@ void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutco
                     const IndependentVerdict& independent) {
   json summary = planSummary(in, outcome, wind, independent);
   std::vector<std::pair<std::string, std::string>> files;
-  if (outcome.verified) {
+  if (outcome.verified()) {
     files.emplace_back("plan.csv", planCsv(outcome.plan, *in.site->frame, in.wind));
     files.emplace_back("plan.geojson", planGeoJson(outcome.plan, *in.site, summary));
     files.emplace_back("plan.kml", planKml(outcome.plan, *in.site, in.site->name + " landing plan"));

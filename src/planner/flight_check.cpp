@@ -58,9 +58,9 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
     case Rule::kFinalHeading:
       return "is not on the final heading below the final height" + at(*where);
     case Rule::kOutsideLanding:
-      return (sim_.rules().touchdown_margin_m > 0
+      return (constraints_.touchdownMargin() > 0
                   ? "touches down outside the landing area or within " +
-                        std::to_string(static_cast<int>(std::lround(sim_.rules().touchdown_margin_m))) +
+                        std::to_string(static_cast<int>(std::lround(constraints_.touchdownMargin()))) +
                         " m of its edge"
                   : std::string("touches down outside the landing area")) +
              at(*where);

@@ -23,9 +23,25 @@ PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts) {
     in.settings.seed = first + a;
     out = planLanding(in);
     // Only a search that found nothing is worth another seed (not, e.g., too much wind).
-    if (out.search.found || !out.searched) break;
+    if (out.status != PlanStatus::kNotFound) break;
   }
   return out;
+}
+
+const char* planStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kRuledOut:
+      return "ruled_out";
+    case PlanStatus::kNotFound:
+      return "not_found";
+    case PlanStatus::kRejected:
+      return "rejected";
+    case PlanStatus::kWithheld:
+      return "withheld";
+    case PlanStatus::kVerified:
+      return "verified";
+  }
+  return "?";
 }
 
 namespace {
@@ -62,7 +78,7 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
     const double span = wrapTwoPi(hi - lo);
     for (int k = 0; k <= 36; ++k) directions.push_back(lo + span * k / 36.0);
   }
-  const FinalApproachRules& rules = in.site->final_approach;
+  const LandingRules& rules = in.site->landing_rules;
   for (double speed : speeds)
     for (double from : directions) {
       const double off_wind = wrapPi(sim.finalHeading() - from);
@@ -123,12 +139,13 @@ PlanOutcome planOnce(const PlanRequest& in) {
     sst_in.settings.time_s = std::max(0.0, in.settings.time_s - gates_s);
     if (smooth) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
   }
-  out.searched = true;
   out.search = runSst(sst_in, sim, check, options);
   if (out.search.found) {
     out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
-    out.verified = out.plan.verified;
+    out.status = out.plan.verified ? PlanStatus::kVerified : PlanStatus::kRejected;
     out.sst_cost = out.plan.cost;
+  } else {
+    out.status = PlanStatus::kNotFound;
   }
   if (smooth) {
     // Polish the SST plan, or search from a straight glide when SST found none.
@@ -141,25 +158,26 @@ PlanOutcome planOnce(const PlanRequest& in) {
       so.evaluations = 100000000;
       so.time_s = std::max(0.05, in.settings.time_s - secondsSince(t_start));
     }
-    SmoothResult polished = smoothSchedule(sim, check, in.start, out.verified ? out.search.schedule : BankSchedule{}, so);
+    SmoothResult polished = smoothSchedule(sim, check, in.start, out.verified() ? out.search.schedule : BankSchedule{}, so);
     out.polish_evaluations = polished.evaluations;
-    if (polished.found && (!out.verified || polished.cost < out.plan.cost)) {
+    if (polished.found && (!out.verified() || polished.cost < out.plan.cost)) {
       VerifiedPlan p = verifyPlan(sim, check, in.start, polished.schedule);
       if (p.verified) {  // the verifier, not the smoother, decides
         out.plan = std::move(p);
         out.search.schedule = polished.schedule;
-        out.search.found = out.verified = true;
+        out.search.found = true;
+        out.status = PlanStatus::kVerified;
       }
     }
   }
   out.search.planning_time_s = secondsSince(t_start);
-  if (!out.search.found && in.settings.iterations == 0 && gates_s >= 0.5 * in.settings.time_s)
+  if (out.status == PlanStatus::kNotFound && in.settings.iterations == 0 && gates_s >= 0.5 * in.settings.time_s)
     out.reason = fmt::format("no solution within the budget: setting up the search (final-approach gates against {} "
-                             "volumes) took {:.1f} s of the {:.1f} s budget; give more --time",
+                             "volumes) took {:.1f} s of the {:.1f} s budget; give a larger time budget",
                              constraints.volumeCount(), gates_s, in.settings.time_s);
-  else if (!out.search.found)
+  else if (out.status == PlanStatus::kNotFound)
     out.reason = "no solution reaching the landing area was found within the budget";
-  else if (!out.verified)
+  else if (out.status == PlanStatus::kRejected)
     out.reason = "the planner's solution failed dense verification: " + out.plan.failure;
   return out;
 }
@@ -190,7 +208,7 @@ PlanOutcome planLanding(const PlanRequest& in) {
     if (e) std::rethrow_exception(e);  // bad input fails every search alike
   size_t best = 0;  // the first search's outcome, unless another verified a cheaper plan
   for (size_t i = 1; i < outcomes.size(); ++i)
-    if (outcomes[i].verified && (!outcomes[best].verified || outcomes[i].plan.cost < outcomes[best].plan.cost))
+    if (outcomes[i].verified() && (!outcomes[best].verified() || outcomes[i].plan.cost < outcomes[best].plan.cost))
       best = i;
   PlanOutcome out = std::move(outcomes[best]);
   out.search.planning_time_s = secondsSince(t0);

@@ -9,10 +9,23 @@
 
 namespace dzbrief {
 
+/// What became of a planning request.
+enum class PlanStatus {
+  kRuledOut,  ///< the conditions allow no plan (e.g. wind at or above the airspeed); no search ran
+  kNotFound,  ///< the search found no solution within the budget
+  kRejected,  ///< the search's solution failed dense verification
+  kWithheld,  ///< verified by the planner but not by the independent check (a bug; see studies/checked_plan.h)
+  kVerified,  ///< a verified plan
+};
+
+/// "ruled_out", "not_found", "rejected", "withheld" or "verified" (summary.json).
+const char* planStatusName(PlanStatus status);
+
 struct PlanOutcome {
-  bool verified = false;
+  PlanStatus status = PlanStatus::kRuledOut;
+  /// The one test of success: a plan is shown as safe only when this holds.
+  bool verified() const { return status == PlanStatus::kVerified; }
   std::string reason;  ///< why there is no safe plan
-  bool searched = false;  ///< the search ran (no precondition ruled the condition out)
   SearchResult search;
   double sst_cost = 0.0;            ///< cost of the verified SST plan before polishing
   unsigned polish_evaluations = 0;  ///< flights the smoother tried

@@ -213,7 +213,7 @@ SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check
           goal = leastEffort(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
           const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
           aim = check.constraints().nearestPointInLandingArea(td[0], td[1],
-                                                              kAimMargin_m + sim.rules().touchdown_margin_m);
+                                                              kAimMargin_m + check.constraints().touchdownMargin());
           free_touchdown = aim.y() == td[0] && aim.x() == td[1];  // returned unchanged when well inside
         }
         if (!free_touchdown)

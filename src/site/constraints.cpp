@@ -137,9 +137,11 @@ Point2 ConstraintSet::nearestPointInLandingArea(double north, double east, doubl
   return best;
 }
 
+double ConstraintSet::touchdownMargin() const { return site_.landing_rules.touchdown_margin_m; }
+
 double ConstraintSet::touchdownMiss(double north, double east) const {
   if (!std::isfinite(north) || !std::isfinite(east)) return std::numeric_limits<double>::infinity();
-  const double margin = site_.final_approach.touchdown_margin_m;
+  const double margin = touchdownMargin();
   double best = std::numeric_limits<double>::infinity();
   for (const auto* f : landing_) {
     const bool inside = f->drawn.contains(north, east);

@@ -20,6 +20,8 @@ class ConstraintSet {
   bool insideWorkspace(const Point3& p) const;
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;
+  /// How far inside a landing area's edge a touchdown must be (the site's rule).
+  double touchdownMargin() const;
   /// The centroid (x = east, y = north) of the landing area nearest to a point.
   Point2 landingTargetNear(double north, double east) const;
   /// The point nearest to (north, east) that lies inside a landing area and at

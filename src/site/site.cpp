@@ -190,19 +190,19 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     if (auto v = f->number("heading_tolerance_deg")) r.heading_tolerance_rad = degToRad(*v);
     if (auto v = f->number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
     if (auto v = f->length("goal_height")) r.goal_height_m = *v;
-    if (auto v = f->length("touchdown_margin")) r.touchdown_margin_m = *v;
+    if (auto v = f->length("touchdown_margin")) site->landing_rules.touchdown_margin_m = *v;
     if (auto v = f->number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
     if (f->has("landing_headings_deg")) {
       if (auto list = f->numbers("landing_headings_deg"))
         for (double h : *list) r.landing_headings_rad.push_back(wrapPi(degToRad(h)));
     }
-    if (auto v = f->speed("max_crosswind")) r.max_crosswind_ms = *v;
+    if (auto v = f->speed("max_crosswind")) site->landing_rules.max_crosswind_ms = *v;
     f->rejectUnknownKeys();
     if (!(r.final_m > 0.0 && r.final_m <= r.handover_m))
       diags.error("\"final_approach\": final must be positive and not above handover");
     if (!(r.gain > 0.0 && r.gain <= 5.0)) diags.error("\"final_approach.gain\" must be between 0 and 5");
     if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
-    if (!(r.touchdown_margin_m >= 0.0 && r.touchdown_margin_m <= 500.0))
+    if (!(site->landing_rules.touchdown_margin_m >= 0.0 && site->landing_rules.touchdown_margin_m <= 500.0))
       diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
   }
 
@@ -240,12 +240,13 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
   return site;
 }
 
-std::unique_ptr<Site> loadSiteOrThrow(const std::string& path) {
+std::unique_ptr<Site> loadSiteOrThrow(const std::string& path, std::vector<Diagnostic>* warnings) {
   DiagnosticList diags(path);
   auto site = loadSite(path, diags);
   if (!site) throw InputError(diags);
-  for (const auto& d : diags.items())
-    if (d.severity == Diagnostic::Severity::kWarning) std::fprintf(stderr, "%s\n", d.str().c_str());
+  if (warnings)
+    for (const auto& d : diags.items())
+      if (d.severity == Diagnostic::Severity::kWarning) warnings->push_back(d);
   return site;
 }
 

@@ -2,6 +2,7 @@
 // A site definition (sites/NAME.json): where the site is, its map, and the
 // defaults for the canopy, the wind and the opening point.
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +40,15 @@ struct Workspace {
   }
 };
 
+/// What a site demands of a landing beyond flying it: policy the simulator
+/// never uses, checked by both verifiers. The site file keeps these keys in
+/// its "final_approach" section.
+struct LandingRules {
+  double touchdown_margin_m = 0.0;  ///< touchdown at least this far inside a landing area's edge
+  /// Largest crosswind on the final a site accepts, m/s.
+  double max_crosswind_ms = std::numeric_limits<double>::infinity();
+};
+
 struct Site {
   std::string file;  ///< as given
   std::string name;
@@ -51,6 +61,7 @@ struct Site {
   CanopyParams canopy;
   WindProfile wind;
   FinalApproachRules final_approach;
+  LandingRules landing_rules;
   Workspace workspace;
   /// The site file's "planner" section as written (null: none); the
   /// planner reads it (see planner/plan_request.h).
@@ -74,8 +85,9 @@ std::optional<WindVector> readWindObject(class JsonObject& o, DiagnosticList& di
 /// Loads and validates a site file and its map. Every problem found goes to
 /// diags; returns nullptr if any is an error.
 std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& diags);
-/// As above, throwing InputError with all errors.
-std::unique_ptr<Site> loadSiteOrThrow(const std::string& path);
+/// As above, throwing InputError with all errors. The warnings go to
+/// `warnings` when given (the library prints nothing).
+std::unique_ptr<Site> loadSiteOrThrow(const std::string& path, std::vector<Diagnostic>* warnings = nullptr);
 
 /// A site of nothing but a square landing area, for a flight recorded where
 /// dzbrief has no site file (dzbrief compare). The origin is the square's

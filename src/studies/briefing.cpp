@@ -48,7 +48,7 @@ std::vector<BriefingCondition> forecastConditions(const std::vector<WindConditio
 }
 
 size_t Briefing::verifiedCount() const {
-  return std::count_if(plans.begin(), plans.end(), [](const CheckedPlan& p) { return p.outcome.verified; });
+  return std::count_if(plans.begin(), plans.end(), [](const CheckedPlan& p) { return p.outcome.verified(); });
 }
 
 bool Briefing::checksDisagree() const {
@@ -107,7 +107,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     const PlanOutcome& o = b.plans[i].outcome;
     auto draw = [&](cairo_t* cr) { drawSheet(cr, i); };
     files.emplace_back(name + ".png", renderPng(kSheetWidth, kSheetHeight, draw));
-    if (o.verified) {
+    if (o.verified()) {
       files.emplace_back(name + ".kml", planKml(o.plan, site, site.name + " " + name));
       files.emplace_back(name + ".gpx", planGpx(o.plan, site, site.name + " " + name));
     }

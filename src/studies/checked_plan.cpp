@@ -13,11 +13,11 @@ std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan) {
 CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome) {
   CheckedPlan c;
   c.outcome = std::move(outcome);
-  if (!c.outcome.verified) return c;
+  if (!c.outcome.verified()) return c;
   c.independent = checkTrackIndependently(*request.site, request.canopy, request.wind, trackRowsOf(c.outcome.plan));
   if (!c.independent.verified) {
     c.checks_disagree = true;
-    c.outcome.verified = false;
+    c.outcome.status = PlanStatus::kWithheld;
     c.outcome.reason = "the planner's verifier passed this plan but the independent check did not: " +
                        c.independent.failure->describe() + ". The plan is withheld; please report this.";
   }

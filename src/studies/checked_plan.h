@@ -11,10 +11,10 @@
 namespace dzbrief {
 
 struct CheckedPlan {
-  PlanOutcome outcome;  ///< outcome.verified: both checks passed the plan
+  PlanOutcome outcome;  ///< outcome.verified(): both checks passed the plan
   IndependentVerdict independent;
   /// The planner's verifier passed the plan and the independent check did
-  /// not: a bug. The plan is withheld (outcome.verified is false and
+  /// not: a bug. The plan is withheld (outcome.verified() is false and
   /// outcome.reason gives both verdicts); commands exit 3.
   bool checks_disagree = false;
 };

@@ -36,7 +36,7 @@ struct PlannerSeries {
 
 PlannerSeries seriesOf(const CheckedPlan& p) {
   PlannerSeries s;
-  if (p.outcome.verified)
+  if (p.outcome.verified())
     for (const auto& x : p.outcome.plan.samples) {
       s.t.push_back(x.t);
       s.cost.push_back(x.state.cost);
@@ -48,7 +48,7 @@ PlannerSeries seriesOf(const CheckedPlan& p) {
 }  // namespace
 
 double FlightComparison::finalRog() const {
-  return best.outcome.verified ? (human_cost - best.outcome.plan.cost) / human_cost : NAN;
+  return best.outcome.verified() ? (human_cost - best.outcome.plan.cost) / human_cost : NAN;
 }
 
 FlightComparison compareFlight(const std::string& track_path, std::unique_ptr<Site> site, const ComparisonSetup& setup,
@@ -84,7 +84,7 @@ FlightComparison compareFlight(const std::string& track_path, std::unique_ptr<Si
     in.settings.seed = setup.first_seed + k;
     PlanOutcome o = planLanding(in);
     if (on_run) on_run(k + 1, in.settings.seed, o);
-    if (o.verified && (!best.verified || o.plan.cost < best.plan.cost)) {
+    if (o.verified() && (!best.verified() || o.plan.cost < best.plan.cost)) {
       best = std::move(o);
       best_seed = in.settings.seed;
     }
@@ -110,7 +110,7 @@ ComparisonFigure comparisonFigure(const FlightComparison& c, const std::string& 
   f.title = title;
   f.warning = warning;
   f.human = {c.human.north, c.human.east};
-  if (c.best.outcome.verified)
+  if (c.best.outcome.verified())
     for (const auto& s : c.best.outcome.plan.samples) {
       f.planner.north.push_back(s.state.north);
       f.planner.east.push_back(s.state.east);

@@ -95,7 +95,7 @@ std::vector<MapScalingRow> runMapScaling(const std::string& sample_site, const s
     in.settings.threads = 1;
     PlanOutcome outcome;
     row.plan_s = secondsOf([&] { outcome = planLanding(in); });
-    row.verified = outcome.verified;
+    row.verified = outcome.verified();
     rows.push_back(row);
   }
   return rows;

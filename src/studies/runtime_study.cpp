@@ -23,9 +23,9 @@ RuntimeResult runRuntimeStudy(const PlanRequest& base, const RuntimeStudy& study
         in.settings.iterations = 0;
         in.settings.seed = seed;
         const PlanOutcome o = planLanding(in);
-        if (o.verified) box.costs.push_back(o.plan.cost);
-        r.csv += fmt::format("{},{:g},{},{:d},{:.6f},{:.3f},{}\n", box.method, budget, seed, o.verified,
-                             o.verified ? o.plan.cost : NAN, o.search.planning_time_s, o.search.iterations);
+        if (o.verified()) box.costs.push_back(o.plan.cost);
+        r.csv += fmt::format("{},{:g},{},{:d},{:.6f},{:.3f},{}\n", box.method, budget, seed, o.verified(),
+                             o.verified() ? o.plan.cost : NAN, o.search.planning_time_s, o.search.iterations);
       }
       progress(fmt::format("bench: {:<10} {:5.1f} s budget: {:2}/{} solved, median cost {:.3f}", box.method, budget,
                            box.costs.size(), study.runs, quantile(box.costs, 0.5)));
@@ -43,9 +43,9 @@ bool runOnce(PlanRequest in, Method method, int seed, const char* factor, double
   in.settings.method = method;
   in.settings.seed = static_cast<unsigned>(seed);
   const PlanOutcome o = planLanding(in);
-  csv += fmt::format("{},{},{:g},{},{:d},{:.6f}\n", methodName(method), factor, value, seed, o.verified,
-                     o.verified ? o.plan.cost : NAN);
-  return o.verified;
+  csv += fmt::format("{},{},{:g},{},{:d},{:.6f}\n", methodName(method), factor, value, seed, o.verified(),
+                     o.verified() ? o.plan.cost : NAN);
+  return o.verified();
 }
 
 }  // namespace

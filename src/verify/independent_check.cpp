@@ -157,8 +157,9 @@ class Checker {
       if (!first || at.t < first->t_s) first = SafetyViolation{rule, at.t, at.north, at.east, at.h, std::move(detail)};
     };
     const FinalApproachRules& r = site_.final_approach;
+    const LandingRules& policy = site_.landing_rules;
     const Workspace& ws = site_.workspace;
-    if (crosswind_ms_ > r.max_crosswind_ms + 1e-9 || tailwind_)
+    if (crosswind_ms_ > policy.max_crosswind_ms + 1e-9 || tailwind_)
       note(SafetyRule::kCrosswind, rows.front(),
            fmt::format("{:.1f} kt across the final{}", crosswind_ms_ * 3600 / 1852, tailwind_ ? ", and a tailwind" : ""));
     for (const TrackRow& p : rows) {
@@ -183,7 +184,8 @@ class Checker {
       note(SafetyRule::kNoTouchdown, last, fmt::format("ends {:.1f} m up", last.h));
     } else if (!insideLandingArea(last.north, last.east)) {
       note(SafetyRule::kTouchdown, last,
-           r.touchdown_margin_m > 0 ? fmt::format("outside the landing area or within {:.0f} m of its edge", r.touchdown_margin_m)
+           policy.touchdown_margin_m > 0
+               ? fmt::format("outside the landing area or within {:.0f} m of its edge", policy.touchdown_margin_m)
                                     : std::string("outside the landing area"));
     }
     return first;
@@ -252,7 +254,7 @@ class Checker {
     OGRPoint p(east, north);
     for (const auto& f : site_.map.features) {
       if (f.kind != FeatureKind::kLandingArea) continue;
-      const double inset = site_.final_approach.touchdown_margin_m + f.edge_deviation_m;
+      const double inset = site_.landing_rules.touchdown_margin_m + f.edge_deviation_m;
       const std::unique_ptr<OGRGeometry> area = toOgr(f.drawn);
       if (inset <= 0) {
         if (area->Intersects(&p)) return true;  // the edge belongs to the area

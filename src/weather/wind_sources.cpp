@@ -471,7 +471,7 @@ std::vector<WindCondition> combineWinds(const std::vector<std::vector<WindCondit
     if (sources[i].empty()) continue;
     const bool is_surface = sources[i].front().coverage == WindCoverage::kSurface;
     if (is_surface ? surface != nullptr : upper != nullptr)
-      throw InputError("--winds " + names[i] + ": give at most one " +
+      throw InputError(names[i] + ": give at most one " +
                        (is_surface ? std::string("surface observation (METAR), already given as ") + surface_name
                                    : std::string("forecast or profile, already given as ") + upper_name));
     if (is_surface) {
@@ -483,7 +483,7 @@ std::vector<WindCondition> combineWinds(const std::vector<std::vector<WindCondit
     }
   }
   if (!upper) {
-    if (!surface) throw InputError("--winds: no wind conditions");
+    if (!surface) throw InputError("no wind conditions in any of the sources");
     return {*surface};
   }
   std::vector<WindCondition> out;
@@ -523,13 +523,13 @@ std::vector<WindCondition> selectValidTimes(std::vector<WindCondition> condition
   std::vector<WindCondition> out;
   std::optional<UtcTime> first, last;
   for (auto& c : conditions) {
-    if (!c.valid_utc) throw InputError("--from/--to: " + c.source + " has no valid time to select by");
+    if (!c.valid_utc) throw InputError(c.source + " has no valid time to select by");
     if (!first || *c.valid_utc < *first) first = c.valid_utc;
     if (!last || *c.valid_utc > *last) last = c.valid_utc;
     if ((!from || *c.valid_utc >= *from) && (!to || *c.valid_utc <= *to)) out.push_back(std::move(c));
   }
   if (out.empty())
-    throw InputError("--from/--to: no forecast time between " +
+    throw InputError("no forecast time between " +
                      (from ? formatInZone(*from, zone) : std::string("the start")) + " and " +
                      (to ? formatInZone(*to, zone) : std::string("the end")) + "; the winds cover " +
                      formatInZone(*first, zone) + " to " + formatInZone(*last, zone));
