@@ -6,6 +6,7 @@
 
 #include "core/units.h"
 #include "planner/landing_planner.h"
+#include "planner/smoother.h"
 #include "planner/verifier.h"
 #include "site/constraints.h"
 #include "test_util.h"
@@ -216,4 +217,59 @@ TEST(PrairieStrip, TheExampleSitePlans) {
   in.settings.polish_evaluations = 1000;
   PlanOutcome o = planLanding(in);
   EXPECT_TRUE(o.verified()) << o.reason;
+}
+
+// The smoother's parts, each alone (planner/smoother.h).
+
+TEST(SmootherParts, CoarsePatternsAreAGlideAndBothSTurns) {
+  const auto patterns = coarsePatterns(5, 0.1);
+  ASSERT_EQ(patterns.size(), 3u);
+  for (double v : patterns[0]) EXPECT_EQ(v, 0.0);
+  // Left-right: the first half banks one way, the second the other, the last knot level.
+  EXPECT_EQ(patterns[1], (std::vector<double>{0.1, 0.1, 0.1, -0.1, 0.0}));
+  EXPECT_EQ(patterns[2], (std::vector<double>{-0.1, -0.1, -0.1, 0.1, 0.0}));
+}
+
+TEST(SmootherParts, LeastEffortStepMeetsTheAimWithTheLeastCost) {
+  // Q = I, one row [1 1], from x = 0 with a miss of 2: the cheapest p with p1 + p2 = 2 is (1, 1).
+  const Eigen::LDLT<Eigen::MatrixXd> q(Eigen::MatrixXd::Identity(2, 2));
+  Eigen::MatrixXd rows(1, 2);
+  rows << 1, 1;
+  const Eigen::VectorXd p = leastEffortStep(q, rows, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_NEAR(p[0], 1.0, 1e-8);
+  EXPECT_NEAR(p[1], 1.0, 1e-8);
+  // A costlier second parameter takes less of the change: Q = diag(1, 3) gives (1.5, 0.5).
+  const Eigen::LDLT<Eigen::MatrixXd> q2(Eigen::Vector2d(1, 3).asDiagonal().toDenseMatrix());
+  const Eigen::VectorXd p2 = leastEffortStep(q2, rows, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_NEAR(p2[0], 1.5, 1e-8);
+  EXPECT_NEAR(p2[1], 0.5, 1e-8);
+}
+
+TEST(SmootherParts, StepSizeFollowsTheOneFifthRuleWithinBounds) {
+  SmoothParams p;
+  StepSize step(p);
+  EXPECT_NEAR(step.sigma(), degToRad(4.0), 1e-12);
+  step.success();
+  EXPECT_NEAR(step.sigma(), degToRad(6.0), 1e-12);
+  for (int i = 0; i < 10; ++i) step.success();
+  EXPECT_NEAR(step.sigma(), degToRad(p.max_sigma_deg), 1e-12);
+  for (int i = 0; i < 200; ++i) step.failure();
+  EXPECT_NEAR(step.sigma(), degToRad(p.min_sigma_deg), 1e-12);
+}
+
+TEST(SmootherParts, TheNewestCandidateThatPassesWins) {
+  const std::vector<BankSchedule> kept = {{{0.1, 0.1, 1}}, {{0.2, 0.2, 1}}, {{0.3, 0.3, 1}}};
+  const BankSchedule* s = newestVerified(kept, [](const BankSchedule& c) { return c[0].bank_start < 0.25; });
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ((*s)[0].bank_start, 0.2);
+  EXPECT_EQ(newestVerified(kept, [](const BankSchedule&) { return false; }), nullptr);
+  EXPECT_EQ(newestVerified({}, [](const BankSchedule&) { return true; }), nullptr);
+}
+
+TEST(SmootherParts, KnotsCostIsTheIntegralOfBankSquared) {
+  // Bank ramping 0 -> 0.3 rad over 6 s: the integral of phi^2 is 0.09 * 6 / 3 = 0.18.
+  const Parametrization knots = knotsEvery(6.0, 2);
+  const Eigen::Vector2d x(0.0, 0.3);
+  EXPECT_NEAR(x.dot(knots.Q * x), 0.18, 1e-12);
+  EXPECT_EQ(knots.schedule({0.0, 0.3}).size(), 2u);  // the ramp, then the hold
 }

@@ -7,21 +7,79 @@
 #include <limits>
 #include <random>
 
-#include <Eigen/Dense>
-
 #include "core/units.h"
 #include "planner/verifier.h"
 
 namespace dzbrief {
 
-namespace {
+Parametrization knotsEvery(double spacing, size_t n) {
+  Parametrization p;
+  p.schedule = [spacing](const std::vector<double>& k) {
+    BankSchedule s;
+    for (size_t i = 0; i + 1 < k.size(); ++i) s.push_back({k[i], k[i + 1], spacing});
+    s.push_back({k.back(), k.back(), 600.0});  // hold until the hand-over
+    return s;
+  };
+  p.Q = Eigen::MatrixXd::Zero(n, n);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    p.Q(i, i) += spacing / 3;
+    p.Q(i + 1, i + 1) += spacing / 3;
+    p.Q(i, i + 1) += spacing / 6;
+    p.Q(i + 1, i) += spacing / 6;
+  }
+  return p;
+}
 
-// How far inside the landing area's edge a free touchdown is aimed.
-constexpr double kAimMargin_m = 1.0;
-// Chunk and integration step of the search's flights, s.
-constexpr double kSearchStep = 0.5;
-// Safe candidates kept for the final dense verification.
-constexpr size_t kCandidatesKept = 24;
+Parametrization piecesOf(const BankSchedule& initial) {
+  Parametrization p;
+  std::vector<double> durations;
+  for (const auto& seg : initial) durations.push_back(seg.duration_s);
+  p.schedule = [durations](const std::vector<double>& b) {
+    BankSchedule s;
+    for (size_t i = 0; i < b.size(); ++i) s.push_back({b[i], b[i], durations[i]});
+    return s;
+  };
+  p.Q = Eigen::MatrixXd::Zero(durations.size(), durations.size());
+  for (size_t i = 0; i < durations.size(); ++i) p.Q(i, i) = durations[i];
+  p.smooth = false;
+  return p;
+}
+
+std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad) {
+  std::vector<std::vector<double>> out;
+  for (double first_turn : {0.0, 1.0, -1.0}) {
+    std::vector<double> x(n, 0.0);
+    for (size_t i = 0; i + 1 < n; ++i) x[i] = first_turn * bank_rad * (2 * i < n ? 1.0 : -1.0);
+    out.push_back(x);
+  }
+  return out;
+}
+
+Eigen::VectorXd leastEffortStep(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
+                                const Eigen::VectorXd& x, const Eigen::VectorXd& miss) {
+  const Eigen::MatrixXd QiRt = q_inverse.solve(rows.transpose());
+  const Eigen::MatrixXd S = rows * QiRt + Eigen::MatrixXd::Identity(rows.rows(), rows.rows()) * 1e-9;
+  return QiRt * S.ldlt().solve(miss + rows * x);
+}
+
+StepSize::StepSize(const SmoothParams& p)
+    : sigma_(degToRad(p.initial_sigma_deg)),
+      max_(degToRad(p.max_sigma_deg)),
+      min_(degToRad(p.min_sigma_deg)),
+      grow_(p.sigma_grow),
+      shrink_(p.sigma_shrink) {}
+
+void StepSize::success() { sigma_ = std::min(sigma_ * grow_, max_); }
+void StepSize::failure() { sigma_ = std::max(sigma_ * shrink_, min_); }
+
+const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
+                                   const std::function<bool(const BankSchedule&)>& passes) {
+  for (auto it = kept.rbegin(); it != kept.rend(); ++it)
+    if (passes(*it)) return &*it;
+  return nullptr;
+}
+
+namespace {
 
 // The bank a schedule commands at time t (holding the last value).
 double bankAt(const BankSchedule& s, double t) {
@@ -38,18 +96,17 @@ struct Score {
   double penalty = 0.0;            ///< how badly it breaks the rules (0 when safe)
   double north = 0.0, east = 0.0;  ///< touchdown
   double handover_heading = 0.0, handover_north = 0.0, handover_east = 0.0;
-  double value() const { return cost + 1000.0 * penalty; }
 };
 
 // Flies the whole schedule to touchdown, collecting the time spent breaking
 // rules and the miss distance, so that unsafe candidates are graded too.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
-            const BankSchedule& schedule) {
+            const BankSchedule& schedule, double step_s) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
   double bad_time = 0.0;
   FlightSample last;
-  FlightEnd end = sim.fly(start, schedule, kSearchStep, true, [&](const FlightSample& a, const FlightSample& b) {
+  FlightEnd end = sim.fly(start, schedule, step_s, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
     if (b.final_approach && !a.final_approach) {
       out.handover_heading = b.state.heading;
@@ -70,290 +127,326 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   return out;
 }
 
-// A family of schedules described by a parameter vector, with the quadratic
-// form Q such that p' Q p is the schedule's integral of bank^2 dt.
-struct Parametrization {
-  std::function<BankSchedule(const std::vector<double>&)> schedule;
-  Eigen::MatrixXd Q;
-  bool smooth = true;  ///< bank continuous in time
+/// One run of the smoother: the budget, the random stream, the best smooth
+/// and piecewise-constant schedules met and their kept candidates. Lives for
+/// one smoothSchedule call; holds references to its arguments.
+class Smoother {
+ public:
+  using Clock = std::chrono::steady_clock;
+  /// A descent stops at this many evaluations or at this time.
+  struct Stop {
+    unsigned evals;
+    Clock::time_point time;
+  };
+
+  Smoother(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start, const SmoothOptions& options)
+      : sim_(sim),
+        search_sim_(sim.canopy(), sim.wind(), sim.rules(), options.params.search_step_s),
+        check_(check),
+        start_(start),
+        options_(options),
+        p_(options.params),
+        max_bank_(sim.canopy().maxBank() * 0.999),
+        rng_(0x5EEDull * 1000003ull + options.seed),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_s))),
+        target_(check.constraints().landingTargetNear(0.0, 0.0)) {}
+
+  SmoothResult run(const BankSchedule& initial);
+
+ private:
+  bool outOfBudget() const {
+    return result_.evaluations >= options_.evaluations || (options_.time_s > 0 && Clock::now() >= deadline_);
+  }
+  double value(const Score& s) const { return s.cost + p_.penalty_weight * s.penalty; }
+  Score evaluate(const Parametrization& param, const std::vector<double>& x);
+  void clampAll(std::vector<double>& x) const {
+    for (double& v : x) v = std::clamp(v, -max_bank_, max_bank_);
+  }
+  /// A stop after a fraction f of what remains of the budget.
+  Stop share(double f) const;
+  /// One local descent from x, until the budget, `stop`, or too many rounds
+  /// without progress. Without a gate the step aims the hand-over heading at
+  /// the final heading and the touchdown at the landing target (or, once
+  /// safe, anywhere in the landing area); with a gate, the hand-over at it.
+  std::pair<std::vector<double>, Score> descend(const Parametrization& param, std::vector<double> x, Stop stop,
+                                                const Gate* gate = nullptr);
+  /// d(touchdown or hand-over north, east; hand-over heading)/d(parameter), by finite differences.
+  Eigen::MatrixXd sensitivities(const Parametrization& param, const std::vector<double>& x, const Score& current,
+                                const Gate* gate);
+  /// The Gauss-Newton goal for the parameters (see descend).
+  Eigen::VectorXd gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
+                                  const std::vector<double>& x, const Score& current, const Gate* gate) const;
+  /// Backtracks along x -> goal until a better point; whether one was found.
+  bool lineSearch(const Parametrization& param, std::vector<double>& x, Score& current, const Eigen::VectorXd& goal);
+  /// Random local moves, (1+1) evolution strategy.
+  void randomMoves(const Parametrization& param, std::vector<double>& x, Score& current, int moves, StepSize& step);
+  bool better(const Score& candidate, const Score& current) const {
+    return current.safe ? (candidate.safe && candidate.cost < current.cost) : value(candidate) < value(current);
+  }
+
+  /// The fine knots' values for a schedule, each with `noise` rad of noise.
+  std::vector<double> knotsOf(const BankSchedule& s, double noise);
+  double horizonOf(const BankSchedule& initial) const;
+  void coarseStarts(bool have_initial);
+  void fromInitialPlan(const BankSchedule& initial);
+  void gateRounds();
+  const Gate* gateNearestHandover(const BankSchedule& s) const;
+  SmoothResult finish();
+
+  const FlightSimulator& sim_;
+  const FlightSimulator search_sim_;  ///< coarser: the search only ranks candidates; the verifier decides
+  const FlightCheck& check_;
+  const FlightState start_;
+  const SmoothOptions& options_;
+  const SmoothParams& p_;
+  const double max_bank_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  const Clock::time_point deadline_;
+  const Point2 target_;
+  SmoothResult result_;   ///< the best smooth schedule; its evaluations count every flight
+  SmoothResult stepped_;  ///< the best piecewise-constant one, used only if no smooth one is safe
+  /// Each one's successive improvements, for the final dense verification.
+  std::vector<BankSchedule> smooth_candidates_, stepped_candidates_;
+  double horizon_ = 0.0;  ///< seconds of flight the knots must cover
+  size_t n_ = 0;          ///< fine knots
+  Parametrization knots_;
 };
 
-// Bank piecewise linear between knots `spacing` seconds apart.
-Parametrization knotsEvery(double spacing, size_t n) {
-  Parametrization p;
-  p.schedule = [spacing](const std::vector<double>& k) {
-    BankSchedule s;
-    for (size_t i = 0; i + 1 < k.size(); ++i) s.push_back({k[i], k[i + 1], spacing});
-    s.push_back({k.back(), k.back(), 600.0});  // hold until the hand-over
-    return s;
-  };
-  p.Q = Eigen::MatrixXd::Zero(n, n);
-  for (size_t i = 0; i + 1 < n; ++i) {
-    p.Q(i, i) += spacing / 3;
-    p.Q(i + 1, i + 1) += spacing / 3;
-    p.Q(i, i + 1) += spacing / 6;
-    p.Q(i + 1, i) += spacing / 6;
+Score Smoother::evaluate(const Parametrization& param, const std::vector<double>& x) {
+  ++result_.evaluations;
+  BankSchedule s = param.schedule(x);
+  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
+  SmoothResult& best = param.smooth ? result_ : stepped_;
+  if (sc.safe && (!best.found || sc.cost < best.cost)) {
+    best.found = true;
+    best.cost = sc.cost;
+    auto& kept = param.smooth ? smooth_candidates_ : stepped_candidates_;
+    if (kept.size() == p_.candidates_kept) kept.erase(kept.begin());
+    kept.push_back(s);
+    best.schedule = std::move(s);
   }
-  return p;
+  return sc;
 }
 
-// The given schedule's constant pieces, each with its own bank.
-Parametrization piecesOf(const BankSchedule& initial) {
-  Parametrization p;
-  std::vector<double> durations;
-  for (const auto& seg : initial) durations.push_back(seg.duration_s);
-  p.schedule = [durations](const std::vector<double>& b) {
-    BankSchedule s;
-    for (size_t i = 0; i < b.size(); ++i) s.push_back({b[i], b[i], durations[i]});
-    return s;
+Smoother::Stop Smoother::share(double f) const {
+  const unsigned evals = result_.evaluations;
+  const Clock::time_point now = Clock::now();
+  return Stop{evals + static_cast<unsigned>(f * (options_.evaluations > evals ? options_.evaluations - evals : 0)),
+              now + std::chrono::duration_cast<Clock::duration>(f * (deadline_ > now ? deadline_ - now : Clock::duration(0)))};
+}
+
+Eigen::MatrixXd Smoother::sensitivities(const Parametrization& param, const std::vector<double>& x,
+                                        const Score& current, const Gate* gate) {
+  const size_t n = x.size();
+  Eigen::MatrixXd G(3, n);
+  const double h = degToRad(p_.gradient_step_deg);
+  std::vector<double> trial;
+  for (size_t i = 0; i < n && !outOfBudget(); ++i) {
+    trial = x;
+    trial[i] += trial[i] + h > max_bank_ ? -h : h;
+    const Score s = evaluate(param, trial);
+    const double dx = trial[i] - x[i];
+    G(0, i) = gate ? (s.handover_north - current.handover_north) / dx : (s.north - current.north) / dx;
+    G(1, i) = gate ? (s.handover_east - current.handover_east) / dx : (s.east - current.east) / dx;
+    G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
+  }
+  return G;
+}
+
+Eigen::VectorXd Smoother::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
+                                          const std::vector<double>& x, const Score& current, const Gate* gate) const {
+  const Eigen::VectorXd xc = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
+  if (gate)
+    return leastEffortStep(q_inverse, G, xc,
+                           Eigen::Vector3d(gate->north - current.handover_north, gate->east - current.handover_east,
+                                           wrapPi(gate->heading - current.handover_heading)));
+  const double heading_miss = wrapPi(sim_.finalHeading() - current.handover_heading);
+  Point2 aim = target_;
+  if (current.safe) {
+    // A free touchdown: only the heading is held, unless the predicted
+    // touchdown leaves the landing area; then aim at its nearest point inside.
+    Eigen::VectorXd goal = leastEffortStep(q_inverse, G.row(2), xc, Eigen::VectorXd::Constant(1, heading_miss));
+    const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
+    aim = check_.constraints().nearestPointInLandingArea(td[0], td[1],
+                                                         p_.aim_margin_m + check_.constraints().touchdownMargin());
+    if (aim.y() == td[0] && aim.x() == td[1]) return goal;  // returned unchanged when well inside
+  }
+  return leastEffortStep(q_inverse, G, xc, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
+}
+
+bool Smoother::lineSearch(const Parametrization& param, std::vector<double>& x, Score& current,
+                          const Eigen::VectorXd& goal) {
+  std::vector<double> trial(x.size());
+  for (double alpha = 1.0; alpha > p_.min_backtrack && !outOfBudget(); alpha *= 0.5) {
+    for (size_t i = 0; i < x.size(); ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
+    clampAll(trial);
+    const Score s = evaluate(param, trial);
+    if (better(s, current)) {
+      x = trial;
+      current = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+void Smoother::randomMoves(const Parametrization& param, std::vector<double>& x, Score& current, int moves,
+                           StepSize& step) {
+  const size_t n = x.size();
+  std::vector<double> trial;
+  for (int m = 0; m < moves && !outOfBudget(); ++m) {
+    trial = x;
+    if (rng_() % 4 == 0) {  // every knot, or a run of up to 9 neighbours
+      for (double& v : trial) v += step.sigma() * normal_(rng_);
+    } else {
+      const size_t centre = rng_() % n, width = 1 + rng_() % 4;
+      for (size_t i = centre >= width ? centre - width : 0; i < std::min(n, centre + width + 1); ++i)
+        trial[i] += step.sigma() * normal_(rng_);
+    }
+    clampAll(trial);
+    const Score s = evaluate(param, trial);
+    if (better(s, current)) {
+      x.swap(trial);
+      current = s;
+      step.success();
+    } else {
+      step.failure();
+    }
+  }
+}
+
+std::pair<std::vector<double>, Score> Smoother::descend(const Parametrization& param, std::vector<double> x, Stop stop,
+                                                        const Gate* gate) {
+  const size_t n = x.size();
+  const Eigen::LDLT<Eigen::MatrixXd> q_inverse(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
+  Score current = evaluate(param, x);
+  StepSize step(p_);
+  for (int stalls = 0; stalls < p_.stalls_allowed && !outOfBudget() && result_.evaluations < stop.evals &&
+                       (options_.time_s <= 0 || Clock::now() < stop.time);) {
+    const double before = value(current);
+    const Eigen::MatrixXd G = sensitivities(param, x, current, gate);
+    if (outOfBudget()) break;
+    const bool moved = lineSearch(param, x, current, gaussNewtonGoal(q_inverse, G, x, current, gate));
+    randomMoves(param, x, current, moved ? p_.moves_after_step : p_.moves_without_step, step);
+    stalls = value(current) < before - 1e-4 ? 0 : stalls + 1;
+  }
+  return {x, current};
+}
+
+std::vector<double> Smoother::knotsOf(const BankSchedule& s, double noise) {
+  std::vector<double> k(n_);
+  for (size_t i = 0; i < n_; ++i)  // a draw for every knot, noise or not: the stream stays the same
+    k[i] = std::clamp(bankAt(s, i * p_.knot_spacing_s) + noise * normal_(rng_), -max_bank_, max_bank_);
+  return k;
+}
+
+double Smoother::horizonOf(const BankSchedule& initial) const {
+  // Up to the hand-over, of the initial plan or of a straight glide.
+  double horizon = (start_.h - sim_.rules().handover_m) / sim_.canopy().sinkRate(0.0);
+  if (!initial.empty())
+    sim_.fly(start_, initial, 1.0, false, [&](const FlightSample&, const FlightSample& b) {
+      if (!b.final_approach) horizon = b.t;
+      return !b.final_approach;
+    });
+  return std::max(horizon, 0.0);
+}
+
+void Smoother::coarseStarts(bool have_initial) {
+  const double coarse_spacing = p_.coarse_spacing_factor * p_.knot_spacing_s;
+  const size_t nc = static_cast<size_t>(std::ceil((horizon_ + coarse_spacing) / coarse_spacing)) + 1;
+  const Parametrization coarse = knotsEvery(coarse_spacing, nc);
+  std::vector<double> best_x;
+  double best_value = std::numeric_limits<double>::infinity();
+  for (const std::vector<double>& x : coarsePatterns(nc, degToRad(p_.coarse_turn_deg))) {
+    auto [xe, sc] = descend(coarse, x, share(have_initial ? 0.08 : 0.15));
+    if (value(sc) < best_value) {
+      best_value = value(sc);
+      best_x = xe;
+    }
+  }
+  descend(knots_, knotsOf(coarse.schedule(best_x), 0.0), share(have_initial ? 0.25 : 0.4));
+}
+
+void Smoother::fromInitialPlan(const BankSchedule& initial) {
+  // The given plan's own pieces: it starts safe, and shrinking its turns keeps
+  // it safe while the cost falls; then that result (or the plan) on knots.
+  std::vector<double> banks;
+  for (const auto& seg : initial) banks.push_back(seg.bank_start);
+  descend(piecesOf(initial), banks, share(0.4));
+  descend(knots_, knotsOf(stepped_.found ? stepped_.schedule : initial, 0.0), share(0.5));
+}
+
+const Gate* Smoother::gateNearestHandover(const BankSchedule& s) const {
+  const Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
+  const Gate* aim = nullptr;
+  double best_d = 1e300;
+  for (const Gate& g : *options_.gates) {
+    const double d = std::hypot(g.north - sc.handover_north, g.east - sc.handover_east) +
+                     50.0 * std::abs(wrapPi(g.heading - sc.handover_heading));
+    if (d < best_d) {
+      best_d = d;
+      aim = &g;
+    }
+  }
+  return aim;
+}
+
+void Smoother::gateRounds() {
+  // Random gates while nothing is safe, then restarts around the best
+  // schedule so far, alternately aimed at the gate nearest its hand-over.
+  const std::vector<Gate> none;
+  const std::vector<Gate>& gates = options_.gates ? *options_.gates : none;
+  for (int round = 0; !outOfBudget() && (result_.found || !gates.empty()); ++round) {
+    if (!result_.found) {
+      const Gate& g = gates[rng_() % gates.size()];
+      descend(knots_, std::vector<double>(n_, 0.0), share(0.25), &g);
+      continue;
+    }
+    const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(result_.schedule) : nullptr;
+    descend(knots_, knotsOf(result_.schedule, degToRad(p_.restart_noise_deg)), share(0.5), aim);
+  }
+}
+
+SmoothResult Smoother::finish() {
+  // The cheapest candidate that passes the dense check, smooth ones first.
+  auto passes = [&](SmoothResult& r, const std::vector<BankSchedule>& kept) {
+    double cost = 0.0;
+    const BankSchedule* s = newestVerified(kept, [&](const BankSchedule& c) {
+      const VerifiedPlan p = verifyPlan(sim_, check_, start_, c);
+      cost = p.cost;
+      return p.verified;
+    });
+    r.found = s != nullptr;
+    if (s) {
+      r.cost = cost;
+      r.schedule = *s;
+    }
+    return r.found;
   };
-  p.Q = Eigen::MatrixXd::Zero(durations.size(), durations.size());
-  for (size_t i = 0; i < durations.size(); ++i) p.Q(i, i) = durations[i];
-  p.smooth = false;
-  return p;
+  if (passes(result_, smooth_candidates_)) return result_;
+  stepped_.evaluations = result_.evaluations;
+  stepped_.smooth = false;
+  passes(stepped_, stepped_candidates_);
+  return stepped_;
+}
+
+SmoothResult Smoother::run(const BankSchedule& initial) {
+  horizon_ = horizonOf(initial);
+  // Knots up to the hand-over and a little beyond.
+  n_ = static_cast<size_t>(std::ceil((horizon_ + 4 * p_.knot_spacing_s) / p_.knot_spacing_s)) + 1;
+  knots_ = knotsEvery(p_.knot_spacing_s, n_);
+  coarseStarts(!initial.empty());
+  if (!initial.empty()) fromInitialPlan(initial);
+  gateRounds();
+  return finish();
 }
 
 }  // namespace
 
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options) {
-  const FlightSimulator search_sim(sim.canopy(), sim.wind(), sim.rules(), kSearchStep);
-  SmoothResult result;  // the best smooth schedule
-  SmoothResult stepped;  // the best piecewise-constant one, used only if no smooth one is safe
-  // Each one's successive improvements, for the final dense verification.
-  std::vector<BankSchedule> smooth_candidates, stepped_candidates;
-  const double max_bank = sim.canopy().maxBank() * 0.999;
-  std::mt19937_64 rng(0x5EEDull * 1000003ull + options.seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(options.time_s));
-  unsigned& evals = result.evaluations;
-  auto outOfBudget = [&] {
-    return evals >= options.evaluations || (options.time_s > 0 && std::chrono::steady_clock::now() >= deadline);
-  };
-  const Point2 target = check.constraints().landingTargetNear(0.0, 0.0);
-
-  // One local descent in a parametrization from x, until the budget, `stop_at`
-  // evaluations, or four rounds without progress. Every safe candidate met
-  // competes for the result.
-  using Clock = std::chrono::steady_clock;
-  struct Stop {
-    unsigned evals;
-    Clock::time_point time;
-  };
-  // Without a gate the step aims the hand-over heading at the final heading and
-  // the touchdown at the landing target, or, once safe, anywhere in the landing
-  // area; with a gate, the hand-over at the gate.
-  auto descend = [&](const Parametrization& param, std::vector<double> x, Stop stop,
-                     const Gate* gate = nullptr) -> std::pair<std::vector<double>, Score> {
-    const size_t n = x.size();
-    auto evaluate = [&](const std::vector<double>& p) {
-      ++evals;
-      BankSchedule s = param.schedule(p);
-      Score sc = score(search_sim, check, start, s);
-      SmoothResult& best = param.smooth ? result : stepped;
-      if (sc.safe && (!best.found || sc.cost < best.cost)) {
-        best.found = true;
-        best.cost = sc.cost;
-        auto& kept = param.smooth ? smooth_candidates : stepped_candidates;
-        if (kept.size() == kCandidatesKept) kept.erase(kept.begin());
-        kept.push_back(s);
-        best.schedule = std::move(s);
-      }
-      return sc;
-    };
-    auto clampAll = [&](std::vector<double>& p) {
-      for (double& v : p) v = std::clamp(v, -max_bank, max_bank);
-    };
-    const Eigen::LDLT<Eigen::MatrixXd> Qinv(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
-    Score current = evaluate(x);
-    auto better = [&](const Score& s) {
-      return current.safe ? (s.safe && s.cost < current.cost) : s.value() < current.value();
-    };
-    double sigma = degToRad(4.0);
-    std::vector<double> trial(n);
-    for (int stalls = 0; stalls < 4 && !outOfBudget() && evals < stop.evals &&
-                         (options.time_s <= 0 || Clock::now() < stop.time);) {
-      const double before = current.value();
-      // A Gauss-Newton step: the least-effort parameters that, to first order,
-      // meet the aim; then backtrack until it is better (and safe, once safe).
-      Eigen::MatrixXd G(3, n);
-      const double h = degToRad(0.5);
-      for (size_t i = 0; i < n && !outOfBudget(); ++i) {
-        trial = x;
-        trial[i] += trial[i] + h > max_bank ? -h : h;
-        Score s = evaluate(trial);
-        double dx = trial[i] - x[i];
-        G(0, i) = gate ? (s.handover_north - current.handover_north) / dx : (s.north - current.north) / dx;
-        G(1, i) = gate ? (s.handover_east - current.handover_east) / dx : (s.east - current.east) / dx;
-        G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
-      }
-      if (outOfBudget()) break;
-      const Eigen::VectorXd xc = Eigen::Map<Eigen::VectorXd>(x.data(), n);
-      // The least-effort parameters meeting G p = G x + miss.
-      auto leastEffort = [&](const Eigen::MatrixXd& rows, const Eigen::VectorXd& miss) -> Eigen::VectorXd {
-        const Eigen::MatrixXd QiGt = Qinv.solve(rows.transpose());
-        const Eigen::MatrixXd S =
-            rows * QiGt + Eigen::MatrixXd::Identity(rows.rows(), rows.rows()) * 1e-9;
-        return QiGt * S.ldlt().solve(miss + rows * xc);
-      };
-      Eigen::VectorXd goal;
-      if (gate) {
-        goal = leastEffort(G, Eigen::Vector3d(gate->north - current.handover_north,
-                                              gate->east - current.handover_east,
-                                              wrapPi(gate->heading - current.handover_heading)));
-      } else {
-        const double heading_miss = wrapPi(sim.finalHeading() - current.handover_heading);
-        Point2 aim = target;
-        bool free_touchdown = false;
-        if (current.safe) {
-          // A free touchdown: only the heading is held, unless the predicted
-          // touchdown leaves the landing area; then aim at its nearest point inside.
-          goal = leastEffort(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
-          const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
-          aim = check.constraints().nearestPointInLandingArea(td[0], td[1],
-                                                              kAimMargin_m + check.constraints().touchdownMargin());
-          free_touchdown = aim.y() == td[0] && aim.x() == td[1];  // returned unchanged when well inside
-        }
-        if (!free_touchdown)
-          goal = leastEffort(G, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
-      }
-      bool moved = false;
-      for (double alpha = 1.0; alpha > 0.01 && !outOfBudget(); alpha *= 0.5) {
-        for (size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
-        clampAll(trial);
-        Score s = evaluate(trial);
-        if (better(s)) {
-          x = trial;
-          current = s;
-          moved = true;
-          break;
-        }
-      }
-      // Random local moves ((1+1) evolution strategy with the 1/5 rule), which
-      // also get past what the linear model misses.
-      for (int m = 0; m < (moved ? 5 : 40) && !outOfBudget(); ++m) {
-        trial = x;
-        if (rng() % 4 == 0) {
-          for (double& v : trial) v += sigma * normal(rng);
-        } else {
-          size_t centre = rng() % n, width = 1 + rng() % 4;
-          for (size_t i = centre >= width ? centre - width : 0; i < std::min(n, centre + width + 1); ++i)
-            trial[i] += sigma * normal(rng);
-        }
-        clampAll(trial);
-        Score s = evaluate(trial);
-        if (better(s)) {
-          x.swap(trial);
-          current = s;
-          sigma = std::min(sigma * 1.5, degToRad(10.0));
-        } else {
-          sigma = std::max(sigma * 0.92, degToRad(0.2));
-        }
-      }
-      stalls = current.value() < before - 1e-4 ? 0 : stalls + 1;
-    }
-    return {x, current};
-  };
-  // A stop after a fraction of what remains of the budget.
-  auto share = [&](double f) {
-    Clock::time_point now = Clock::now();
-    return Stop{evals + static_cast<unsigned>(f * (options.evaluations > evals ? options.evaluations - evals : 0)),
-                now + std::chrono::duration_cast<Clock::duration>(f * (deadline > now ? deadline - now : Clock::duration(0)))};
-  };
-
-  // Knots up to the hand-over (of the initial plan, or of a straight glide)
-  // and a little beyond.
-  double horizon = (start.h - sim.rules().handover_m) / sim.canopy().sinkRate(0.0);
-  if (!initial.empty())
-    sim.fly(start, initial, 1.0, false, [&](const FlightSample&, const FlightSample& b) {
-      if (!b.final_approach) horizon = b.t;
-      return !b.final_approach;
-    });
-  const double spacing = options.knot_spacing_s;
-  const size_t n = static_cast<size_t>(std::ceil((std::max(horizon, 0.0) + 4 * spacing) / spacing)) + 1;
-  const Parametrization knots = knotsEvery(spacing, n);
-  auto knotsOf = [&](const BankSchedule& s, double noise) {
-    std::vector<double> k(n);
-    for (size_t i = 0; i < n; ++i)
-      k[i] = std::clamp(bankAt(s, i * spacing) + noise * normal(rng), -max_bank, max_bank);
-    return k;
-  };
-
-  // 1. Three coarse patterns (a straight glide, left then right, right then
-  //    left), each bent by the descent; the best refined on the fine knots.
-  {
-    const double coarse_spacing = 4 * spacing;
-    const size_t nc = static_cast<size_t>(std::ceil((std::max(horizon, 0.0) + coarse_spacing) / coarse_spacing)) + 1;
-    const Parametrization coarse = knotsEvery(coarse_spacing, nc);
-    std::vector<double> best_x;
-    double best_value = std::numeric_limits<double>::infinity();
-    for (double first_turn : {0.0, 1.0, -1.0}) {
-      std::vector<double> x(nc, 0.0);
-      for (size_t i = 0; i + 1 < nc; ++i) x[i] = first_turn * degToRad(6.0) * (2 * i < nc ? 1.0 : -1.0);
-      auto [xe, sc] = descend(coarse, x, share(initial.empty() ? 0.15 : 0.08));
-      if (sc.value() < best_value) {
-        best_value = sc.value();
-        best_x = xe;
-      }
-    }
-    descend(knots, knotsOf(coarse.schedule(best_x), 0.0), share(initial.empty() ? 0.4 : 0.25));
-  }
-  if (!initial.empty()) {
-    // 2. The given plan's own pieces: it starts safe, and shrinking its turns
-    //    keeps it safe while the cost falls.
-    std::vector<double> banks;
-    for (const auto& seg : initial) banks.push_back(seg.bank_start);
-    descend(piecesOf(initial), banks, share(0.4));
-    // 3. That result (or the plan) resampled onto knots.
-    descend(knots, knotsOf(stepped.found ? stepped.schedule : initial, 0.0), share(0.5));
-  }
-  // 4. Aim at safe final-approach gates: random ones while nothing is safe,
-  //    then restarts around the best schedule so far, alternately aimed at
-  //    the gate nearest its hand-over.
-  const std::vector<Gate> none;
-  const std::vector<Gate>& gates = options.gates ? *options.gates : none;
-  for (int round = 0; !outOfBudget() && (result.found || !gates.empty()); ++round) {
-    if (!result.found) {
-      const Gate& g = gates[rng() % gates.size()];
-      descend(knots, std::vector<double>(n, 0.0), share(0.25), &g);
-      continue;
-    }
-    const Gate* aim = nullptr;
-    if (round % 2 && !gates.empty()) {
-      Score s = score(search_sim, check, start, result.schedule);
-      double best_d = 1e300;
-      for (const Gate& g : gates) {
-        double d = std::hypot(g.north - s.handover_north, g.east - s.handover_east) +
-                   50.0 * std::abs(wrapPi(g.heading - s.handover_heading));
-        if (d < best_d) {
-          best_d = d;
-          aim = &g;
-        }
-      }
-    }
-    descend(knots, knotsOf(result.schedule, degToRad(3.0)), share(0.5), aim);
-  }
-  // The cheapest candidate that passes the dense check, smooth ones first.
-  auto verified = [&](SmoothResult& r, const std::vector<BankSchedule>& kept) {
-    r.found = false;
-    for (auto it = kept.rbegin(); it != kept.rend(); ++it) {
-      VerifiedPlan p = verifyPlan(sim, check, start, *it);
-      if (p.verified) {
-        r.found = true;
-        r.cost = p.cost;
-        r.schedule = *it;
-        return true;
-      }
-    }
-    return false;
-  };
-  if (verified(result, smooth_candidates)) return result;
-  stepped.evaluations = result.evaluations;
-  stepped.smooth = false;
-  verified(stepped, stepped_candidates);
-  return stepped;
+  return Smoother(sim, check, start, options).run(initial);
 }
 
 }  // namespace dzbrief

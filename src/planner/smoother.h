@@ -1,23 +1,64 @@
 #pragma once
 // Polishes a plan into a smooth one of lower cost: the pilot's bank becomes
-// piecewise linear between knots a few seconds apart, and a (1+1) evolution
-// strategy moves the knots to lower the integral of bank^2 while every
-// candidate is flown to touchdown (in 0.5 s steps) and checked against every
-// rule. The result is the cheapest safe candidate that also passes the dense
-// 0.1 s verification.
+// piecewise linear between knots a few seconds apart, and a local descent
+// moves the knots to lower the integral of bank^2 while every candidate is
+// flown to touchdown (in coarse steps) and checked against every rule. The
+// result is the cheapest safe candidate that also passes the dense 0.1 s
+// verification.
+//
+// The descent has four parts, each testable alone:
+//   coarse starts      a straight glide and both S-turns on widely spaced knots
+//                      (coarsePatterns), the best refined on the fine knots;
+//   Gauss-Newton step  the least-effort change that, to first order, puts the
+//                      hand-over on the final heading and the touchdown in the
+//                      area, or the hand-over on a gate (leastEffortStep);
+//   evolution strategy random local moves with the 1/5 success rule
+//                      (StepSize), which get past what the linear model misses;
+//   verification       the newest kept candidate that the dense verifier
+//                      passes wins (newestVerified).
+
+#include <chrono>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "planner/flight_check.h"
 #include "planner/gates.h"
 
 namespace dzbrief {
 
+/// The smoother's tuning, by name. The defaults are the values the golden
+/// plans (tests/golden/plans.txt) were recorded with.
+struct SmoothParams {
+  double knot_spacing_s = 6.0;       ///< fine knots this far apart
+  double coarse_spacing_factor = 4;  ///< coarse knots: this many fine spacings apart
+  double coarse_turn_deg = 6.0;      ///< bank of the coarse S-turns' halves
+  double search_step_s = 0.5;        ///< chunk and integration step of the search's flights
+  double aim_margin_m = 1.0;         ///< a free touchdown is aimed this far inside the area's edge
+  size_t candidates_kept = 24;       ///< newest safe candidates kept for the dense verification
+  double penalty_weight = 1000.0;    ///< cost units per unit of rule-breaking (see Score::value)
+  double gradient_step_deg = 0.5;    ///< finite-difference step of the Gauss-Newton sensitivities
+  double min_backtrack = 0.01;       ///< the step is halved until this fraction
+  int stalls_allowed = 4;            ///< rounds without progress that end a descent
+  int moves_after_step = 5;          ///< random moves after a Gauss-Newton step that helped
+  int moves_without_step = 40;       ///< ... and after one that did not
+  double initial_sigma_deg = 4.0;    ///< first random-move size
+  double max_sigma_deg = 10.0;
+  double min_sigma_deg = 0.2;
+  double sigma_grow = 1.5;    ///< after a successful move (the 1/5 rule)
+  double sigma_shrink = 0.92; ///< after a failed one
+  double restart_noise_deg = 3.0;  ///< knot noise of the restarts around the best schedule
+};
+
 struct SmoothOptions {
-  double knot_spacing_s = 6.0;
   unsigned evaluations = 3000;  ///< flights to try
   double time_s = 0.0;          ///< wall-clock limit as well, when > 0
   unsigned seed = 1;
-  /// Safe final-approach gates to aim the hand-over at (may be empty).
+  /// Safe final-approach gates to aim the hand-over at (may be empty; not owned).
   const std::vector<Gate>* gates = nullptr;
+  SmoothParams params;
 };
 
 struct SmoothResult {
@@ -32,5 +73,45 @@ struct SmoothResult {
 /// and returns the cheapest safe smooth schedule met.
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options);
+
+// The parts, for the smoother and its tests.
+
+/// A family of schedules described by a parameter vector, with the quadratic
+/// form Q such that p' Q p is the schedule's integral of bank^2 dt.
+struct Parametrization {
+  std::function<BankSchedule(const std::vector<double>&)> schedule;
+  Eigen::MatrixXd Q;
+  bool smooth = true;  ///< bank continuous in time
+};
+/// Bank piecewise linear between n knots `spacing` seconds apart, then held.
+Parametrization knotsEvery(double spacing, size_t n);
+/// The given schedule's pieces, each held at its own constant bank.
+Parametrization piecesOf(const BankSchedule& initial);
+
+/// The three coarse starting patterns on n knots: a straight glide, a left
+/// then right S-turn and a right then left one, each half at `bank_rad`.
+std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad);
+
+/// The least-effort parameters p (least p' Q p) with rows * p = rows * x + miss:
+/// p = Q^-1 R' (R Q^-1 R')^-1 (miss + R x). `q_inverse` factors Q.
+Eigen::VectorXd leastEffortStep(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
+                                const Eigen::VectorXd& x, const Eigen::VectorXd& miss);
+
+/// The random-move size of a (1+1) evolution strategy under the 1/5 rule:
+/// larger after a success, smaller after a failure, within bounds.
+class StepSize {
+ public:
+  explicit StepSize(const SmoothParams& p);
+  double sigma() const { return sigma_; }
+  void success();
+  void failure();
+
+ private:
+  double sigma_, max_, min_, grow_, shrink_;
+};
+
+/// The newest of `kept` that `passes`, or nullptr.
+const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
+                                   const std::function<bool(const BankSchedule&)>& passes);
 
 }  // namespace dzbrief
