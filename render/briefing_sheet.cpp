@@ -377,16 +377,15 @@ void sheetMapPoint(const PlanRequest& in, const PlanOutcome& o, double north, do
   y = f.py(north);
 }
 
-void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
-  const Site& site = *in.site;
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+namespace {
+
+void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   setColour(cr, {0.1, 0.1, 0.1});
-  drawTextLine(cr, 20, 14, site.name + " \u2014 landing pattern", 30, true, kSheetWidth - 300);
-  WindVector w = in.wind.surface();
-  std::string cond = !w.isCalm() ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
-                                               msToKnots(w.speed()), w.speed())
-                                      : std::string("Calm wind");
+  drawTextLine(cr, 20, 14, in.site->name + " \u2014 landing pattern", 30, true, kSheetWidth - 300);
+  const WindVector w = in.wind.surface();
+  const std::string cond = !w.isCalm() ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
+                                                msToKnots(w.speed()), w.speed())
+                                       : std::string("Calm wind");
   drawText(cr, 20, 52, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
   if (ctx.wind) {
     std::string source = "Wind source: " + ctx.wind->source;
@@ -396,68 +395,68 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
     drawTextLine(cr, 20, 78, source, 14, false, kSheetWidth - 40);
   }
   drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
+}
 
-  MapFrame f = sheetFrame(in, o);
+void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+  const Site& site = *in.site;
+  const MapFrame f = sheetFrame(in, o);
   drawSiteLayer(cr, f, site, false);
   // Labels keep clear of the map furniture drawn over the map below.
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
   placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, windBoxText(in, ctx))});
-  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});                       // north arrow
-  placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});               // scale bar
-  placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});               // legend
+  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});          // north arrow
+  placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});  // scale bar
+  placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});  // legend
   if (o.verified()) drawTrack(cr, in, o, f, placer);
   drawFeatureLabels(cr, f, site, placer);
   drawWindBox(cr, in, ctx, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
   drawLegend(cr, f, in.start.h);
+}
 
-  if (o.verified()) {
-    Series alt, bank;
-    for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
-      const auto& s = o.plan.samples[i];
-      alt.t.push_back(s.t);
-      alt.v.push_back(metresToFeet(s.state.h));
-      bank.t.push_back(s.t);
-      bank.v.push_back(radToDeg(s.bank));
-    }
-    const auto& last = o.plan.samples.back();
-    alt.t.push_back(last.t);
-    alt.v.push_back(0);
-    double top_ft = std::ceil(metresToFeet(in.start.h) / 500) * 500;
-    drawTimePanel(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
-             {{metresToFeet(site.final_approach.handover_m), "hand-over"},
-              {metresToFeet(site.final_approach.final_m), "final"}});
-    // The axis reaches the canopy's bank limit, so that no plan draws off it.
-    const double bank_top = std::max(30.0, std::ceil(radToDeg(in.canopy.max_bank_rad) / 10.0) * 10.0);
-    drawTimePanel(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", {});
-    drawSummary(cr, in, o, kPanelX, 680, kPanelW);
-  } else {
-    drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
+/// Height and bank against time, every 0.5 s of the verified samples.
+void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o) {
+  Series alt, bank;
+  for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
+    const auto& s = o.plan.samples[i];
+    alt.t.push_back(s.t);
+    alt.v.push_back(metresToFeet(s.state.h));
+    bank.t.push_back(s.t);
+    bank.v.push_back(radToDeg(s.bank));
   }
+  alt.t.push_back(o.plan.samples.back().t);
+  alt.v.push_back(0);
+  const FinalApproachRules& r = in.site->final_approach;
+  const double top_ft = std::ceil(metresToFeet(in.start.h) / 500) * 500;
+  drawTimePanel(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
+                {{metresToFeet(r.handover_m), "hand-over"}, {metresToFeet(r.final_m), "final"}});
+  // The axis reaches the canopy's bank limit, so that no plan draws off it.
+  const double bank_top = std::max(30.0, std::ceil(radToDeg(in.canopy.max_bank_rad) / 10.0) * 10.0);
+  drawTimePanel(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", {});
+}
 
-  // Footer.
+void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   setColour(cr, {0.3, 0.3, 0.3});
   cairo_set_line_width(cr, 1);
   cairo_move_to(cr, 20, 1150);
   cairo_line_to(cr, kSheetWidth - 20, 1150);
   cairo_stroke(cr);
-  std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
-                     methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
+  const std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
+                           methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
   drawTextLine(cr, 20, 1160, left, 15, false, 700);
-  std::string right = o.verified() ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
-                                       " constraint volumes, the workspace and the final-approach rules"
-                                 : "No plan on this sheet: nothing was verified";
+  const std::string right = o.verified() ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
+                                               " constraint volumes, the workspace and the final-approach rules"
+                                         : "No plan on this sheet: nothing was verified";
   drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
   if (o.verified() && ctx.independent && ctx.independent->verified)
     drawText(cr, kSheetWidth - 20, 1178,
              format("and re-checked independently (RK4 every %.2f s, GEOS geometry; track within %.2f m of its re-flight)",
                     ctx.independent->step_s, ctx.independent->max_track_deviation_m),
              13, false, Align::kRight);
-  bool estimated = false;
-  for (const auto& feat : site.map.features) estimated = estimated || feat.source.rfind("estimated", 0) == 0;
-  if (estimated) {
+  const auto& features = in.site->map.features;
+  if (std::any_of(features.begin(), features.end(), [](const SiteFeature& f) { return f.source.rfind("estimated", 0) == 0; })) {
     setColour(cr, {0.75, 0.05, 0.05});
     drawText(cr, 20, 1198,
              "Map includes ESTIMATED features (see the site file). Check the pattern against the dropzone's own "
@@ -467,6 +466,22 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
   setColour(cr, {0.3, 0.3, 0.3});
   drawText(cr, kSheetWidth - 20, 1220, "A planning aid, not a substitute for the DZ brief or your judgement.", 13,
            false, Align::kRight);
+}
+
+}  // namespace
+
+void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  drawHeader(cr, in, o, ctx);
+  drawMap(cr, in, o, ctx);
+  if (o.verified()) {
+    drawPanels(cr, in, o);
+    drawSummary(cr, in, o, kPanelX, 680, kPanelW);
+  } else {
+    drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
+  }
+  drawFooter(cr, in, o, ctx);
 }
 
 std::string renderContactSheetPng(const std::string& title, size_t sheets,

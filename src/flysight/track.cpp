@@ -40,99 +40,118 @@ bool secondsOf(const std::string& iso, double& out) {
 
 }  // namespace
 
-Track parseFlySight(const std::string& text, const std::string& file) {
-  Track track;
-  track.file = file;
-  std::istringstream in(text);
-  std::string line;
-  std::map<std::string, size_t> col;
-  bool fs2 = false;
-  size_t line_no = 0;
-  double t0 = 0, day = 0, last = -1;
-  auto need = {"time", "lat", "lon", "hMSL", "velN", "velE", "velD"};
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (line_no == 1) fs2 = line.rfind("$FLYS", 0) == 0;
-    std::vector<std::string> cells = split(line);
-    if (col.empty()) {
-      if (fs2) {
-        if (cells.size() > 2 && cells[0] == "$COL" && cells[1] == "GNSS")
-          for (size_t i = 2; i < cells.size(); ++i) col[cells[i]] = i - 1;  // data rows keep "$GNSS" at 0
-        else if (line_no > 50)
-          break;
-        continue;
-      }
-      for (size_t i = 0; i < cells.size(); ++i) col[cells[i]] = i;
-      for (const char* c : need)
-        if (!col.count(c))
-          fail(file, std::string("not a FlySight track: the header has no \"") + c + "\" column");
-      continue;
+namespace {
+
+const char* const kNeededColumns[] = {"time", "lat", "lon", "hMSL", "velN", "velE", "velD"};
+const char* const kBackwards = "time not after the row before";
+
+/// Reads a FlySight 1 or 2 file line by line into a Track.
+class FlySightReader {
+ public:
+  explicit FlySightReader(const std::string& file) { track_.file = file; }
+
+  void line(std::string text, size_t line_no) {
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.empty()) return;
+    if (line_no == 1) fs2_ = text.rfind("$FLYS", 0) == 0;
+    const std::vector<std::string> cells = split(text);
+    if (col_.empty()) return header(cells, line_no);
+    if (fs2_) {
+      if (text.rfind("$GNSS,", 0) != 0) return;  // $DATA, $VAR, other sensors
+    } else if (cells[0].empty() || cells[0][0] == '(' || text[0] == ',') {
+      return;  // FlySight 1 units line
     }
-    if (fs2) {
-      if (line.rfind("$GNSS,", 0) != 0) continue;  // $DATA, $VAR, other sensors
-    } else if (cells[0].empty() || cells[0][0] == '(' || line[0] == ',') {
-      continue;  // FlySight 1 units line
+    row(cells, line_no);
+  }
+  /// FlySight 2 puts its header within the first lines: past them, give up.
+  bool gaveUp() const { return gave_up_; }
+
+  Track finish() {
+    const std::string& file = track_.file;
+    if (col_.empty()) fail(file, fs2_ ? "not a FlySight 2 track: no $COL,GNSS line" : "not a FlySight track: no header");
+    track_.format = fs2_ ? "FlySight 2" : "FlySight 1";
+    if (fs2_)
+      for (const char* c : kNeededColumns)
+        if (!col_.count(c)) fail(file, std::string("not a FlySight 2 track: $COL,GNSS has no \"") + c + "\"");
+    const size_t backwards = track_.dropped_rows.count(kBackwards) ? track_.dropped_rows.at(kBackwards) : 0;
+    if (backwards > track_.points.size())
+      fail(file, "time goes backwards in " + std::to_string(backwards) + " rows (first: line " +
+                     std::to_string(track_.first_dropped_line.at(kBackwards)) +
+                     "): the rows are out of time order; sort the file by its time column");
+    if (track_.points.size() < 50) {
+      std::string why = "too short: " + std::to_string(track_.points.size()) + " valid rows";
+      for (const auto& n : track_.droppedRowNotes()) why += "; " + n;
+      fail(file, why);
     }
-    auto value = [&](const char* name, double& out) {
-      size_t i = col[name];
-      if (i >= cells.size()) return false;
-      char* end = nullptr;
-      out = std::strtod(cells[i].c_str(), &end);
-      return !cells[i].empty() && *end == '\0' && std::isfinite(out);
-    };
+    return std::move(track_);
+  }
+
+ private:
+  void header(const std::vector<std::string>& cells, size_t line_no) {
+    if (fs2_) {
+      if (cells.size() > 2 && cells[0] == "$COL" && cells[1] == "GNSS")
+        for (size_t i = 2; i < cells.size(); ++i) col_[cells[i]] = i - 1;  // data rows keep "$GNSS" at 0
+      else
+        gave_up_ = line_no > 50;
+      return;
+    }
+    for (size_t i = 0; i < cells.size(); ++i) col_[cells[i]] = i;
+    for (const char* c : kNeededColumns)
+      if (!col_.count(c)) fail(track_.file, std::string("not a FlySight track: the header has no \"") + c + "\" column");
+  }
+
+  bool value(const std::vector<std::string>& cells, const char* name, double& out) {
+    const size_t i = col_[name];
+    if (i >= cells.size()) return false;
+    char* end = nullptr;
+    out = std::strtod(cells[i].c_str(), &end);
+    return !cells[i].empty() && *end == '\0' && std::isfinite(out);
+  }
+
+  void drop(const char* reason, size_t line_no) {
+    if (track_.dropped_rows[reason]++ == 0) track_.first_dropped_line[reason] = line_no;
+  }
+
+  void row(const std::vector<std::string>& cells, size_t line_no) {
     TrackPoint p;
     double secs;
-    size_t ti = col["time"];
-    auto drop = [&](const char* reason) {
-      if (track.dropped_rows[reason]++ == 0) track.first_dropped_line[reason] = line_no;
-    };
-    if (ti >= cells.size() || !secondsOf(cells[ti], secs)) {
-      drop("no readable time");
-      continue;
-    }
-    if (!value("lat", p.lat) || !value("lon", p.lon) || !value("hMSL", p.h_msl) || !value("velN", p.vel_n) ||
-        !value("velE", p.vel_e) || !value("velD", p.vel_d)) {
-      drop("a value that is not a number");
-      continue;
-    }
+    const size_t ti = col_["time"];
+    if (ti >= cells.size() || !secondsOf(cells[ti], secs)) return drop("no readable time", line_no);
+    if (!value(cells, "lat", p.lat) || !value(cells, "lon", p.lon) || !value(cells, "hMSL", p.h_msl) ||
+        !value(cells, "velN", p.vel_n) || !value(cells, "velE", p.vel_e) || !value(cells, "velD", p.vel_d))
+      return drop("a value that is not a number", line_no);
     if (std::abs(p.lat) > 90 || std::abs(p.lon) > 180 || std::abs(p.h_msl) > 20000 || std::abs(p.vel_n) > 150 ||
-        std::abs(p.vel_e) > 150 || std::abs(p.vel_d) > 150) {
-      drop("impossible coordinates or speeds");
-      continue;
+        std::abs(p.vel_e) > 150 || std::abs(p.vel_d) > 150)
+      return drop("impossible coordinates or speeds", line_no);
+    if (track_.points.empty()) {
+      t0_ = secs;
+      track_.start_time = cells[ti];
     }
-    if (track.points.empty()) {
-      t0 = secs;
-      track.start_time = cells[ti];
-    }
-    if (last >= 0 && secs + day < last - 43200) day += 86400;  // past midnight
-    p.t = secs + day - t0;
-    if (!track.points.empty() && p.t <= track.points.back().t) {
-      drop("time not after the row before");
-      continue;
-    }
-    last = secs + day;
-    track.points.push_back(p);
+    if (last_ >= 0 && secs + day_ < last_ - 43200) day_ += 86400;  // past midnight
+    p.t = secs + day_ - t0_;
+    if (!track_.points.empty() && p.t <= track_.points.back().t) return drop(kBackwards, line_no);
+    last_ = secs + day_;
+    track_.points.push_back(p);
   }
-  if (col.empty()) fail(file, fs2 ? "not a FlySight 2 track: no $COL,GNSS line" : "not a FlySight track: no header");
-  track.format = fs2 ? "FlySight 2" : "FlySight 1";
-  if (fs2)
-    for (const char* c : need)
-      if (!col.count(c)) fail(file, std::string("not a FlySight 2 track: $COL,GNSS has no \"") + c + "\"");
-  const size_t backwards = track.dropped_rows.count("time not after the row before")
-                               ? track.dropped_rows.at("time not after the row before")
-                               : 0;
-  if (backwards > track.points.size())
-    fail(file, "time goes backwards in " + std::to_string(backwards) + " rows (first: line " +
-                   std::to_string(track.first_dropped_line.at("time not after the row before")) +
-                   "): the rows are out of time order; sort the file by its time column");
-  if (track.points.size() < 50) {
-    std::string why = "too short: " + std::to_string(track.points.size()) + " valid rows";
-    for (const auto& n : track.droppedRowNotes()) why += "; " + n;
-    fail(file, why);
+
+  Track track_;
+  std::map<std::string, size_t> col_;
+  bool fs2_ = false;
+  bool gave_up_ = false;
+  double t0_ = 0, day_ = 0, last_ = -1;
+};
+
+}  // namespace
+
+Track parseFlySight(const std::string& text, const std::string& file) {
+  FlySightReader reader(file);
+  std::istringstream in(text);
+  size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    reader.line(line, ++line_no);
+    if (reader.gaveUp()) break;
   }
-  return track;
+  return reader.finish();
 }
 
 std::vector<std::string> Track::droppedRowNotes() const {

@@ -134,107 +134,128 @@ json independentSummary(const IndependentVerdict& v) {
           {"chord_bound_m", v.chord_bound_m}};
 }
 
-json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
-  const Site& site = *in.site;
-  WindVector surface = in.wind.surface();
-  GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
-  json wind_levels = json::array();
+namespace {
+
+json windSummary(const PlanRequest& in) {
+  const WindVector surface = in.wind.surface();
+  json levels = json::array();
   for (const auto& l : in.wind.levels())
-    wind_levels.push_back({{"height_m", l.height_m},
-                           {"height_ft", metresToFeet(l.height_m)},
-                           {"in_descent", l.height_m <= in.start.h},
-                           {"from_deg", headingDeg(l.wind.fromRad())},
-                           {"speed_ms", l.wind.speed()},
-                           {"speed_kt", msToKnots(l.wind.speed())},
-                           {"north_ms", l.wind.north},
-                           {"east_ms", l.wind.east}});
-  json s = {
-      {"dzbrief_version", DZBRIEF_VERSION},
-      {"status", planStatusName(o.status)},
-      {"solved", o.search.found},
-      {"verified", o.verified()},
-      {"method", methodName(in.settings.method)},
-      {"seed", in.settings.seed},
-      {"threads", in.settings.threads},
-      {"search_seed", o.search_seed},
-      {"iterations", o.search.iterations},
-      {"tree_states", o.search.tree_states},
-      {"pruned_states", o.search.pruned_states},
-      {"witnesses", o.search.witnesses},
-      {"planning_time_s", o.search.planning_time_s},
-      {"budget", {{"time_s", in.settings.iterations > 0 ? json(nullptr) : json(in.settings.time_s)},
-                  {"iterations", in.settings.iterations > 0 ? json(in.settings.iterations) : json(nullptr)}}},
-      {"site",
-       {{"file", site.file},
-        {"name", site.name},
-        {"map", site.map_path},
-        {"origin", {{"lat_deg", site.origin.lat_deg}, {"lon_deg", site.origin.lon_deg}}},
-        {"field_elevation_m", site.field_elevation_m}}},
-      {"wind",
-       {{"from_deg", headingDeg(surface.fromRad())},
-        {"speed_ms", surface.speed()},
-        {"speed_kt", msToKnots(surface.speed())},
-        {"north_ms", surface.north},
-        {"east_ms", surface.east},
-        {"levels", wind_levels}}},
-      {"wind_source", windSourceSummary(wind, site.time_zone)},
-      {"start",
-       {{"north_m", in.start.north},
-        {"east_m", in.start.east},
-        {"h_m", in.start.h},
-        {"h_ft", metresToFeet(in.start.h)},
-        {"heading_deg", headingDeg(in.start.heading)},
-        {"lat_deg", start_geo.lat_deg},
-        {"lon_deg", start_geo.lon_deg}}},
-      {"canopy",
-       {{"name", in.canopy.name},
-        {"airspeed_ms", in.canopy.airspeed_ms},
-        {"airspeed_kt", msToKnots(in.canopy.airspeed_ms)},
-        {"glide_ratio", in.canopy.glide_ratio},
-        {"max_bank_deg", radToDeg(in.canopy.max_bank_rad)}}},
-      {"final_approach",
-       {{"handover_m", site.final_approach.handover_m},
-        {"final_m", site.final_approach.final_m},
-        {"gain", site.final_approach.gain},
-        {"heading_tolerance_deg", radToDeg(site.final_approach.heading_tolerance_rad)},
-        {"bank_tolerance_deg", radToDeg(site.final_approach.bank_tolerance_rad)},
-        {"goal_height_m", site.final_approach.goal_height_m},
-        {"touchdown_margin_m", site.landing_rules.touchdown_margin_m}}},
-      {"planner",
-       {{"step_s", in.settings.step_s},
-        {"min_steps", in.settings.min_steps},
-        {"max_steps", in.settings.max_steps},
-        {"selection_radius_m", in.settings.selection_radius_m},
-        {"pruning_radius_m", in.settings.pruning_radius_m},
-        {"max_witnesses", in.settings.max_witnesses}}},
-      {"volumes_checked", o.volumes_checked},
-      {"sst_cost", o.sst_cost > 0 ? json(o.sst_cost) : json(nullptr)},
-      {"polish_evaluations", o.polish_evaluations},
-  };
+    levels.push_back({{"height_m", l.height_m},
+                      {"height_ft", metresToFeet(l.height_m)},
+                      {"in_descent", l.height_m <= in.start.h},
+                      {"from_deg", headingDeg(l.wind.fromRad())},
+                      {"speed_ms", l.wind.speed()},
+                      {"speed_kt", msToKnots(l.wind.speed())},
+                      {"north_ms", l.wind.north},
+                      {"east_ms", l.wind.east}});
+  return {{"from_deg", headingDeg(surface.fromRad())},
+          {"speed_ms", surface.speed()},
+          {"speed_kt", msToKnots(surface.speed())},
+          {"north_ms", surface.north},
+          {"east_ms", surface.east},
+          {"levels", levels}};
+}
+
+/// The site, the opening, the canopy and the rules the plan was made under.
+json inputsSummary(const PlanRequest& in) {
+  const Site& site = *in.site;
+  const GeoPoint start_geo = site.frame->toGeo({in.start.north, in.start.east});
+  const FinalApproachRules& r = site.final_approach;
+  return {{"site",
+           {{"file", site.file},
+            {"name", site.name},
+            {"map", site.map_path},
+            {"origin", {{"lat_deg", site.origin.lat_deg}, {"lon_deg", site.origin.lon_deg}}},
+            {"field_elevation_m", site.field_elevation_m}}},
+          {"start",
+           {{"north_m", in.start.north},
+            {"east_m", in.start.east},
+            {"h_m", in.start.h},
+            {"h_ft", metresToFeet(in.start.h)},
+            {"heading_deg", headingDeg(in.start.heading)},
+            {"lat_deg", start_geo.lat_deg},
+            {"lon_deg", start_geo.lon_deg}}},
+          {"canopy",
+           {{"name", in.canopy.name},
+            {"airspeed_ms", in.canopy.airspeed_ms},
+            {"airspeed_kt", msToKnots(in.canopy.airspeed_ms)},
+            {"glide_ratio", in.canopy.glide_ratio},
+            {"max_bank_deg", radToDeg(in.canopy.max_bank_rad)}}},
+          {"final_approach",
+           {{"handover_m", r.handover_m},
+            {"final_m", r.final_m},
+            {"gain", r.gain},
+            {"heading_tolerance_deg", radToDeg(r.heading_tolerance_rad)},
+            {"bank_tolerance_deg", radToDeg(r.bank_tolerance_rad)},
+            {"goal_height_m", r.goal_height_m},
+            {"touchdown_margin_m", site.landing_rules.touchdown_margin_m}}}};
+}
+
+/// How the search ran.
+json searchSummary(const PlanRequest& in, const PlanOutcome& o) {
+  return {{"method", methodName(in.settings.method)},
+          {"seed", in.settings.seed},
+          {"threads", in.settings.threads},
+          {"search_seed", o.search_seed},
+          {"iterations", o.search.iterations},
+          {"tree_states", o.search.tree_states},
+          {"pruned_states", o.search.pruned_states},
+          {"witnesses", o.search.witnesses},
+          {"planning_time_s", o.search.planning_time_s},
+          {"budget", {{"time_s", in.settings.iterations > 0 ? json(nullptr) : json(in.settings.time_s)},
+                      {"iterations", in.settings.iterations > 0 ? json(in.settings.iterations) : json(nullptr)}}},
+          {"planner",
+           {{"step_s", in.settings.step_s},
+            {"min_steps", in.settings.min_steps},
+            {"max_steps", in.settings.max_steps},
+            {"selection_radius_m", in.settings.selection_radius_m},
+            {"pruning_radius_m", in.settings.pruning_radius_m},
+            {"max_witnesses", in.settings.max_witnesses}}},
+          {"volumes_checked", o.volumes_checked},
+          {"sst_cost", o.sst_cost > 0 ? json(o.sst_cost) : json(nullptr)},
+          {"polish_evaluations", o.polish_evaluations}};
+}
+
+/// The verified plan's figures, touchdown and bank schedule, into s.
+void addPlanFigures(json& s, const Site& site, const PlanOutcome& o, const IndependentVerdict& independent) {
+  const VerifiedPlan& p = o.plan;
+  const FlightSample& last = p.samples.back();
+  const GeoPoint td = site.frame->toGeo({last.state.north, last.state.east});
+  s["cost"] = p.cost;
+  s["flight_time_s"] = p.flight_time_s;
+  s["max_bank_deg"] = radToDeg(p.max_bank_rad);
+  s["handover_time_s"] = p.handover_time_s;
+  s["final_leg_m"] = p.final_leg_m;
+  s["final_ground_speed_ms"] = p.final_ground_speed_ms;
+  s["final_ground_speed_kt"] = msToKnots(p.final_ground_speed_ms);
+  s["samples"] = p.samples.size();
+  s["verification_step_s"] = kVerifyStep;
+  s["max_chord_error_m"] = p.max_chord_error_m;
+  s["independent_check"] = independentSummary(independent);
+  s["touchdown"] = {{"north_m", last.state.north},
+                    {"east_m", last.state.east},
+                    {"lat_deg", td.lat_deg},
+                    {"lon_deg", td.lon_deg},
+                    {"heading_deg", headingDeg(last.state.heading)}};
+  json schedule = json::array();
+  for (const auto& seg : o.search.schedule)
+    schedule.push_back({{"bank_deg", radToDeg(seg.bank_start)}, {"duration_s", seg.duration_s}});
+  s["schedule"] = schedule;
+}
+
+}  // namespace
+
+json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
+  json s = {{"dzbrief_version", DZBRIEF_VERSION},
+            {"status", planStatusName(o.status)},
+            {"solved", o.search.found},
+            {"verified", o.verified()},
+            {"wind", windSummary(in)},
+            {"wind_source", windSourceSummary(wind, in.site->time_zone)}};
+  s.update(searchSummary(in, o));
+  s.update(inputsSummary(in));
   if (o.verified()) {
-    const VerifiedPlan& p = o.plan;
-    const FlightSample& last = p.samples.back();
-    GeoPoint td = site.frame->toGeo({last.state.north, last.state.east});
-    s["cost"] = p.cost;
-    s["flight_time_s"] = p.flight_time_s;
-    s["max_bank_deg"] = radToDeg(p.max_bank_rad);
-    s["handover_time_s"] = p.handover_time_s;
-    s["final_leg_m"] = p.final_leg_m;
-    s["final_ground_speed_ms"] = p.final_ground_speed_ms;
-    s["final_ground_speed_kt"] = msToKnots(p.final_ground_speed_ms);
-    s["samples"] = p.samples.size();
-    s["verification_step_s"] = kVerifyStep;
-    s["max_chord_error_m"] = p.max_chord_error_m;
-    s["independent_check"] = independentSummary(independent);
-    s["touchdown"] = {{"north_m", last.state.north},
-                      {"east_m", last.state.east},
-                      {"lat_deg", td.lat_deg},
-                      {"lon_deg", td.lon_deg},
-                      {"heading_deg", headingDeg(last.state.heading)}};
-    json schedule = json::array();
-    for (const auto& seg : o.search.schedule)
-      schedule.push_back({{"bank_deg", radToDeg(seg.bank_start)}, {"duration_s", seg.duration_s}});
-    s["schedule"] = schedule;
+    addPlanFigures(s, *in.site, o, independent);
   } else {
     s["cost"] = nullptr;
     s["flight_time_s"] = nullptr;

@@ -96,15 +96,8 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
   return "";
 }
 
-PlanOutcome planOnce(const PlanRequest& in) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const Site& site = *in.site;
-  CanopyModel canopy(in.canopy);
-  FlightSimulator sim(canopy, in.wind, site.final_approach);
-  ConstraintSet constraints(site);
-  FlightCheck check(constraints, sim);
-
-  const FlightState& s = in.start;
+/// Throws InputError for an opening no plan can start from.
+void checkOpening(const Site& site, const ConstraintSet& constraints, const FlightState& s) {
   if (!constraints.insideWorkspace({s.north, s.east, s.h}))
     throw InputError(site.file + ": " +
                      fmt::format("the start ({:.0f} m N, {:.0f} m E, {:.0f} m) is outside the workspace or below the ground", s.north,
@@ -115,6 +108,16 @@ PlanOutcome planOnce(const PlanRequest& in) {
   if (s.h <= site.final_approach.handover_m)
     throw InputError(site.file + ": " + fmt::format("the start height ({:.0f} m) must be above the hand-over height ({:.0f} m)",
                                            s.h, site.final_approach.handover_m));
+}
+
+PlanOutcome planOnce(const PlanRequest& in) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Site& site = *in.site;
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site.final_approach);
+  ConstraintSet constraints(site);
+  FlightCheck check(constraints, sim);
+  checkOpening(site, constraints, in.start);
 
   PlanOutcome out;
   out.search_seed = in.settings.seed;

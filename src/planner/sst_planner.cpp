@@ -271,6 +271,18 @@ class BankEffortObjective : public ob::OptimizationObjective {
 // loop of the same algorithm in which a node that loses its witness is really
 // made inactive and freed once it has no children: OMPL 1.5.2 never sets the
 // flag it tests, so its tree (and memory) only grows.
+//
+// Which OMPL it mirrors: solve() follows oc::SST::solve of OMPL 1.5.2 (the
+// Debian 12 package, src/ompl/control/planners/sst/src/SST.cpp) step for step:
+// sample, select the best node near the sample, propagate a random control
+// for a random duration, test the witness of the new state. It reads SST's
+// protected members (nn_, witnesses_, prevSolution_, prevSolutionControls_,
+// prevSolutionSteps_, prevSolutionCost_, goalBias_, opt_, rng_, sampler_,
+// controlSampler_, and Motion's accCost_, inactive_, numChildren_, rep_) as
+// that release lays them out, because 1.5.2 offers no
+// hook for pruning. Moving to another OMPL release means re-reading its
+// SST.cpp against this loop; the planner tests (golden plans, pruning, the
+// witness cap) fail if the two drift apart.
 class SeededSst : public oc::SST {
  public:
   SeededSst(const oc::SpaceInformationPtr& si, unsigned seed, double cell_m, bool prune, size_t max_witnesses)

@@ -96,125 +96,103 @@ size_t Site::noFlyCount() const {
   return n;
 }
 
-std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
-  DiagnosticList diags(path);
-  auto site = std::make_unique<Site>();
-  site->file = path;
-  auto doc = readJsonFile(path, diags);
-  if (!doc) {
-    out.append(diags);
-    return nullptr;
-  }
-  JsonObject root(*doc, "", diags);
-  if (!root.valid()) {
-    out.append(diags);
-    return nullptr;
-  }
+namespace {
+
+void readIdentity(JsonObject& root, const std::string& path, Site& site, DiagnosticList& diags) {
   if (auto v = root.string("name", true)) {
-    site->name = *v;
+    site.name = *v;
     if (v->empty()) diags.error("\"name\" must not be empty");
     if (std::string why = textProblem(*v); !why.empty()) diags.error("\"name\" " + why);
   }
-  auto map = root.string("map", true);
-  if (map) site->map_path = (fs::path(path).parent_path() / *map).lexically_normal().string();
-
+  if (auto map = root.string("map", true)) site.map_path = (fs::path(path).parent_path() / *map).lexically_normal().string();
   if (auto o = root.object("origin", true)) {
     auto lat = o->number("lat_deg", true);
     auto lon = o->number("lon_deg", true);
     o->rejectUnknownKeys();
-    if (lat && lon) site->origin = {*lat, *lon};
+    if (lat && lon) site.origin = {*lat, *lon};
     if (lat && std::abs(*lat) > 89.0) diags.error("\"origin.lat_deg\" must be within +-89");
     if (lon && std::abs(*lon) > 180.0) diags.error("\"origin.lon_deg\" must be within +-180");
   }
-  if (auto e = root.length("field_elevation")) site->field_elevation_m = *e;
+  if (auto e = root.length("field_elevation")) site.field_elevation_m = *e;
+}
 
-  if (diags.hasErrors()) {
-    out.append(diags);
-    return nullptr;
+void readFixedOpening(JsonObject& opening, Site& site, DiagnosticList& diags) {
+  auto north = opening.number("north_m");
+  auto east = opening.number("east_m");
+  auto lat = opening.number("lat_deg");
+  auto lon = opening.number("lon_deg");
+  if ((north || east) && (lat || lon)) {
+    diags.error("\"opening\": give north_m/east_m or lat_deg/lon_deg, not both");
+  } else if (lat && lon) {
+    site.opening.position = site.frame->toLocal({*lat, *lon});
+  } else if (north && east) {
+    site.opening.position = {*north, *east};
+  } else {
+    diags.error("\"opening\" needs north_m and east_m, lat_deg and lon_deg, or \"rule\": \"upwind\"");
   }
-  site->frame = std::make_unique<LocalFrame>(site->origin);
+  if (auto hdg = opening.number("heading_deg", true)) site.opening.heading_rad = wrapPi(degToRad(*hdg));
+}
 
-  std::optional<JsonObject> opening = root.object("opening", true);
-  if (opening) {
-    auto rule = opening->string("rule");
-    if (auto h = opening->length("height", true)) site->opening.height_m = *h;
-    if (rule) {
-      if (*rule != "upwind") diags.error("\"opening.rule\" must be \"upwind\" (or leave it out for a fixed point)");
-      site->opening.kind = OpeningSpec::Kind::kUpwind;
-      if (auto d = opening->length("distance", true)) site->opening.upwind_distance_m = *d;
-    } else {
-      auto north = opening->number("north_m");
-      auto east = opening->number("east_m");
-      auto lat = opening->number("lat_deg");
-      auto lon = opening->number("lon_deg");
-      if ((north || east) && (lat || lon)) {
-        diags.error("\"opening\": give north_m/east_m or lat_deg/lon_deg, not both");
-      } else if (lat && lon) {
-        site->opening.position = site->frame->toLocal({*lat, *lon});
-      } else if (north && east) {
-        site->opening.position = {*north, *east};
-      } else {
-        diags.error("\"opening\" needs north_m and east_m, lat_deg and lon_deg, or \"rule\": \"upwind\"");
-      }
-      if (auto hdg = opening->number("heading_deg", true)) site->opening.heading_rad = wrapPi(degToRad(*hdg));
-    }
-    opening->rejectUnknownKeys();
-    if (!(site->opening.height_m > 0.0)) diags.error("\"opening.height\" must be above the landing area");
+void readOpening(JsonObject& opening, Site& site, DiagnosticList& diags) {
+  auto rule = opening.string("rule");
+  if (auto h = opening.length("height", true)) site.opening.height_m = *h;
+  if (rule) {
+    if (*rule != "upwind") diags.error("\"opening.rule\" must be \"upwind\" (or leave it out for a fixed point)");
+    site.opening.kind = OpeningSpec::Kind::kUpwind;
+    if (auto d = opening.length("distance", true)) site.opening.upwind_distance_m = *d;
+  } else {
+    readFixedOpening(opening, site, diags);
   }
+  opening.rejectUnknownKeys();
+  if (!(site.opening.height_m > 0.0)) diags.error("\"opening.height\" must be above the landing area");
+}
 
-  if (auto c = root.object("canopy")) readCanopy(*c, site->canopy, diags);
-  if (auto w = root.object("wind"))
-    if (auto v = readWindObject(*w, diags)) site->wind = WindProfile(*v);
+void readWorkspace(JsonObject& w, Workspace& ws, DiagnosticList& diags) {
+  if (auto half = w.length("half_width")) ws = {-*half, *half, -*half, *half, ws.ceiling_m};
+  if (auto v = w.number("north_min_m")) ws.north_min = *v;
+  if (auto v = w.number("north_max_m")) ws.north_max = *v;
+  if (auto v = w.number("east_min_m")) ws.east_min = *v;
+  if (auto v = w.number("east_max_m")) ws.east_max = *v;
+  if (auto v = w.length("ceiling")) ws.ceiling_m = *v;
+  w.rejectUnknownKeys();
+  if (!(ws.north_min < ws.north_max && ws.east_min < ws.east_max))
+    diags.error("\"workspace\": each minimum must be below its maximum");
+  if (!(ws.ceiling_m > 0.0)) diags.error("\"workspace.ceiling\" must be positive");
+}
 
-  if (auto w = root.object("workspace")) {
-    Workspace& ws = site->workspace;
-    if (auto half = w->length("half_width")) {
-      ws = {-*half, *half, -*half, *half, ws.ceiling_m};
-    }
-    if (auto v = w->number("north_min_m")) ws.north_min = *v;
-    if (auto v = w->number("north_max_m")) ws.north_max = *v;
-    if (auto v = w->number("east_min_m")) ws.east_min = *v;
-    if (auto v = w->number("east_max_m")) ws.east_max = *v;
-    if (auto v = w->length("ceiling")) ws.ceiling_m = *v;
-    w->rejectUnknownKeys();
-    if (!(ws.north_min < ws.north_max && ws.east_min < ws.east_max))
-      diags.error("\"workspace\": each minimum must be below its maximum");
-    if (!(ws.ceiling_m > 0.0)) diags.error("\"workspace.ceiling\" must be positive");
-  }
+/// The "final_approach" section: the law's figures, and the site's landing rules kept there.
+void readFinalApproach(JsonObject& f, FinalApproachRules& r, LandingRules& rules, DiagnosticList& diags) {
+  if (auto v = f.length("handover")) r.handover_m = *v;
+  if (auto v = f.length("final")) r.final_m = *v;
+  if (auto v = f.number("gain")) r.gain = *v;
+  if (auto v = f.number("heading_tolerance_deg")) r.heading_tolerance_rad = degToRad(*v);
+  if (auto v = f.number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
+  if (auto v = f.length("goal_height")) r.goal_height_m = *v;
+  if (auto v = f.length("touchdown_margin")) rules.touchdown_margin_m = *v;
+  if (auto v = f.number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
+  if (f.has("landing_headings_deg"))
+    if (auto list = f.numbers("landing_headings_deg"))
+      for (double h : *list) r.landing_headings_rad.push_back(wrapPi(degToRad(h)));
+  if (auto v = f.speed("max_crosswind")) rules.max_crosswind_ms = *v;
+  f.rejectUnknownKeys();
+  if (!(r.final_m > 0.0 && r.final_m <= r.handover_m))
+    diags.error("\"final_approach\": final must be positive and not above handover");
+  if (!(r.gain > 0.0 && r.gain <= 5.0)) diags.error("\"final_approach.gain\" must be between 0 and 5");
+  if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
+  if (!(rules.touchdown_margin_m >= 0.0 && rules.touchdown_margin_m <= 500.0))
+    diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
+}
 
-  if (auto f = root.object("final_approach")) {
-    FinalApproachRules& r = site->final_approach;
-    if (auto v = f->length("handover")) r.handover_m = *v;
-    if (auto v = f->length("final")) r.final_m = *v;
-    if (auto v = f->number("gain")) r.gain = *v;
-    if (auto v = f->number("heading_tolerance_deg")) r.heading_tolerance_rad = degToRad(*v);
-    if (auto v = f->number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
-    if (auto v = f->length("goal_height")) r.goal_height_m = *v;
-    if (auto v = f->length("touchdown_margin")) site->landing_rules.touchdown_margin_m = *v;
-    if (auto v = f->number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
-    if (f->has("landing_headings_deg")) {
-      if (auto list = f->numbers("landing_headings_deg"))
-        for (double h : *list) r.landing_headings_rad.push_back(wrapPi(degToRad(h)));
-    }
-    if (auto v = f->speed("max_crosswind")) site->landing_rules.max_crosswind_ms = *v;
-    f->rejectUnknownKeys();
-    if (!(r.final_m > 0.0 && r.final_m <= r.handover_m))
-      diags.error("\"final_approach\": final must be positive and not above handover");
-    if (!(r.gain > 0.0 && r.gain <= 5.0)) diags.error("\"final_approach.gain\" must be between 0 and 5");
-    if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
-    if (!(site->landing_rules.touchdown_margin_m >= 0.0 && site->landing_rules.touchdown_margin_m <= 500.0))
-      diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
-  }
-
-  if (auto p = root.object("planner")) site->planner_section = p->asJson();  // the planner reads it
+/// "alternate", "time_zone" and "max_variable_wind".
+void readBriefingKeys(JsonObject& root, Site& site, DiagnosticList& diags) {
   if (auto v = root.string("alternate")) {
-    site->alternate = *v;
+    site.alternate = *v;
     if (std::string why = textProblem(*v, true); !why.empty()) diags.error("\"alternate\" " + why);
   }
   if (auto v = root.string("time_zone")) {
     try {
       checkTimeZone("\"time_zone\"", *v);
-      site->time_zone = *v;
+      site.time_zone = *v;
     } catch (const InputError& e) {
       diags.error(e.what());
     }
@@ -222,16 +200,44 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
     diags.warning("no \"time_zone\": forecast times are shown in UTC (add e.g. \"time_zone\": \"America/Los_Angeles\")");
   }
   if (auto v = root.speed("max_variable_wind")) {
-    site->max_variable_wind_ms = *v;
+    site.max_variable_wind_ms = *v;
     if (!(*v >= 0.0 && *v < 30.0)) diags.error("\"max_variable_wind\" must be from 0 to 30 m/s (58 kt)");
   }
+}
+
+/// Every section after the origin (which the frame needs first).
+void readSections(JsonObject& root, Site& site, DiagnosticList& diags) {
+  if (auto opening = root.object("opening", true)) readOpening(*opening, site, diags);
+  if (auto c = root.object("canopy")) readCanopy(*c, site.canopy, diags);
+  if (auto w = root.object("wind"))
+    if (auto v = readWindObject(*w, diags)) site.wind = WindProfile(*v);
+  if (auto w = root.object("workspace")) readWorkspace(*w, site.workspace, diags);
+  if (auto f = root.object("final_approach")) readFinalApproach(*f, site.final_approach, site.landing_rules, diags);
+  if (auto p = root.object("planner")) site.planner_section = p->asJson();  // the planner reads it
+  readBriefingKeys(root, site, diags);
   root.rejectUnknownKeys();
+  if (site.opening.height_m > site.workspace.ceiling_m)
+    diags.error("the opening height (" + fmt(site.opening.height_m) + " m) is above the workspace ceiling (" +
+                fmt(site.workspace.ceiling_m) + " m)");
+}
 
-  if (site->opening.height_m > site->workspace.ceiling_m)
-    diags.error("the opening height (" + fmt(site->opening.height_m) + " m) is above the workspace ceiling (" +
-                fmt(site->workspace.ceiling_m) + " m)");
+}  // namespace
 
-  if (map && !diags.hasErrors()) {
+std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
+  DiagnosticList diags(path);
+  auto site = std::make_unique<Site>();
+  site->file = path;
+  auto doc = readJsonFile(path, diags);
+  std::optional<JsonObject> root;
+  if (doc) root.emplace(*doc, "", diags);
+  if (root && root->valid()) readIdentity(*root, path, *site, diags);
+  if (!root || !root->valid() || diags.hasErrors()) {
+    out.append(diags);
+    return nullptr;
+  }
+  site->frame = std::make_unique<LocalFrame>(site->origin);
+  readSections(*root, *site, diags);
+  if (!site->map_path.empty() && !diags.hasErrors()) {
     site->map = loadSiteMap(site->map_path, *site->frame, diags);
     if (!diags.hasErrors()) checkSiteConsistency(*site, diags);
   }

@@ -271,13 +271,132 @@ std::string textProblem(const std::string& text, bool multi_line) {
   return "";
 }
 
+namespace {
+
+/// The map's one layer, or an error in `local` and nullptr. `gdal` collects
+/// GDAL's own messages for the whole load (none reach stderr).
+GDALDatasetUniquePtr openMapLayer(const InMemoryFile& memory, const LocalFrame& frame, const GdalMessages& gdal,
+                                  DiagnosticList& local) {
+  const char* drivers[] = {"GeoJSON", nullptr};
+  GDALDatasetUniquePtr ds(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
+  if (!ds) {
+    const std::string why = gdal.reason();
+    local.error("not a readable GeoJSON FeatureCollection" + (why.empty() ? std::string() : ": " + why));
+    return nullptr;
+  }
+  if (ds->GetLayerCount() != 1) {
+    local.error("expected one FeatureCollection, found " + std::to_string(ds->GetLayerCount()) + " layers");
+    return nullptr;
+  }
+  const OGRSpatialReference* srs = ds->GetLayer(0)->GetSpatialRef();
+  const char* options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES", "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS",
+                           nullptr};
+  if (srs && !srs->IsSame(&frame.geographic(), options)) {
+    const char* srs_name = srs->GetName();
+    local.error(std::string("coordinates must be WGS84 longitude/latitude (RFC 7946), not ") +
+                (srs_name ? srs_name : "another CRS"));
+    return nullptr;
+  }
+  return ds;
+}
+
+void warnUnknownProperties(OGRLayer& layer, DiagnosticList& local) {
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  for (int i = 0; i < defn->GetFieldCount(); ++i) {
+    const std::string field = defn->GetFieldDefn(i)->GetNameRef();
+    if (!kKnownProperties.count(field))
+      local.warning("unknown property '" + field + "' is ignored (known: name, kind, floor_m/_ft, ceiling_m/_ft, "
+                    "reason, source, buffer_m/_ft)");
+  }
+}
+
+/// name, kind, reason, source, the band and the buffer.
+void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) {
+  const int index = feature.index;
+  feature.name = stringProperty(f, "name");
+  if (feature.name.empty()) local.error("has no name (property \"name\")", index);
+  const std::string& name = feature.name;
+  const std::string kind = stringProperty(f, "kind");
+  if (kind == "landing_area")
+    feature.kind = FeatureKind::kLandingArea;
+  else if (kind == "no_fly")
+    feature.kind = FeatureKind::kNoFly;
+  else if (kind.empty())
+    local.error("has no kind (property \"kind\": \"landing_area\" or \"no_fly\")", index, name);
+  else
+    local.error("unknown kind \"" + kind + "\" (use \"landing_area\" or \"no_fly\")", index, name);
+  feature.reason = stringProperty(f, "reason");
+  feature.source = stringProperty(f, "source");
+  for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"name", &feature.name}, {"kind", &kind},
+                                  {"reason", &feature.reason}, {"source", &feature.source}})
+    if (std::string why = textProblem(*text); !why.empty())
+      local.error(std::string("property \"") + key + "\" " + why, index, textProblem(name).empty() ? name : "");
+
+  double floor_m = 0, ceiling_m = 0;
+  const bool has_floor = heightBound(f, "floor", floor_m, local, index, name);
+  const bool has_ceiling = heightBound(f, "ceiling", ceiling_m, local, index, name);
+  if (feature.kind == FeatureKind::kNoFly) {
+    if (has_floor) feature.band.floor_m = floor_m;
+    if (has_ceiling) feature.band.ceiling_m = ceiling_m;
+    if (has_floor && has_ceiling && floor_m >= ceiling_m)
+      local.error("floor (" + fmt(floor_m) + " m) must be below ceiling (" + fmt(ceiling_m) + " m)", index, name);
+  } else if (has_floor || has_ceiling) {
+    local.warning("a landing area's floor/ceiling are ignored", index, name);
+  }
+  double buffer = 0;
+  if (heightBound(f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
+}
+
+/// The feature's polygons in the site frame, densified so that the chords
+/// stay within kEdgeToleranceM of the map's edges.
+std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const LocalFrame& frame, SiteFeature& feature,
+                                            DiagnosticList& local) {
+  const int index = feature.index;
+  const std::string& name = feature.name;
+  std::vector<PolygonWithHoles2> parts;
+  if (!geom || geom->IsEmpty()) {
+    local.error("has no geometry", index, name);
+    return parts;
+  }
+  std::unique_ptr<OGRGeometry> projected(geom->clone());
+  const OGRwkbGeometryType type = wkbFlatten(projected->getGeometryType());
+  if (type != wkbPolygon && type != wkbMultiPolygon) {
+    local.error(std::string("geometry must be a Polygon or MultiPolygon, not ") + OGRGeometryTypeToName(type), index,
+                name);
+    return parts;
+  }
+  OGREnvelope env;
+  projected->getEnvelope(&env);
+  if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 || env.MinY < -90 ||
+      env.MaxY > 90) {
+    local.error("coordinates are not longitude/latitude in degrees", index, name);
+  } else if ((feature.edge_deviation_m = densifyGeometry(*projected, frame.forward(), kEdgeToleranceM)) < 0 ||
+             projected->transform(&frame.forward()) != OGRERR_NONE) {
+    local.error("GDAL could not project the geometry into the site frame", index, name);
+  } else if (type == wkbPolygon) {
+    convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
+  } else {
+    const OGRMultiPolygon* multi = projected->toMultiPolygon();
+    for (int p = 0; p < multi->getNumGeometries(); ++p)
+      convertPolygon(*multi->getGeometryRef(p), parts, local, index, name, "part " + std::to_string(p + 1) + " ");
+  }
+  return parts;
+}
+
+bool errorsSince(const DiagnosticList& list, size_t first) {
+  for (size_t k = first; k < list.items().size(); ++k)
+    if (list.items()[k].severity == Diagnostic::Severity::kError) return true;
+  return false;
+}
+
+}  // namespace
+
 SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags) {
   static const bool registered = (GDALAllRegister(), true);
   (void)registered;
   SiteMap map;
   map.path = path;
   DiagnosticList local(path);
-
   std::string text, why_not;
   if (!readTextFile(path, text, why_not, 64u << 20)) {  // missing, a directory, too large
     local.error(why_not.substr(why_not.find(": ") + 2));
@@ -285,123 +404,29 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     return map;
   }
   GdalMessages gdal;
-  InMemoryFile memory(path, text);
-  const char* drivers[] = {"GeoJSON", nullptr};
-  GDALDatasetUniquePtr ds(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
+  const InMemoryFile memory(path, text);
+  GDALDatasetUniquePtr ds = openMapLayer(memory, frame, gdal, local);
   if (!ds) {
-    std::string why = gdal.reason();
-    local.error("not a readable GeoJSON FeatureCollection" + (why.empty() ? std::string() : ": " + why));
-    diags.append(local);
-    return map;
-  }
-  if (ds->GetLayerCount() != 1) {
-    local.error("expected one FeatureCollection, found " + std::to_string(ds->GetLayerCount()) + " layers");
     diags.append(local);
     return map;
   }
   OGRLayer* layer = ds->GetLayer(0);
-  const OGRSpatialReference* srs = layer->GetSpatialRef();
-  if (srs) {
-    const char* options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
-                             "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
-    if (!srs->IsSame(&frame.geographic(), options)) {
-      const char* srs_name = srs->GetName();
-      local.error(std::string("coordinates must be WGS84 longitude/latitude (RFC 7946), not ") +
-                  (srs_name ? srs_name : "another CRS"));
-      diags.append(local);
-      return map;
-    }
-  }
-
-  OGRFeatureDefn* defn = layer->GetLayerDefn();
-  for (int i = 0; i < defn->GetFieldCount(); ++i) {
-    std::string field = defn->GetFieldDefn(i)->GetNameRef();
-    if (!kKnownProperties.count(field))
-      local.warning("unknown property '" + field + "' is ignored (known: name, kind, floor_m/_ft, ceiling_m/_ft, "
-                    "reason, source, buffer_m/_ft)");
-  }
-
+  warnUnknownProperties(*layer, local);
   layer->ResetReading();
   int index = -1;
   for (auto& f : *layer) {
-    ++index;
-    const size_t errors_before = local.items().size();
-    auto hadError = [&] {
-      for (size_t k = errors_before; k < local.items().size(); ++k)
-        if (local.items()[k].severity == Diagnostic::Severity::kError) return true;
-      return false;
-    };
+    const size_t diagnostics_before = local.items().size();
     SiteFeature feature;
-    feature.index = index;
-    feature.name = stringProperty(*f, "name");
-    if (feature.name.empty()) local.error("has no name (property \"name\")", index);
-    const std::string& name = feature.name;
-
-    std::string kind = stringProperty(*f, "kind");
-    if (kind == "landing_area") {
-      feature.kind = FeatureKind::kLandingArea;
-    } else if (kind == "no_fly") {
-      feature.kind = FeatureKind::kNoFly;
-    } else if (kind.empty()) {
-      local.error("has no kind (property \"kind\": \"landing_area\" or \"no_fly\")", index, name);
-    } else {
-      local.error("unknown kind \"" + kind + "\" (use \"landing_area\" or \"no_fly\")", index, name);
-    }
-    feature.reason = stringProperty(*f, "reason");
-    feature.source = stringProperty(*f, "source");
-    for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"name", &feature.name}, {"kind", &kind},
-                                    {"reason", &feature.reason}, {"source", &feature.source}})
-      if (std::string why = textProblem(*text); !why.empty())
-        local.error(std::string("property \"") + key + "\" " + why, index, textProblem(name).empty() ? name : "");
-
-    double floor_m = 0, ceiling_m = 0;
-    bool has_floor = heightBound(*f, "floor", floor_m, local, index, name);
-    bool has_ceiling = heightBound(*f, "ceiling", ceiling_m, local, index, name);
-    if (feature.kind == FeatureKind::kNoFly) {
-      if (has_floor) feature.band.floor_m = floor_m;
-      if (has_ceiling) feature.band.ceiling_m = ceiling_m;
-      if (has_floor && has_ceiling && floor_m >= ceiling_m)
-        local.error("floor (" + fmt(floor_m) + " m) must be below ceiling (" + fmt(ceiling_m) + " m)", index, name);
-    } else if (has_floor || has_ceiling) {
-      local.warning("a landing area's floor/ceiling are ignored", index, name);
-    }
-    double buffer = 0;
-    if (heightBound(*f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
-
-    OGRGeometry* geom = f->GetGeometryRef();
-    std::vector<PolygonWithHoles2> parts;
-    if (!geom || geom->IsEmpty()) {
-      local.error("has no geometry", index, name);
-    } else {
-      std::unique_ptr<OGRGeometry> projected(geom->clone());
-      OGRwkbGeometryType type = wkbFlatten(projected->getGeometryType());
-      if (type != wkbPolygon && type != wkbMultiPolygon) {
-        local.error(std::string("geometry must be a Polygon or MultiPolygon, not ") + OGRGeometryTypeToName(type),
-                    index, name);
-      } else {
-        OGREnvelope env;
-        projected->getEnvelope(&env);
-        if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 ||
-            env.MinY < -90 || env.MaxY > 90) {
-          local.error("coordinates are not longitude/latitude in degrees", index, name);
-        } else if ((feature.edge_deviation_m = densifyGeometry(*projected, frame.forward(), kEdgeToleranceM)) < 0 ||
-                   projected->transform(&frame.forward()) != OGRERR_NONE) {
-          local.error("GDAL could not project the geometry into the site frame", index, name);
-        } else if (type == wkbPolygon) {
-          convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
-        } else {
-          const OGRMultiPolygon* multi = projected->toMultiPolygon();
-          for (int p = 0; p < multi->getNumGeometries(); ++p)
-            convertPolygon(*multi->getGeometryRef(p), parts, local, index, name,
-                           "part " + std::to_string(p + 1) + " ");
-        }
-      }
-    }
-    if (hadError()) continue;
+    feature.index = ++index;
+    readProperties(*f, feature, local);
+    const std::vector<PolygonWithHoles2> parts = readGeometry(f->GetGeometryRef(), frame, feature, local);
+    if (errorsSince(local, diagnostics_before)) continue;
     feature.drawn = Area(parts);
     // A no-fly area grows by what its chords may cut off (deviations below
     // 0.1 mm, from short edges, are left: far below any map's precision).
-    const double grow = feature.kind == FeatureKind::kNoFly ? feature.buffer_m + (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0) : 0.0;
+    const double grow = feature.kind == FeatureKind::kNoFly
+                            ? feature.buffer_m + (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0)
+                            : 0.0;
     feature.area = grow > 0 ? bufferArea(feature.drawn, grow) : feature.drawn;
     map.features.push_back(std::move(feature));
   }

@@ -197,35 +197,85 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
 
 // ---------------------------------------------------------------- FB winds aloft
 
-WindCondition parseWindsAloft(const std::string& text, const std::string& file, const WindSourceOptions& o) {
-  if (o.station.empty()) fail(file, "an FB bulletin needs its station (e.g. ONT; --station on the command line)");
-  static const std::regex kBased(R"(DATA BASED ON (\d{2})(\d{2})(\d{2})Z)");
-  static const std::regex kValid(R"(VALID (\d{2})(\d{2})(\d{2})Z\s+FOR USE (\d{4})-(\d{4})Z)");
-  static const std::regex kGroup(R"((\d{2})(\d{2})([+-]\d{2}|\d{2})?)");
-  struct Token {
-    std::string text;
-    size_t start, end;
-  };
-  auto tokens = [](const std::string& line) {
-    std::vector<Token> out;
-    for (size_t i = 0; i < line.size();) {
-      if (std::isspace(static_cast<unsigned char>(line[i]))) {
-        ++i;
-        continue;
-      }
-      size_t j = i;
-      while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-      out.push_back({line.substr(i, j - i), i, j});
-      i = j;
+namespace {
+
+struct Token {
+  std::string text;
+  size_t start, end;  ///< columns
+};
+
+std::vector<Token> tokensOf(const std::string& line) {
+  std::vector<Token> out;
+  for (size_t i = 0; i < line.size();) {
+    if (std::isspace(static_cast<unsigned char>(line[i]))) {
+      ++i;
+      continue;
     }
-    return out;
-  };
-  std::vector<Token> header;
+    size_t j = i;
+    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+    out.push_back({line.substr(i, j - i), i, j});
+    i = j;
+  }
+  return out;
+}
+
+/// The header level of each group. Each group stands under its level's column
+/// (a station omits the levels within 1500 ft of its elevation, and a cut line
+/// loses the high ones), so a group belongs to the header level whose column
+/// ends nearest its start. A full line is read in order, which also holds for
+/// a reflowed one.
+std::vector<size_t> levelsOfGroups(const std::vector<Token>& header, const std::vector<Token>& groups,
+                                   const std::string& file, const std::string& station) {
+  std::vector<size_t> level_of(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (groups.size() == header.size()) {
+      level_of[g] = g;
+      continue;
+    }
+    size_t best = 0;
+    for (size_t h = 1; h < header.size(); ++h)
+      if (std::labs(static_cast<long>(header[h].end) - static_cast<long>(groups[g].start)) <
+          std::labs(static_cast<long>(header[best].end) - static_cast<long>(groups[g].start)))
+        best = h;
+    level_of[g] = best;
+    if (g > 0 && level_of[g] <= level_of[g - 1])
+      fail(file, "station " + station + ": the groups do not line up under the FT header's columns, so their "
+                 "levels are unknown (keep the bulletin's spacing, or give every level)");
+  }
+  return level_of;
+}
+
+/// One DDff, DDff+TT or DDffTT group at level_ft MSL, as a level above the
+/// landing area; nullopt below it.
+std::optional<WindLevel> fbGroup(const std::string& group, int level_ft, const std::string& file,
+                                 const WindSourceOptions& o, std::vector<std::string>& warnings) {
+  static const std::regex kGroup(R"((\d{2})(\d{2})([+-]\d{2}|\d{2})?)");
+  const std::string where = "station " + o.station + ", " + std::to_string(level_ft) + " ft group \"" + group + "\"";
+  std::smatch m;
+  if (!std::regex_match(group, m, kGroup)) fail(file, where + ": not DDff, DDff+TT or DDffTT");
+  int dd = std::stoi(m[1]), ff = std::stoi(m[2]);
+  const double h_m = feetToMetres(level_ft) - o.field_elevation_m;
+  if (h_m < 0) return std::nullopt;  // below the landing area
+  if (dd == 99 && ff == 0) {
+    warnings.push_back(std::to_string(level_ft) + " ft MSL: light and variable (9900), taken as calm");
+    return WindLevel{h_m, WindVector{}};
+  }
+  if (dd >= 51 && dd <= 86) {  // 100 kt or more
+    dd -= 50;
+    ff += 100;
+  }
+  if (dd < 1 || dd > 36) fail(file, where + ": direction " + std::to_string(dd * 10) + " is not 010-360");
+  return WindLevel{h_m, fromDirection(file, where, dd * 10.0, knotsToMs(ff))};
+}
+
+/// The bulletin's times: DATA BASED ON, VALID and FOR USE.
+struct FbTimes {
   std::optional<UtcTime> based, valid;
   std::string for_use;
-  std::smatch m;
-  for (const std::string& raw : lines(text)) {
-    const std::string& line = raw;
+  void read(const std::string& line, const WindSourceOptions& o) {
+    static const std::regex kBased(R"(DATA BASED ON (\d{2})(\d{2})(\d{2})Z)");
+    static const std::regex kValid(R"(VALID (\d{2})(\d{2})(\d{2})Z\s+FOR USE (\d{4})-(\d{4})Z)");
+    std::smatch m;
     if (std::regex_search(line, m, kBased))
       based = resolveDayTime(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), o.reference_utc);
     if (std::regex_search(line, m, kValid)) {
@@ -233,7 +283,38 @@ WindCondition parseWindsAloft(const std::string& text, const std::string& file, 
       for_use = m[4].str().substr(0, 2) + ":" + m[4].str().substr(2) + "-" + m[5].str().substr(0, 2) + ":" +
                 m[5].str().substr(2) + "Z";
     }
-    std::vector<Token> tok = tokens(line);
+  }
+};
+
+WindCondition fbStation(const std::vector<Token>& header, const std::vector<Token>& groups, const FbTimes& times,
+                        const std::string& file, const WindSourceOptions& o) {
+  const std::vector<size_t> level_of = levelsOfGroups(header, groups, file, o.station);
+  WindCondition c;
+  std::vector<WindLevel> out;
+  for (size_t g = 0; g < groups.size(); ++g)
+    if (auto l = fbGroup(groups[g].text, std::atoi(header[level_of[g]].text.c_str()), file, o, c.warnings))
+      out.push_back(*l);
+  c.wind = profileOf(file, std::move(out));
+  c.coverage = WindCoverage::kAloft;
+  c.valid_utc = times.valid;
+  c.source = "FB winds aloft " + o.station;
+  if (times.based) c.source += ", based on " + formatInZone(*times.based, "UTC", "%d %b %H:%MZ");
+  if (times.valid) c.source += ", valid " + formatInZone(*times.valid, "UTC", "%d %H:%MZ");
+  if (!times.for_use.empty()) c.source += ", for use " + times.for_use;
+  if (!times.valid) c.warnings.push_back(baseName(file) + " has no VALID line: the bulletin's time is unknown");
+  c.label = "fb-" + o.station + (times.valid ? "-" + localStamp(*times.valid, o.time_zone) : "");
+  return c;
+}
+
+}  // namespace
+
+WindCondition parseWindsAloft(const std::string& text, const std::string& file, const WindSourceOptions& o) {
+  if (o.station.empty()) fail(file, "an FB bulletin needs its station (e.g. ONT; --station on the command line)");
+  std::vector<Token> header;
+  FbTimes times;
+  for (const std::string& line : lines(text)) {
+    times.read(line, o);
+    const std::vector<Token> tok = tokensOf(line);
     if (tok.empty()) continue;
     if (tok[0].text == "FT" && tok.size() > 1) {  // the header: FT  3000    6000 ...
       header.assign(tok.begin() + 1, tok.end());
@@ -243,92 +324,68 @@ WindCondition parseWindsAloft(const std::string& text, const std::string& file, 
     }
     if (tok[0].text != o.station) continue;
     if (header.empty()) fail(file, "station " + o.station + " appears before the FT header line");
-    std::vector<Token> groups(tok.begin() + 1, tok.end());
+    const std::vector<Token> groups(tok.begin() + 1, tok.end());
     if (groups.empty()) fail(file, "station " + o.station + " has no wind groups");
     if (groups.size() > header.size()) fail(file, "station " + o.station + " has more groups than the header has levels");
-    // Each group stands under its level's column (a station omits the levels
-    // within 1500 ft of its elevation, and a cut line loses the high ones), so
-    // a group belongs to the header level whose column ends nearest its start.
-    // A full line is read in order, which also holds for a reflowed one.
-    std::vector<size_t> level_of(groups.size());
-    for (size_t g = 0; g < groups.size(); ++g) {
-      if (groups.size() == header.size()) {
-        level_of[g] = g;
-        continue;
-      }
-      size_t best = 0;
-      for (size_t h = 1; h < header.size(); ++h)
-        if (std::labs(static_cast<long>(header[h].end) - static_cast<long>(groups[g].start)) <
-            std::labs(static_cast<long>(header[best].end) - static_cast<long>(groups[g].start)))
-          best = h;
-      level_of[g] = best;
-      if (g > 0 && level_of[g] <= level_of[g - 1])
-        fail(file, "station " + o.station + ": the groups do not line up under the FT header's columns, so their "
-                   "levels are unknown (keep the bulletin's spacing, or give every level)");
-    }
-    WindCondition c;
-    std::vector<WindLevel> out;
-    for (size_t g = 0; g < groups.size(); ++g) {
-      const std::string& text_g = groups[g].text;
-      const int level_ft = std::atoi(header[level_of[g]].text.c_str());
-      const std::string where = "station " + o.station + ", " + std::to_string(level_ft) + " ft group \"" + text_g + "\"";
-      if (!std::regex_match(text_g, m, kGroup)) fail(file, where + ": not DDff, DDff+TT or DDffTT");
-      int dd = std::stoi(m[1]), ff = std::stoi(m[2]);
-      const double h_m = feetToMetres(level_ft) - o.field_elevation_m;
-      if (h_m < 0) continue;  // below the landing area
-      WindVector w;
-      if (dd == 99 && ff == 0) {
-        c.warnings.push_back(std::to_string(level_ft) + " ft MSL: light and variable (9900), taken as calm");
-      } else {
-        if (dd >= 51 && dd <= 86) {  // 100 kt or more
-          dd -= 50;
-          ff += 100;
-        }
-        if (dd < 1 || dd > 36) fail(file, where + ": direction " + std::to_string(dd * 10) + " is not 010-360");
-        w = fromDirection(file, where, dd * 10.0, knotsToMs(ff));
-      }
-      out.push_back({h_m, w});
-    }
-    c.wind = profileOf(file, std::move(out));
-    c.coverage = WindCoverage::kAloft;
-    c.valid_utc = valid;
-    c.source = "FB winds aloft " + o.station;
-    if (based) c.source += ", based on " + formatInZone(*based, "UTC", "%d %b %H:%MZ");
-    if (valid) c.source += ", valid " + formatInZone(*valid, "UTC", "%d %H:%MZ");
-    if (!for_use.empty()) c.source += ", for use " + for_use;
-    if (!valid) c.warnings.push_back(baseName(file) + " has no VALID line: the bulletin's time is unknown");
-    c.label = "fb-" + o.station + (valid ? "-" + localStamp(*valid, o.time_zone) : "");
-    return c;
+    return fbStation(header, groups, times, file, o);
   }
   fail(file, "station " + o.station + " is not in the bulletin");
 }
 
 // ---------------------------------------------------------------- Open-Meteo
 
-std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::string& file,
-                                          const WindSourceOptions& o) {
-  using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    fail(file, "invalid JSON at byte " + std::to_string(e.byte));
-  } catch (const json::exception& e) {  // e.g. a number too large for a double (found by fuzzing)
-    fail(file, std::string("invalid JSON: ") + e.what());
+namespace {
+
+/// One Open-Meteo response, read key by key with errors naming the key.
+class OpenMeteoReader {
+ public:
+  using json = nlohmann::json;
+
+  OpenMeteoReader(const std::string& text, const std::string& file, const WindSourceOptions& o) : file_(file), o_(o) {
+    try {
+      doc_ = json::parse(text);
+    } catch (const json::parse_error& e) {
+      fail(file, "invalid JSON at byte " + std::to_string(e.byte));
+    } catch (const json::exception& e) {  // e.g. a number too large for a double (found by fuzzing)
+      fail(file, std::string("invalid JSON: ") + e.what());
+    }
+    if (!doc_.is_object() || !doc_.contains("hourly") || !doc_["hourly"].is_object())
+      fail(file, "not an Open-Meteo response: no \"hourly\" object");
+    const json& hourly = doc_["hourly"];
+    if (!hourly.contains("time") || !hourly["time"].is_array() || hourly["time"].empty())
+      fail(file, "\"hourly.time\" must be a non-empty array");
+    hours_ = hourly["time"].size();
+    has_units_ = doc_.contains("hourly_units") && doc_["hourly_units"].is_object();
+    if (!has_units_) warnings_.push_back("no \"hourly_units\": speeds taken as km/h, Open-Meteo's default");
+    if (doc_.contains("utc_offset_seconds") && doc_["utc_offset_seconds"].is_number_integer())
+      utc_offset_s_ = doc_["utc_offset_seconds"].get<int>();
+    else
+      warnings_.push_back("no \"utc_offset_seconds\": forecast times taken as UTC");
+    if (doc_.contains("dzbrief_request") && doc_["dzbrief_request"].is_object() &&
+        doc_["dzbrief_request"].value("model", json()).is_string())
+      model_ = doc_["dzbrief_request"]["model"].get<std::string>();
+    findLevels();
   }
-  if (!doc.is_object() || !doc.contains("hourly") || !doc["hourly"].is_object())
-    fail(file, "not an Open-Meteo response: no \"hourly\" object");
-  const json& hourly = doc["hourly"];
-  if (!hourly.contains("time") || !hourly["time"].is_array() || hourly["time"].empty())
-    fail(file, "\"hourly.time\" must be a non-empty array");
-  const size_t hours = hourly["time"].size();
-  std::vector<std::string> file_warnings;
-  const bool has_units = doc.contains("hourly_units") && doc["hourly_units"].is_object();
-  if (!has_units) file_warnings.push_back("no \"hourly_units\": speeds taken as km/h, Open-Meteo's default");
-  const json units = has_units ? doc["hourly_units"] : json::object();
-  auto speedFactor = [&](const std::string& key) {
+
+  std::vector<WindCondition> conditions() {
+    std::vector<WindCondition> out;
+    for (size_t i = 0; i < hours_; ++i) out.push_back(conditionAt(i));
+    return out;
+  }
+
+ private:
+  /// Levels: "10m" (above ground) or "925hPa" (with its geopotential height, MSL).
+  struct Level {
+    std::string suffix;
+    bool pressure;
+  };
+
+  const json& hourly() const { return doc_["hourly"]; }
+
+  double speedFactor(const std::string& key) const {
+    const json units = has_units_ ? doc_["hourly_units"] : json::object();
     if (!units.contains(key)) {
-      if (has_units) fail(file, "\"hourly_units\" has no unit for " + key);
+      if (has_units_) fail(file_, "\"hourly_units\" has no unit for " + key);
       return kMsPerKmh;
     }
     const std::string u = units[key].is_string() ? units[key].get<std::string>() : "";
@@ -336,110 +393,122 @@ std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::st
     if (u == "m/s") return 1.0;
     if (u == "kn" || u == "kt") return kMsPerKnot;
     if (u == "mp/h" || u == "mph") return kMsPerMph;
-    fail(file, "\"hourly_units." + key + "\": unknown speed unit \"" + u + "\"");
-  };
-  auto array = [&](const std::string& key) -> const json& {
-    const json& a = hourly[key];
-    if (!a.is_array() || a.size() != hours)
-      fail(file, "\"hourly." + key + "\" must be an array of " + std::to_string(hours) + " values");
-    return a;
-  };
-  int utc_offset_s = 0;
-  if (doc.contains("utc_offset_seconds") && doc["utc_offset_seconds"].is_number_integer())
-    utc_offset_s = doc["utc_offset_seconds"].get<int>();
-  else
-    file_warnings.push_back("no \"utc_offset_seconds\": forecast times taken as UTC");
-  std::string model = "best match";
-  if (doc.contains("dzbrief_request") && doc["dzbrief_request"].is_object() &&
-      doc["dzbrief_request"].value("model", json()).is_string())
-    model = doc["dzbrief_request"]["model"].get<std::string>();
-
-  // Levels: "10m" (above ground) or "925hPa" (with its geopotential height, MSL).
-  struct Level {
-    std::string suffix;
-    bool pressure;
-  };
-  std::vector<Level> levels;
-  for (auto it = hourly.begin(); it != hourly.end(); ++it) {
-    const std::string& k = it.key();
-    if (k.rfind("wind_speed_", 0) != 0) continue;
-    const std::string suffix = k.substr(11);
-    const bool pressure = suffix.size() > 3 && suffix.compare(suffix.size() - 3, 3, "hPa") == 0;
-    const bool height = suffix.size() > 1 && suffix.back() == 'm' && std::isdigit(static_cast<unsigned char>(suffix[0]));
-    if (!pressure && !height) continue;
-    if (!hourly.contains("wind_direction_" + suffix)) fail(file, "\"hourly.wind_speed_" + suffix + "\" has no wind_direction_" + suffix);
-    if (pressure && !hourly.contains("geopotential_height_" + suffix))
-      fail(file, "\"hourly.wind_speed_" + suffix + "\" needs geopotential_height_" + suffix);
-    levels.push_back({suffix, pressure});
+    fail(file_, "\"hourly_units." + key + "\": unknown speed unit \"" + u + "\"");
   }
-  if (levels.empty()) fail(file, "no wind_speed_* / wind_direction_* arrays in \"hourly\"");
-  const bool has_gusts = hourly.contains("wind_gusts_10m");
 
-  std::vector<WindCondition> out;
-  for (size_t i = 0; i < hours; ++i) {
-    const json& t = hourly["time"][i];
-    const std::string where_t = "\"hourly.time[" + std::to_string(i) + "]\"";
-    UtcTime valid;
-    if (t.is_number_integer()) {  // timeformat=unixtime
-      valid = UtcTime(std::chrono::seconds(t.get<long long>()));
-    } else if (t.is_string()) {
-      auto local = parseLocalDateTime(t.get<std::string>(), "UTC");  // the response's own clock, offset below
-      if (!local) fail(file, where_t + ": \"" + t.get<std::string>() + "\" is not a date and time YYYY-MM-DDTHH:MM");
-      valid = *local - std::chrono::seconds(utc_offset_s);
-    } else {
-      fail(file, where_t + " must be a string or a Unix time");
+  const json& array(const std::string& key) const {
+    const json& a = hourly()[key];
+    if (!a.is_array() || a.size() != hours_)
+      fail(file_, "\"hourly." + key + "\" must be an array of " + std::to_string(hours_) + " values");
+    return a;
+  }
+
+  void findLevels() {
+    for (auto it = hourly().begin(); it != hourly().end(); ++it) {
+      const std::string& k = it.key();
+      if (k.rfind("wind_speed_", 0) != 0) continue;
+      const std::string suffix = k.substr(11);
+      const bool pressure = suffix.size() > 3 && suffix.compare(suffix.size() - 3, 3, "hPa") == 0;
+      const bool height = suffix.size() > 1 && suffix.back() == 'm' && std::isdigit(static_cast<unsigned char>(suffix[0]));
+      if (!pressure && !height) continue;
+      if (!hourly().contains("wind_direction_" + suffix))
+        fail(file_, "\"hourly.wind_speed_" + suffix + "\" has no wind_direction_" + suffix);
+      if (pressure && !hourly().contains("geopotential_height_" + suffix))
+        fail(file_, "\"hourly.wind_speed_" + suffix + "\" needs geopotential_height_" + suffix);
+      levels_.push_back({suffix, pressure});
     }
-    WindCondition c;
-    c.warnings = file_warnings;
+    if (levels_.empty()) fail(file_, "no wind_speed_* / wind_direction_* arrays in \"hourly\"");
+  }
+
+  UtcTime validTime(size_t i) const {
+    const json& t = hourly()["time"][i];
+    const std::string where = "\"hourly.time[" + std::to_string(i) + "]\"";
+    if (t.is_number_integer()) return UtcTime(std::chrono::seconds(t.get<long long>()));  // timeformat=unixtime
+    if (!t.is_string()) fail(file_, where + " must be a string or a Unix time");
+    auto local = parseLocalDateTime(t.get<std::string>(), "UTC");  // the response's own clock, offset below
+    if (!local) fail(file_, where + ": \"" + t.get<std::string>() + "\" is not a date and time YYYY-MM-DDTHH:MM");
+    return *local - std::chrono::seconds(utc_offset_s_);
+  }
+
+  /// Height above the landing area of level l at hour i; nullopt (with a warning) without data.
+  std::optional<double> levelHeight(const Level& l, size_t i, std::vector<std::string>& warnings) const {
+    if (!l.pressure) return std::atof(l.suffix.c_str());
+    const json& z = array("geopotential_height_" + l.suffix)[i];
+    if (z.is_null()) {
+      warnings.push_back("the " + l.suffix + " level has no height (null) at this hour and was dropped");
+      return std::nullopt;
+    }
+    if (!z.is_number())
+      fail(file_, "\"hourly.geopotential_height_" + l.suffix + "[" + std::to_string(i) + "]\" must be a number");
+    return z.get<double>() - o_.field_elevation_m;
+  }
+
+  std::vector<WindLevel> levelsAt(size_t i, std::vector<std::string>& warnings) const {
     std::vector<WindLevel> wl;
-    for (const auto& l : levels) {
+    for (const auto& l : levels_) {
       const json& s = array("wind_speed_" + l.suffix)[i];
       const json& d = array("wind_direction_" + l.suffix)[i];
       const std::string where = "\"hourly.wind_speed_" + l.suffix + "[" + std::to_string(i) + "]\"";
       if (s.is_null() || d.is_null()) {
-        c.warnings.push_back("the " + l.suffix + " level has no data (null) at this hour and was dropped");
+        warnings.push_back("the " + l.suffix + " level has no data (null) at this hour and was dropped");
         continue;
       }
-      if (!s.is_number() || !d.is_number()) fail(file, where + ": speed and direction must be numbers");
-      double h;
-      if (l.pressure) {
-        const json& z = array("geopotential_height_" + l.suffix)[i];
-        if (z.is_null()) {
-          c.warnings.push_back("the " + l.suffix + " level has no height (null) at this hour and was dropped");
-          continue;
-        }
-        if (!z.is_number()) fail(file, "\"hourly.geopotential_height_" + l.suffix + "[" + std::to_string(i) + "]\" must be a number");
-        h = z.get<double>() - o.field_elevation_m;
-      } else {
-        h = std::atof(l.suffix.c_str());
-      }
-      if (h < 0) continue;  // a pressure level below the ground
-      wl.push_back({h, fromDirection(file, where, d.get<double>(), s.get<double>() * speedFactor("wind_speed_" + l.suffix))});
+      if (!s.is_number() || !d.is_number()) fail(file_, where + ": speed and direction must be numbers");
+      const std::optional<double> h = levelHeight(l, i, warnings);
+      if (!h || *h < 0) continue;  // no height, or a pressure level below the ground
+      wl.push_back({*h, fromDirection(file_, where, d.get<double>(), s.get<double>() * speedFactor("wind_speed_" + l.suffix))});
     }
     std::sort(wl.begin(), wl.end(), [](const WindLevel& a, const WindLevel& b) { return a.height_m < b.height_m; });
     wl.erase(std::unique(wl.begin(), wl.end(),
                          [](const WindLevel& a, const WindLevel& b) { return std::abs(a.height_m - b.height_m) < 1.0; }),
              wl.end());
-    const std::string stamp = formatInZone(valid, o.time_zone, "%Y-%m-%d %H:%M %Z");
-    c.wind = profileOf(file + " (" + stamp + ")", std::move(wl));
+    return wl;
+  }
+
+  void readGusts(size_t i, WindCondition& c) const {
+    if (!hourly().contains("wind_gusts_10m")) return;
+    const json& g = array("wind_gusts_10m")[i];
+    if (g.is_number()) {
+      c.spread.gust_ms = g.get<double>() * speedFactor("wind_gusts_10m");
+      if (c.spread.gust_ms > c.wind.surface().speed() + 0.5)
+        c.warnings.push_back("gusts to " + knots(c.spread.gust_ms) + " at 10 m: the limits are checked against them");
+    } else if (!g.is_null()) {
+      fail(file_, "\"hourly.wind_gusts_10m[" + std::to_string(i) + "]\" must be a number");
+    }
+  }
+
+  WindCondition conditionAt(size_t i) const {
+    const UtcTime valid = validTime(i);
+    WindCondition c;
+    c.warnings = warnings_;
+    std::vector<WindLevel> wl = levelsAt(i, c.warnings);
+    const std::string stamp = formatInZone(valid, o_.time_zone, "%Y-%m-%d %H:%M %Z");
+    c.wind = profileOf(file_ + " (" + stamp + ")", std::move(wl));
     c.coverage = WindCoverage::kProfile;
     c.surface_measured = c.wind.levels().front().height_m <= 10.0;
     c.valid_utc = valid;
-    c.label = "open-meteo-" + localStamp(valid, o.time_zone);
-    c.source = "Open-Meteo forecast (" + model + ")";
-    if (has_gusts) {
-      const json& g = array("wind_gusts_10m")[i];
-      if (g.is_number()) {
-        c.spread.gust_ms = g.get<double>() * speedFactor("wind_gusts_10m");
-        if (c.spread.gust_ms > c.wind.surface().speed() + 0.5)
-          c.warnings.push_back("gusts to " + knots(c.spread.gust_ms) + " at 10 m: the limits are checked against them");
-      } else if (!g.is_null()) {
-        fail(file, "\"hourly.wind_gusts_10m[" + std::to_string(i) + "]\" must be a number");
-      }
-    }
-    out.push_back(std::move(c));
+    c.label = "open-meteo-" + localStamp(valid, o_.time_zone);
+    c.source = "Open-Meteo forecast (" + model_ + ")";
+    readGusts(i, c);
+    return c;
   }
-  return out;
+
+  const std::string& file_;
+  const WindSourceOptions& o_;
+  json doc_;
+  size_t hours_ = 0;
+  bool has_units_ = false;
+  int utc_offset_s_ = 0;
+  std::string model_ = "best match";
+  std::vector<std::string> warnings_;  ///< about the whole file, repeated on every hour
+  std::vector<Level> levels_;
+};
+
+}  // namespace
+
+std::vector<WindCondition> parseOpenMeteo(const std::string& text, const std::string& file,
+                                          const WindSourceOptions& o) {
+  return OpenMeteoReader(text, file, o).conditions();
 }
 
 // ---------------------------------------------------------------- detection, combination, selection
