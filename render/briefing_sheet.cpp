@@ -111,13 +111,7 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
   const WindVector w = in.wind.surface();
   const WindBoxText text = windBoxText(in, ctx);
   const double x = f.x + 14, y = f.y + 14, box_h = windBoxHeight(cr, text);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
-  cairo_rectangle(cr, x, y, kWindBoxW, box_h);
-  cairo_fill(cr);
-  setColour(cr, {0.1, 0.1, 0.1});
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x, y, kWindBoxW, box_h);
-  cairo_stroke(cr);
+  drawOverlayBox(cr, x, y, kWindBoxW, box_h);
   double row_y = y + 118;
   if (!text.rows.empty()) {
     drawText(cr, x + 14, row_y, "Winds in the descent (height AGL)", 15, true);
@@ -163,13 +157,7 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
 
 void drawLegend(cairo_t* cr, const MapFrame& f, double top_h) {
   double w = 300, h = 176, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
-  cairo_rectangle(cr, x, y, w, h);
-  cairo_fill(cr);
-  setColour(cr, {0.1, 0.1, 0.1});
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, x, y, w, h);
-  cairo_stroke(cr);
+  drawOverlayBox(cr, x, y, w, h);
   struct Item {
     Rgb c;
     const char* text;

@@ -151,4 +151,14 @@ std::string PdfDocument::finish() {
   return bytes_;
 }
 
+void drawOverlayBox(cairo_t* cr, double x, double y, double w, double h) {
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_fill(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_stroke(cr);
+}
+
 }  // namespace dzbrief

@@ -34,6 +34,10 @@ double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, do
 double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width,
                    bool markup = false);
 
+/// A box over the map for furniture (the wind box, the legend): white at
+/// 92 % with a thin dark border.
+void drawOverlayBox(cairo_t* cr, double x, double y, double w, double h);
+
 /// Renders width x height pixels with `draw` and returns the PNG bytes.
 std::string renderPng(int width, int height, const std::function<void(cairo_t*)>& draw);
 

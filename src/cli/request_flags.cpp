@@ -47,8 +47,9 @@ void declarePlannerFlags(CLI::App& app) {
            kPlanning);
   addValueFlag(app, "threads", "N",
            "Independent searches, each with the whole budget (search i uses\n"
-           "seed + 100000 i); the cheapest verified plan wins. A fixed default,\n"
-           "not the core count, so that every machine gives the same plan",
+           "seed + 100000 i); the cheapest verified plan wins. Default: 2 for\n"
+           "plan, 1 per condition for brief (never the core count, so that every\n"
+           "machine gives the same plan)",
            kPlanning);
 }
 
