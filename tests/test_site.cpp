@@ -214,7 +214,12 @@ TEST(SiteErrors, FloorNotBelowCeiling) {
   expectRejected(siteJson(),
                  collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "floor_m": 300, "ceiling_m": 300)",
                                                ring(500, 500, 600, 600))}),
-                 "feature 1 'Bad': floor (300 m) must be below ceiling (300 m)");
+                 "feature 1 'Bad': floor_m 300 must be below ceiling_m 300: swap them, or raise the ceiling");
+  // In the author's units, whichever they used.
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Bad", "kind": "no_fly", "floor_ft": 500, "ceiling_ft": 200)",
+                                               ring(500, 500, 600, 600))}),
+                 "feature 1 'Bad': floor_ft 500 must be below ceiling_ft 200: swap them, or raise the ceiling");
 }
 TEST(SiteErrors, NegativeAltitude) {
   expectRejected(siteJson(),
@@ -362,4 +367,77 @@ TEST(SiteGeometry, LongEdgesFollowTheMapNotTheChord) {
     EXPECT_EQ(constraints.touchdownMiss(edge.north - 0.02, edge.east), 0.0) << lon;
   }
   EXPECT_LE(lz.edge_deviation_m, kEdgeToleranceM);
+}
+
+// Roads, power lines and masts drawn as lines and points, the way geojson.io
+// and QGIS users draw them: a corridor of the buffer's width each side.
+namespace {
+
+std::string lonLat(double n, double e) {
+  std::ostringstream o;
+  o.precision(12);
+  o << "[" << kOrigin.lon_deg + e / (111320.0 * std::cos(degToRad(kOrigin.lat_deg))) << ", "
+    << kOrigin.lat_deg + n / 110950.0 << "]";
+  return o.str();
+}
+
+std::unique_ptr<Site> siteWith(const std::string& map, ScratchDir& dir) {
+  dir.write("map.geojson", map);
+  DiagnosticList diags;
+  auto site = loadSite(dir.write("site.json", siteJson(R"(, "time_zone": "Asia/Jerusalem")")), diags);
+  for (const auto& d : diags.items()) ADD_FAILURE() << d.str();
+  return site;
+}
+
+}  // namespace
+
+TEST(SiteLines, ALineStringWithABufferIsACorridor) {
+  ScratchDir dir;
+  const std::string line = "[" + lonLat(-400, -300) + ", " + lonLat(-400, 300) + "]";
+  auto site = siteWith(
+      collection({kLanding, feature(R"("name": "Power line", "kind": "no_fly", "buffer_m": 20)", line, "LineString")}),
+      dir);
+  ASSERT_TRUE(site);
+  const SiteFeature& f = site->map.features[1];
+  EXPECT_TRUE(f.buffered);
+  // Within 20 m of the line (beside it and past its ends) is inside; a little
+  // beyond the circumscribing polygon (20 m / cos(pi/32) = 20.1 m) is outside.
+  // The line was placed by approximate degrees, so allow for that: 0.5 m.
+  for (auto [n, e] : {std::pair{-400.0, 0.0}, {-381.0, 0.0}, {-419.0, 100.0}, {-400.0, 319.0}, {-400.0, -319.0}})
+    EXPECT_TRUE(f.area.contains(n, e)) << n << " " << e;
+  for (auto [n, e] : {std::pair{-378.0, 0.0}, {-422.0, 0.0}, {-400.0, 323.0}, {-385.0, 318.0}})
+    EXPECT_FALSE(f.area.contains(n, e)) << n << " " << e;
+}
+
+TEST(SiteLines, PointsAndMultiLinesAreBufferedToo) {
+  ScratchDir dir;
+  const std::string masts = "[" + lonLat(500, 500) + ", " + lonLat(500, -500) + "]";
+  const std::string roads = "[[" + lonLat(-700, -600) + ", " + lonLat(-600, -600) + ", " + lonLat(-600, -500) + "], [" +
+                            lonLat(700, 600) + ", " + lonLat(600, 600) + "]]";
+  auto site = siteWith(collection({kLanding,
+                                   feature(R"("name": "Masts", "kind": "no_fly", "buffer_ft": 100)", masts, "MultiPoint"),
+                                   feature(R"("name": "Roads", "kind": "no_fly", "buffer_m": 10)", roads,
+                                           "MultiLineString"),
+                                   feature(R"("name": "Mast", "kind": "no_fly", "ceiling_ft": 300, "buffer_m": 15)",
+                                           lonLat(0, 800), "Point")}),
+                       dir);
+  ASSERT_TRUE(site);
+  EXPECT_TRUE(site->map.features[1].area.contains(500, 500 - 29));  // 100 ft = 30.5 m
+  EXPECT_TRUE(site->map.features[1].area.contains(500, -500));
+  EXPECT_FALSE(site->map.features[1].area.contains(500, 0));
+  EXPECT_TRUE(site->map.features[2].area.contains(-600, -595));  // along the first road's corner
+  EXPECT_TRUE(site->map.features[2].area.contains(650, 600));
+  EXPECT_FALSE(site->map.features[2].area.contains(0, 0));
+  EXPECT_TRUE(site->map.features[3].area.contains(0, 810));
+  EXPECT_FALSE(site->map.features[3].area.contains(0, 820));
+}
+
+TEST(SiteLines, ALineWithoutAWidthOrAsALandingAreaSaysHowToFixIt) {
+  const std::string line = "[" + lonLat(-400, -300) + ", " + lonLat(-400, 300) + "]";
+  expectRejected(siteJson(), collection({kLanding, feature(R"("name": "Road", "kind": "no_fly")", line, "LineString")}),
+                 "give it a width with \"buffer_m\" (or \"buffer_ft\")");
+  expectRejected(siteJson(),
+                 collection({kLanding, feature(R"("name": "Strip", "kind": "landing_area", "buffer_m": 10)", line,
+                                               "LineString")}),
+                 "a landing area must be a Polygon or MultiPolygon, not a Line String");
 }

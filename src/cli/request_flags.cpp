@@ -112,6 +112,7 @@ ForecastRequest forecastRequestFor(const Site& site, const Args& args) {
   r.time_zone = site.time_zone;
   r.model = args.get("model").value_or("");
   r.base_url = args.get("forecast-url").value_or(defaultForecastUrl());
+  r.advice = " (no forecast was written; save one by hand and give it with --winds FILE)";
   return r;
 }
 
@@ -171,6 +172,7 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
   WindSourceOptions o;
   o.field_elevation_m = site.field_elevation_m;
   o.station = args.get("station").value_or("");
+  o.station_advice = ": give it with --station ID";
   o.time_zone = site.time_zone;
   const auto date = dateFromFlags(args);
   o.reference_utc = date ? UtcTime(*date + std::chrono::hours(12)) : nowUtc();

@@ -72,8 +72,10 @@ std::string stringProperty(OGRFeature& f, const char* key) {
 }
 
 // One height bound given in metres or feet, never both.
+/// A height or width given as STEM_m or STEM_ft, in metres; `as_written`
+/// (when given) gets it in the author's words, e.g. "floor_ft 500".
 bool heightBound(OGRFeature& f, const std::string& stem, double& out_m, DiagnosticList& diags, int index,
-                 const std::string& name) {
+                 const std::string& name, std::string* as_written = nullptr) {
   double m = 0, ft = 0;
   bool has_m = numberProperty(f, (stem + "_m").c_str(), m, diags, index, name);
   bool has_ft = numberProperty(f, (stem + "_ft").c_str(), ft, diags, index, name);
@@ -83,6 +85,7 @@ bool heightBound(OGRFeature& f, const std::string& stem, double& out_m, Diagnost
   }
   if (!has_m && !has_ft) return false;
   out_m = has_m ? m : feetToMetres(ft);
+  if (as_written) *as_written = stem + (has_m ? "_m " + fmt(m) : "_ft " + fmt(ft));
   if (out_m < 0) {
     diags.error(stem + " must not be negative (" + fmt(has_m ? m : ft) + (has_m ? " m)" : " ft)"), index, name);
     return false;
@@ -95,7 +98,8 @@ bool heightBound(OGRFeature& f, const std::string& stem, double& out_m, Diagnost
 // by bisection, until the projected midpoint of every piece lies within
 // `tolerance` of its chord's midpoint (for a curve of one bend, that is the
 // largest gap between curve and chord). Returns the largest gap left.
-double densifyRing(OGRLinearRing& ring, OGRCoordinateTransformation& forward, double tolerance) {
+double densifyRing(OGRSimpleCurve& ring, OGRCoordinateTransformation& forward, double tolerance,
+                   size_t min_distinct = 3) {
   struct Node {
     double lon, lat, x, y;
   };
@@ -118,12 +122,13 @@ double densifyRing(OGRLinearRing& ring, OGRCoordinateTransformation& forward, do
     split(m, b, depth + 1);
   };
   const int n = ring.getNumPoints();
-  // A ring of fewer than 3 distinct points is left for the checks to call degenerate.
+  // A ring of fewer than 3 distinct points (a line of fewer than 2) is left
+  // for the checks to call degenerate.
   std::vector<std::pair<double, double>> distinct;
-  for (int i = 0; i < n && distinct.size() < 3; ++i)
+  for (int i = 0; i < n && distinct.size() < min_distinct; ++i)
     if (std::find(distinct.begin(), distinct.end(), std::make_pair(ring.getX(i), ring.getY(i))) == distinct.end())
       distinct.emplace_back(ring.getX(i), ring.getY(i));
-  if (distinct.size() < 3) return 0.0;
+  if (distinct.size() < min_distinct) return 0.0;
   Node prev = project(ring.getX(0), ring.getY(0));
   out.push_back(prev);
   for (int i = 1; i < n; ++i) {
@@ -146,12 +151,23 @@ double densifyPolygon(OGRPolygon& polygon, OGRCoordinateTransformation& forward,
   return worst;
 }
 
-// A Polygon or MultiPolygon, every ring.
+// Every ring of a (Multi)Polygon, every (Multi)LineString; points need none.
 double densifyGeometry(OGRGeometry& geom, OGRCoordinateTransformation& forward, double tolerance) {
-  if (wkbFlatten(geom.getGeometryType()) == wkbPolygon) return densifyPolygon(*geom.toPolygon(), forward, tolerance);
   double worst = 0.0;
-  for (auto* p : *geom.toMultiPolygon()) worst = std::max(worst, densifyPolygon(*p, forward, tolerance));
-  return worst;
+  switch (wkbFlatten(geom.getGeometryType())) {
+    case wkbPolygon:
+      return densifyPolygon(*geom.toPolygon(), forward, tolerance);
+    case wkbMultiPolygon:
+      for (auto* p : *geom.toMultiPolygon()) worst = std::max(worst, densifyPolygon(*p, forward, tolerance));
+      return worst;
+    case wkbLineString:
+      return densifyRing(*geom.toLineString(), forward, tolerance, 2);
+    case wkbMultiLineString:
+      for (auto* l : *geom.toMultiLineString()) worst = std::max(worst, densifyRing(*l, forward, tolerance, 2));
+      return worst;
+    default:
+      return 0.0;
+  }
 }
 
 // Converts an OGR ring (already in local east/north) to a CGAL polygon,
@@ -333,13 +349,14 @@ void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) 
       local.error(std::string("property \"") + key + "\" " + why, index, textProblem(name).empty() ? name : "");
 
   double floor_m = 0, ceiling_m = 0;
-  const bool has_floor = heightBound(f, "floor", floor_m, local, index, name);
-  const bool has_ceiling = heightBound(f, "ceiling", ceiling_m, local, index, name);
+  std::string floor_text, ceiling_text;
+  const bool has_floor = heightBound(f, "floor", floor_m, local, index, name, &floor_text);
+  const bool has_ceiling = heightBound(f, "ceiling", ceiling_m, local, index, name, &ceiling_text);
   if (feature.kind == FeatureKind::kNoFly) {
     if (has_floor) feature.band.floor_m = floor_m;
     if (has_ceiling) feature.band.ceiling_m = ceiling_m;
     if (has_floor && has_ceiling && floor_m >= ceiling_m)
-      local.error("floor (" + fmt(floor_m) + " m) must be below ceiling (" + fmt(ceiling_m) + " m)", index, name);
+      local.error(floor_text + " must be below " + ceiling_text + ": swap them, or raise the ceiling", index, name);
   } else if (has_floor || has_ceiling) {
     local.warning("a landing area's floor/ceiling are ignored", index, name);
   }
@@ -347,8 +364,52 @@ void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) 
   if (heightBound(f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
 }
 
+/// A line or a point is a no-fly corridor of its buffer's width: a road, a
+/// power line, a mast. Without a buffer it has no area to avoid.
+bool lineGeometryUsable(const SiteFeature& feature, const std::string& type, DiagnosticList& local) {
+  if (feature.kind != FeatureKind::kNoFly) {
+    local.error("a landing area must be a Polygon or MultiPolygon, not a " + type, feature.index, feature.name);
+    return false;
+  }
+  if (!(feature.buffer_m > 0.0)) {
+    local.error("a " + type + " has no area: give it a width with \"buffer_m\" (or \"buffer_ft\"), the distance "
+                "to keep from it on each side, e.g. \"buffer_m\": 30 for a power line",
+                feature.index, feature.name);
+    return false;
+  }
+  return true;
+}
+
+/// The vertices of each line (a point is a line of one vertex), in the site frame.
+std::vector<std::vector<Point2>> verticesOf(const OGRGeometry& g) {
+  std::vector<std::vector<Point2>> out;
+  auto line = [&](const OGRSimpleCurve& c) {
+    std::vector<Point2> v;
+    for (int i = 0; i < c.getNumPoints(); ++i) v.emplace_back(c.getX(i), c.getY(i));
+    out.push_back(v);
+  };
+  switch (wkbFlatten(g.getGeometryType())) {
+    case wkbLineString:
+      line(*g.toLineString());
+      break;
+    case wkbMultiLineString:
+      for (const auto* l : *g.toMultiLineString()) line(*l);
+      break;
+    case wkbPoint:
+      out.push_back({Point2(g.toPoint()->getX(), g.toPoint()->getY())});
+      break;
+    case wkbMultiPoint:
+      for (const auto* p : *g.toMultiPoint()) out.push_back({Point2(p->getX(), p->getY())});
+      break;
+    default:
+      break;
+  }
+  return out;
+}
+
 /// The feature's polygons in the site frame, densified so that the chords
-/// stay within kEdgeToleranceM of the map's edges.
+/// stay within kEdgeToleranceM of the map's edges. A line or a point comes
+/// back already widened by its buffer (see SiteFeature::buffered).
 std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const LocalFrame& frame, SiteFeature& feature,
                                             DiagnosticList& local) {
   const int index = feature.index;
@@ -360,11 +421,14 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
   }
   std::unique_ptr<OGRGeometry> projected(geom->clone());
   const OGRwkbGeometryType type = wkbFlatten(projected->getGeometryType());
-  if (type != wkbPolygon && type != wkbMultiPolygon) {
-    local.error(std::string("geometry must be a Polygon or MultiPolygon, not ") + OGRGeometryTypeToName(type), index,
-                name);
+  const bool lines = type == wkbLineString || type == wkbMultiLineString || type == wkbPoint || type == wkbMultiPoint;
+  if (type != wkbPolygon && type != wkbMultiPolygon && !lines) {
+    local.error(std::string("geometry must be a Polygon, MultiPolygon, LineString or Point, not ") +
+                    OGRGeometryTypeToName(type),
+                index, name);
     return parts;
   }
+  if (lines && !lineGeometryUsable(feature, OGRGeometryTypeToName(type), local)) return parts;
   OGREnvelope env;
   projected->getEnvelope(&env);
   if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 || env.MinY < -90 ||
@@ -373,6 +437,8 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
   } else if ((feature.edge_deviation_m = densifyGeometry(*projected, frame.forward(), kEdgeToleranceM)) < 0 ||
              projected->transform(&frame.forward()) != OGRERR_NONE) {
     local.error("GDAL could not project the geometry into the site frame", index, name);
+  } else if (lines) {
+    parts = bufferLines(verticesOf(*projected), feature.buffer_m).parts();
   } else if (type == wkbPolygon) {
     convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
   } else {
@@ -381,6 +447,12 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
       convertPolygon(*multi->getGeometryRef(p), parts, local, index, name, "part " + std::to_string(p + 1) + " ");
   }
   return parts;
+}
+
+bool isLineOrPoint(const OGRGeometry* g) {
+  if (!g) return false;
+  const OGRwkbGeometryType t = wkbFlatten(g->getGeometryType());
+  return t == wkbLineString || t == wkbMultiLineString || t == wkbPoint || t == wkbMultiPoint;
 }
 
 bool errorsSince(const DiagnosticList& list, size_t first) {
@@ -422,10 +494,12 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     const std::vector<PolygonWithHoles2> parts = readGeometry(f->GetGeometryRef(), frame, feature, local);
     if (errorsSince(local, diagnostics_before)) continue;
     feature.drawn = Area(parts);
+    feature.buffered = isLineOrPoint(f->GetGeometryRef());
     // A no-fly area grows by what its chords may cut off (deviations below
     // 0.1 mm, from short edges, are left: far below any map's precision).
     const double grow = feature.kind == FeatureKind::kNoFly
-                            ? feature.buffer_m + (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0)
+                            ? (feature.buffered ? 0.0 : feature.buffer_m) +
+                                  (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0)
                             : 0.0;
     feature.area = grow > 0 ? bufferArea(feature.drawn, grow) : feature.drawn;
     map.features.push_back(std::move(feature));

@@ -27,7 +27,10 @@ struct SiteFeature {
   /// densification (at most kEdgeToleranceM). A no-fly area is grown by it and
   /// a landing area's touchdown margin includes it, so both err on the safe side.
   double edge_deviation_m = 0.0;
-  Area drawn;           ///< the polygon as mapped
+  /// A LineString or Point widened by its buffer: `drawn` is then the
+  /// corridor, and `area` adds only the edge deviation.
+  bool buffered = false;
+  Area drawn;           ///< the polygon as mapped (a line's or point's corridor)
   Area area;            ///< the polygon used for planning (drawn + buffer)
 };
 
@@ -46,6 +49,11 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
 /// Grows every polygon of `area` outward by `distance_m` (CGAL offset polygons,
 /// approximated by a polygon that contains the exact offset).
 Area bufferArea(const Area& area, double distance_m);
+/// Everything within distance_m of the polylines (a single vertex is a
+/// point), as a polygon that contains the exact round corridor: the union
+/// (CGAL, exact) of each segment's Minkowski sum with the circumscribing
+/// polygon bufferArea uses.
+Area bufferLines(const std::vector<std::vector<Point2>>& lines, double distance_m);
 
 /// Why a text from a site file or map cannot go on a sheet, or "": it must
 /// be UTF-8 and hold no control characters (a newline is allowed only where

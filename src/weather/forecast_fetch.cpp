@@ -15,7 +15,6 @@ namespace dzbrief {
 
 namespace {
 
-constexpr const char* kAdvice = " (no forecast was written; save one by hand and give it with --winds FILE)";
 
 size_t appendBody(char* data, size_t size, size_t count, void* body) {
   auto* s = static_cast<std::string*>(body);
@@ -53,9 +52,9 @@ std::string forecastUrl(const ForecastRequest& r) {
 std::string fetchForecast(const ForecastRequest& r) {
   if (r.days < 1 || r.days > 16) throw InputError("forecast days must be from 1 to 16");
   static const CURLcode init = curl_global_init(CURL_GLOBAL_DEFAULT);
-  if (init != CURLE_OK) throw InputError(std::string("libcurl could not start: ") + curl_easy_strerror(init) + kAdvice);
+  if (init != CURLE_OK) throw InputError(std::string("libcurl could not start: ") + curl_easy_strerror(init) + r.advice);
   std::unique_ptr<CURL, decltype(&curl_easy_cleanup)> curl(curl_easy_init(), curl_easy_cleanup);
-  if (!curl) throw InputError(std::string("libcurl could not start") + kAdvice);
+  if (!curl) throw InputError(std::string("libcurl could not start") + r.advice);
   const std::string url = forecastUrl(r);
   std::string body;
   char error[CURL_ERROR_SIZE] = "";
@@ -70,7 +69,7 @@ std::string fetchForecast(const ForecastRequest& r) {
   const CURLcode rc = curl_easy_perform(curl.get());
   if (rc != CURLE_OK)
     throw InputError(fmt::format("cannot download the forecast from {}: {}{}", r.base_url,
-                                 *error ? error : curl_easy_strerror(rc), kAdvice));
+                                 *error ? error : curl_easy_strerror(rc), r.advice));
   long status = 0;
   curl_easy_getinfo(curl.get(), CURLINFO_RESPONSE_CODE, &status);
   nlohmann::json doc = nlohmann::json::parse(body, nullptr, false);
@@ -78,10 +77,10 @@ std::string fetchForecast(const ForecastRequest& r) {
     std::string reason = doc.is_object() && doc.value("reason", nlohmann::json()).is_string()
                              ? doc["reason"].get<std::string>()
                              : "no reason given";
-    throw InputError(fmt::format("the forecast server {} answered HTTP {}: {}{}", r.base_url, status, reason, kAdvice));
+    throw InputError(fmt::format("the forecast server {} answered HTTP {}: {}{}", r.base_url, status, reason, r.advice));
   }
   if (!doc.is_object() || !doc.contains("hourly"))
-    throw InputError(fmt::format("the forecast server {} did not send an Open-Meteo forecast{}", r.base_url, kAdvice));
+    throw InputError(fmt::format("the forecast server {} did not send an Open-Meteo forecast{}", r.base_url, r.advice));
   doc["dzbrief_request"] = {{"model", r.model.empty() ? "best match" : r.model},
                             {"url", url},
                             {"fetched_utc", formatInZone(nowUtc(), "UTC", "%Y-%m-%dT%H:%M:%SZ")}};

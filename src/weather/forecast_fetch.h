@@ -14,6 +14,8 @@ struct ForecastRequest {
   int days = 2;                   ///< 1-16
   std::string base_url = "https://api.open-meteo.com/v1/forecast";
   double timeout_s = 30.0;
+  /// Appended to every failure: what the caller's user can do instead.
+  std::string advice = " (no forecast was written)";
 };
 
 /// The default base address, or $DZBRIEF_OPEN_METEO_URL when it is set.

@@ -309,7 +309,7 @@ WindCondition fbStation(const std::vector<Token>& header, const std::vector<Toke
 }  // namespace
 
 WindCondition parseWindsAloft(const std::string& text, const std::string& file, const WindSourceOptions& o) {
-  if (o.station.empty()) fail(file, "an FB bulletin needs its station (e.g. ONT; --station on the command line)");
+  if (o.station.empty()) fail(file, "an FB bulletin needs its station (e.g. ONT)" + o.station_advice);
   std::vector<Token> header;
   FbTimes times;
   for (const std::string& line : lines(text)) {
@@ -579,7 +579,7 @@ std::vector<WindCondition> combineWinds(const std::vector<std::vector<WindCondit
     } else if (!u.surface_measured) {
       c.warnings.push_back("no surface wind in this source: the lowest level (" +
                            std::to_string(static_cast<int>(std::lround(metresToFeet(u.wind.levels().front().height_m)))) +
-                           " ft AGL) is used down to the ground; give a METAR as a second --winds");
+                           " ft AGL) is used down to the ground; add a METAR for the surface");
     }
     out.push_back(std::move(c));
   }

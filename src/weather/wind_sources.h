@@ -42,6 +42,9 @@ struct WindCondition {
 struct WindSourceOptions {
   double field_elevation_m = 0.0;  ///< to turn MSL heights into heights above the landing area
   std::string station;             ///< FB: the station's identifier, e.g. ONT
+  /// Appended when an FB bulletin comes without a station: how the caller's
+  /// user gives one (the command line says "--station ID").
+  std::string station_advice;
   std::string time_zone = "UTC";   ///< the site's, for labels
   /// METAR and FB times give only the day of the month: the month is the one
   /// that puts them nearest this time (the briefing date, or now).
