@@ -19,11 +19,6 @@ using dzbrief::testing::sourcePath;
 namespace dzbrief {
 namespace {
 
-std::string commandPath(const CLI::App& app) {
-  return app.get_parent() && app.get_parent()->get_parent() ? commandPath(*app.get_parent()) + " " + app.get_name()
-                                                            : app.get_name();
-}
-
 TEST(CommandLine, EveryHelpListsEveryFlagItsCommandDeclares) {
   const CommandLine cli;
   ASSERT_GE(cli.subcommands().size(), 8u);  // brief plan site-check site-render bench compare forecast verify

@@ -13,13 +13,13 @@
 
 namespace dzbrief {
 
-namespace {
-
 std::string commandPath(const CLI::App& app) {
-  std::string path = app.get_name();
-  for (const CLI::App* p = app.get_parent(); p && p->get_parent(); p = p->get_parent()) path = p->get_name() + " " + path;
-  return path;
+  if (!app.get_parent()) return "";
+  const std::string parent = commandPath(*app.get_parent());
+  return parent.empty() ? app.get_name() : parent + " " + app.get_name();
 }
+
+namespace {
 
 struct Unit {
   const char* suffix;

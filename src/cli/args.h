@@ -48,6 +48,9 @@ class Args {
   std::string name_;
 };
 
+/// A subcommand's path below the root, e.g. "site check" ("" for the root).
+std::string commandPath(const CLI::App& app);
+
 /// Parses a finite number; throws InputError mentioning `what` otherwise.
 double parseNumber(const std::string& what, const std::string& text);
 /// A speed with its unit, in m/s: kt, KT, kn, kts (knots); ms, m/s; mph;

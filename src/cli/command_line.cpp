@@ -52,8 +52,8 @@ const CLI::App& chosenCommand(const CLI::App& root) {
 }
 
 std::string commandName(const CLI::App& app) {
-  if (!app.get_parent()) return "dzbrief";
-  return commandName(*app.get_parent()) + " " + app.get_name();
+  const std::string path = commandPath(app);
+  return path.empty() ? "dzbrief" : "dzbrief " + path;
 }
 
 /// --help of one command, its usage line naming the whole command.

@@ -31,7 +31,8 @@ const char* kDescription =
 
 const char* kExits = "exit status of compare: 0 written, with a verified plan; 1 no safe plan; 2 bad input";
 
-nlohmann::json comparisonSummary(const FlightComparison& c, const std::string& track_path, const Args& args) {
+nlohmann::json comparisonSummary(const FlightComparison& c, const ComparisonSetup& setup, const std::string& track_path,
+                                 const Args& args) {
   using nlohmann::json;
   const WindVector w = c.human.wind;
   const bool ok = c.best.outcome.verified();
@@ -56,7 +57,7 @@ nlohmann::json comparisonSummary(const FlightComparison& c, const std::string& t
       {"algorithm_cost", ok ? json(c.best.outcome.plan.cost) : json(nullptr)},
       {"rog_final", ok ? json(c.finalRog()) : json(nullptr)},
       {"best_seed", c.request.settings.seed},
-      {"runs", 10},
+      {"runs", setup.runs},
       {"verified", ok},
       {"dropped_rows", c.track.dropped_rows},
       {"warnings", c.track.droppedRowNotes()},
@@ -106,7 +107,7 @@ int runCompare(const Args& args) {
                   headingDeg(w.fromRad()), w.speed());
   std::string warning;
   for (const auto& n : dropped) warning += (warning.empty() ? "Track: " : "; ") + n;
-  folder->commit({{"summary.json", jsonFileText(comparisonSummary(c, track_path, args))},
+  folder->commit({{"summary.json", jsonFileText(comparisonSummary(c, setup, track_path, args))},
                  {"rog.csv", rogCsv(c)},
                  {"compare.png", comparisonPng(comparisonFigure(c, title, warning))}});
   std::fprintf(stderr, "dzbrief: wind from %03.0f at %.1f m/s; human cost %.3f; planner %s; ROG %s\n",

@@ -9,6 +9,7 @@
 #include "core/units.h"
 #include "output/plan_files.h"
 #include "planner/landing_planner.h"
+#include "studies/briefing.h"
 #include "studies/checked_plan.h"
 
 namespace dzbrief {
@@ -46,7 +47,7 @@ void printOutcome(const PlanRequest& in, const PlanOutcome& o) {
 WindCondition planWind(const Site& site, const Args& args, PlanRequest& request) {
   std::vector<WindCondition> winds = windsFromFlags(site, args);
   if (winds.empty())
-    return windConditionOfProfile(request.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)"
+    return whatIfCondition(request.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)"
                                                                          : "the site file's default wind");
   if (winds.size() != 1)
     throw InputError("the winds hold " + std::to_string(winds.size()) +

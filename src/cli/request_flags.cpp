@@ -196,16 +196,6 @@ std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args) {
                     [&] { return selectValidTimes(std::move(winds), from, to, site.time_zone); });
 }
 
-WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source) {
-  WindCondition c;
-  c.wind = wind;
-  c.source = source;
-  c.surface_measured = true;
-  const WindVector w = wind.surface();
-  c.label = fmt::format("wind-{:03.0f}-{:02.0f}kt", w.isCalm() ? 0.0 : headingDeg(w.fromRad()), msToKnots(w.speed()));
-  return c;
-}
-
 namespace {
 
 void applyPlannerFlags(const Args& args, PlannerSettings& s) {

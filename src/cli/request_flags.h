@@ -66,8 +66,6 @@ PlanRequest requestFromFlags(const Site& site, const Args& args);
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args);
 /// The Open-Meteo request for a site: its landing area, time zone, --model and --forecast-url.
 ForecastRequest forecastRequestFor(const Site& site, const Args& args);
-/// A wind that is not from a forecast (a grid point, flags, the site default).
-WindCondition windConditionOfProfile(const WindProfile& wind, const std::string& source);
 /// --date as a calendar day; throws InputError on an impossible date.
 std::optional<UtcDay> dateFromFlags(const Args& args);
 

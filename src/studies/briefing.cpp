@@ -19,16 +19,31 @@
 
 namespace dzbrief {
 
+namespace {
+/// A condition's file stem: wind-DDD-SSkt.
+std::string windLabel(double from_deg, double speed_ms) {
+  return fmt::format("wind-{:03.0f}-{:02.0f}kt", from_deg, msToKnots(speed_ms));
+}
+}  // namespace
+
+WindCondition whatIfCondition(const WindProfile& wind, const std::string& source) {
+  WindCondition c;
+  c.wind = wind;
+  c.source = source;
+  c.surface_measured = true;
+  const WindVector w = wind.surface();
+  c.label = windLabel(w.isCalm() ? 0.0 : headingDeg(w.fromRad()), w.speed());
+  return c;
+}
+
 std::vector<BriefingCondition> windGridConditions(const std::vector<double>& from_deg,
                                                   const std::vector<double>& speeds_ms) {
   std::vector<BriefingCondition> out;
   for (double s : speeds_ms)
     for (double d : from_deg) {
-      WindCondition w;
-      w.wind = WindProfile(WindVector::fromDirection(degToRad(d), s));
-      w.source = "wind grid (a what-if, not a forecast)";
-      w.surface_measured = true;
-      w.label = fmt::format("wind-{:03.0f}-{:02.0f}kt", d, msToKnots(s));
+      WindCondition w = whatIfCondition(WindProfile(WindVector::fromDirection(degToRad(d), s)),
+                                        "wind grid (a what-if, not a forecast)");
+      w.label = windLabel(d, s);  // the grid's direction, even at 0 kt, so that every sheet has its own name
       out.push_back({w.label, w});
     }
   return out;

@@ -19,6 +19,10 @@ struct BriefingCondition {
   WindCondition wind;
 };
 
+/// A wind that is not from a forecast (a grid point, flags, a site default),
+/// labelled wind-DDD-SSkt (calm: direction 000).
+WindCondition whatIfCondition(const WindProfile& wind, const std::string& source);
+
 /// Every direction at every speed (speeds outer), named wind-DDD-SSkt, each
 /// marked as a what-if rather than a forecast.
 std::vector<BriefingCondition> windGridConditions(const std::vector<double>& from_deg,
