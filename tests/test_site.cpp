@@ -148,6 +148,35 @@ TEST(Site, NearestPointInLandingAreaKeepsTheMargin) {
   EXPECT_TRUE(c.landingAreaAt(q.y(), q.x()));
 }
 
+TEST(Site, ClearanceGrowsVolumesAndTheTouchdownMargin) {
+  DiagnosticList diags;
+  auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);
+  ASSERT_TRUE(site);
+  const ConstraintSet exact(*site), kept(*site, 1.0);
+  const SiteFeature& band = site->map.features[1];  // 150 m to 300 m
+  const Point2 mid = band.area.centroid();
+  // 0.5 m above the ceiling and 0.5 m below the floor: clear, but not by 1 m.
+  for (double h : {300.5, 149.5}) {
+    const Point3 a{mid.y() - 1, mid.x(), h}, b{mid.y() + 1, mid.x(), h};
+    EXPECT_EQ(exact.volumeHit(a, b), nullptr) << h;
+    EXPECT_EQ(kept.volumeHit(a, b), &band) << h;
+  }
+  const Point3 high{mid.y(), mid.x(), 301.5};
+  EXPECT_EQ(kept.volumeHit(high, high), nullptr);  // 1.5 m above: clear of both
+  // Beside the outline: 0.5 m east of its easternmost point.
+  const double east = band.area.bbox().xmax() + 0.5;
+  double north = 0;
+  for (const auto& v : band.area.parts().front().outer_boundary().vertices())
+    if (v.x() == band.area.bbox().xmax()) north = v.y();
+  const Point3 beside{north, east, 200};
+  EXPECT_EQ(exact.volumeHit(beside, beside), nullptr);
+  EXPECT_EQ(kept.volumeHit(beside, beside), &band);
+  // The clearance joins the touchdown margin (0 here): 0.5 m inside the edge misses by 0.5 m.
+  EXPECT_DOUBLE_EQ(exact.touchdownMiss(199.5, 0), 0.0);
+  EXPECT_NEAR(kept.touchdownMiss(199.5, 0), 0.5, 0.02);
+  EXPECT_DOUBLE_EQ(kept.touchdownMiss(150, 0), 0.0);
+}
+
 TEST(Site, TouchdownMissCountsTheEdgeMargin) {
   DiagnosticList diags;
   auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);

@@ -40,7 +40,7 @@ Planned plan(const std::string& site_file, unsigned seed = 1) {
   p.in.settings.seed = seed;
   p.in.settings.iterations = 2000;
   p.in.settings.polish_evaluations = 800;
-  p.outcome = planLanding(p.in);
+  p.outcome = planLandingWithRetries(p.in, 2);  // as the commands do: a second seed if the first finds nothing
   EXPECT_TRUE(p.outcome.verified()) << p.outcome.reason;
   for (const FlightSample& s : p.outcome.plan.samples)
     p.rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
@@ -119,18 +119,19 @@ TEST(IndependentCheck, CatchesATouchdownMoved1mInsideTheMargin) {
   EXPECT_EQ(end.failure->rule, SafetyRule::kTouchdown) << end.failure->describe();
 }
 
-TEST(IndependentCheck, CatchesABandShiftedBy1m) {
-  // The plan grazes its constraints; against a site whose volume is 1 m
-  // bigger (band and outline) it must fail, on that volume.
+TEST(IndependentCheck, CatchesABandShiftedBy2m) {
+  // The plan grazes its constraints, keeping the search's 1 m clearance;
+  // against a site whose volume is 2 m bigger (band and outline) it must
+  // fail, on that volume.
   Planned p = plan("sites/paper-sample.json");
   IndependentVerdict ok = check(p, p.rows);
   ASSERT_TRUE(ok.verified);
   Site& site = *p.site;
   for (auto& f : site.map.features)
     if (f.kind == FeatureKind::kNoFly) {
-      f.band.floor_m -= 1.0;
-      f.band.ceiling_m += 1.0;
-      f.area = bufferArea(f.area, 1.0);
+      f.band.floor_m -= 2.0;
+      f.band.ceiling_m += 2.0;
+      f.area = bufferArea(f.area, 2.0);
     }
   IndependentVerdict v = check(p, p.rows);
   ASSERT_FALSE(v.verified) << "clearance was " << ok.min_clearance_m.begin()->second << " m";
@@ -197,8 +198,9 @@ TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
   r = runDzbrief("verify --site " + site + " --track " + csv + " --wind-from 225 --wind-speed 8kt");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("(model)"), std::string::npos) << r.err;
-  // The whole track moved 170 m east: the model cannot tell, the touchdown can (it leaves the 400 m square).
-  const std::string moved = edit("moved.csv", [](std::vector<double>& v) { v[2] += 170; });
+  // The whole track moved 400 m east: the model cannot tell, the touchdown can
+  // (it leaves the 400 m square wherever in it the plan landed).
+  const std::string moved = edit("moved.csv", [](std::vector<double>& v) { v[2] += 400; });
   r = runDzbrief("verify --site " + site + " --track " + moved);
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(r.err.find("(touchdown)") != std::string::npos || r.err.find("(volume)") != std::string::npos) << r.err;

@@ -110,14 +110,21 @@ void checkOpening(const Site& site, const ConstraintSet& constraints, const Flig
                                            s.h, site.final_approach.handover_m));
 }
 
+// Kept beyond every no-fly volume and inside the touchdown margin. The
+// independent check re-flies a plan with its own integrator (agreeing within
+// 0.5 m) and grows volumes by its chord bound (centimetres at the plan's
+// rows): without this, a least-effort plan that grazes a limit exactly is
+// accepted here and refused there.
+constexpr double kSearchClearanceM = 1.0;
+
 PlanOutcome planOnce(const PlanRequest& in) {
   const auto t_start = std::chrono::steady_clock::now();
   const Site& site = *in.site;
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
-  ConstraintSet constraints(site);
+  checkOpening(site, ConstraintSet(site), in.start);  // the site's rules exactly, for the message
+  const ConstraintSet constraints(site, kSearchClearanceM);
   FlightCheck check(constraints, sim);
-  checkOpening(site, constraints, in.start);
 
   PlanOutcome out;
   out.search_seed = in.settings.seed;

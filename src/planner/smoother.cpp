@@ -269,7 +269,8 @@ Eigen::VectorXd Smoother::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_
     Eigen::VectorXd goal = leastEffortStep(q_inverse, G.row(2), xc, Eigen::VectorXd::Constant(1, heading_miss));
     const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
     aim = check_.constraints().nearestPointInLandingArea(td[0], td[1],
-                                                         p_.aim_margin_m + check_.constraints().touchdownMargin());
+                                                         p_.aim_margin_m + check_.constraints().touchdownMargin() +
+                                                             check_.constraints().clearance());
     if (aim.y() == td[0] && aim.x() == td[1]) return goal;  // returned unchanged when well inside
   }
   return leastEffortStep(q_inverse, G, xc, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));

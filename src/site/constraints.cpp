@@ -8,7 +8,7 @@
 
 namespace dzbrief {
 
-ConstraintSet::ConstraintSet(const Site& site) : site_(site) {
+ConstraintSet::ConstraintSet(const Site& site, double clearance_m) : site_(site), clearance_m_(clearance_m) {
   for (const auto& f : site.map.features) {
     if (f.kind == FeatureKind::kNoFly)
       volumes_.push_back({PrismVolume(f.area, f.band), &f});
@@ -42,13 +42,14 @@ void ConstraintSet::buildGrid() {
 
 const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) const {
   if (volumes_.empty()) return nullptr;
-  const double e_lo = std::min(a.east, b.east), e_hi = std::max(a.east, b.east);
-  const double n_lo = std::min(a.north, b.north), n_hi = std::max(a.north, b.north);
+  const double clear = clearance_m_;
+  const double e_lo = std::min(a.east, b.east) - clear, e_hi = std::max(a.east, b.east) + clear;
+  const double n_lo = std::min(a.north, b.north) - clear, n_hi = std::max(a.north, b.north) + clear;
   // Non-finite points (every volume reports them as a hit) and long segments scan every volume.
   const double span = std::max(e_hi - e_lo, n_hi - n_lo);
   if (!std::isfinite(e_lo + e_hi + n_lo + n_hi) || span > 3 * grid_.cell_m) {
     for (const auto& v : volumes_)
-      if (v.prism.intersectsSegment(a, b)) return v.feature;
+      if (v.prism.nearSegment(a, b, clear)) return v.feature;
     return nullptr;
   }
   if (e_lo > grid_.east1 || e_hi < grid_.east0 || n_lo > grid_.north1 || n_hi < grid_.north0) return nullptr;
@@ -60,7 +61,7 @@ const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) co
     for (int c = cell(e_lo, grid_.east0, grid_.cols); c <= cell(e_hi, grid_.east0, grid_.cols); ++c)
       for (unsigned i : grid_.cells[static_cast<size_t>(r) * grid_.cols + c]) {
         if (i >= best) break;  // ascending: nothing lower is left in this cell
-        if (volumes_[i].prism.intersectsSegment(a, b)) best = i;
+        if (volumes_[i].prism.nearSegment(a, b, clear)) best = i;
       }
   return best < volumes_.size() ? volumes_[best].feature : nullptr;
 }
@@ -141,7 +142,7 @@ double ConstraintSet::touchdownMargin() const { return site_.landing_rules.touch
 
 double ConstraintSet::touchdownMiss(double north, double east) const {
   if (!std::isfinite(north) || !std::isfinite(east)) return std::numeric_limits<double>::infinity();
-  const double margin = touchdownMargin();
+  const double margin = touchdownMargin() + clearance_m_;
   double best = std::numeric_limits<double>::infinity();
   for (const auto* f : landing_) {
     const bool inside = f->drawn.contains(north, east);

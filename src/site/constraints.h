@@ -13,15 +13,20 @@ namespace dzbrief {
 class ConstraintSet {
  public:
   /// Keeps references into `site`, which must outlive this object.
-  explicit ConstraintSet(const Site& site);
+  /// `clearance_m` is kept beyond every no-fly volume and added to the
+  /// touchdown margin: a search keeps it so that a check that re-flies its
+  /// plan slightly differently cannot find a graze (0: the site's rules exactly).
+  explicit ConstraintSet(const Site& site, double clearance_m = 0.0);
 
-  /// The no-fly feature the straight segment a-b touches, or nullptr.
+  /// The no-fly feature the straight segment a-b touches (or comes within
+  /// the clearance of), or nullptr.
   const SiteFeature* volumeHit(const Point3& a, const Point3& b) const;
   bool insideWorkspace(const Point3& p) const;
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;
   /// How far inside a landing area's edge a touchdown must be (the site's rule).
   double touchdownMargin() const;
+  double clearance() const { return clearance_m_; }
   /// The centroid (x = east, y = north) of the landing area nearest to a point.
   Point2 landingTargetNear(double north, double east) const;
   /// The point nearest to (north, east) that lies inside a landing area and at
@@ -30,8 +35,8 @@ class ConstraintSet {
   /// narrow for the margin.
   Point2 nearestPointInLandingArea(double north, double east, double margin_m) const;
   /// How far (metres) a touchdown point is from an acceptable one: 0 inside a
-  /// landing area and at least the site's touchdown margin from its edge
-  /// (with no margin: the distance to the nearest landing area).
+  /// landing area and at least the site's touchdown margin plus the
+  /// clearance from its edge.
   double touchdownMiss(double north, double east) const;
 
   size_t volumeCount() const { return volumes_.size(); }
@@ -54,6 +59,7 @@ class ConstraintSet {
   };
   void buildGrid();
   const Site& site_;
+  double clearance_m_;
   std::vector<Volume> volumes_;
   std::vector<const SiteFeature*> landing_;
   VolumeGrid grid_;

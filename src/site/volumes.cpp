@@ -1,6 +1,7 @@
 #include "site/volumes.h"
 
 #include <CGAL/intersections.h>
+#include <CGAL/squared_distance_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -150,6 +151,31 @@ bool Area::intersects(const Point2& a, const Point2& b) const {
   return false;
 }
 
+bool Area::withinDistance(const Point2& a, const Point2& b, double clearance_m) const {
+  if (!(clearance_m > 0)) return intersects(a, b);
+  const CGAL::Bbox_2 s_box = segmentBox(a, b);
+  const CGAL::Bbox_2 box(s_box.xmin() - clearance_m, s_box.ymin() - clearance_m, s_box.xmax() + clearance_m,
+                         s_box.ymax() + clearance_m);
+  if (!boxesOverlap(box, bbox_)) return false;
+  if (intersects(a, b)) return true;
+  // Outside (or in a hole): near only if some edge is nearer than the clearance.
+  const Segment2 s(a, b);
+  const double limit = clearance_m * clearance_m;
+  auto near = [&](const Edge& e) {
+    return boxesOverlap(box, e.box) && CGAL::squared_distance(s, Segment2(e.a, e.b)) < limit;
+  };
+  if (grid_.cols > 0) {
+    for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
+      for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
+        for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])
+          if (near(edges_[i])) return true;
+    return false;
+  }
+  for (const auto& e : edges_)
+    if (near(e)) return true;
+  return false;
+}
+
 double Area::area_m2() const {
   double total = 0.0;
   for (const auto& part : parts_) {
@@ -193,17 +219,20 @@ bool PrismVolume::contains(const Point3& p) const {
   return band_.contains(p.h) && area_.contains(p.north, p.east);
 }
 
-bool PrismVolume::intersectsSegment(const Point3& a, const Point3& b) const {
+bool PrismVolume::intersectsSegment(const Point3& a, const Point3& b) const { return nearSegment(a, b, 0.0); }
+
+bool PrismVolume::nearSegment(const Point3& a, const Point3& b, double clearance_m) const {
   if (!finite(a) || !finite(b)) return true;
+  const AltitudeBand band{band_.floor_m - clearance_m, band_.ceiling_m + clearance_m};
   double t0 = 0.0, t1 = 1.0;
   double dh = b.h - a.h;
   if (dh == 0.0) {
-    if (!band_.contains(a.h)) return false;
+    if (!band.contains(a.h)) return false;
   } else {
     // Parameter range where floor <= h <= ceiling (closed, so conservative),
     // widened by a hair so that rounding in the clip cannot lose a contact.
-    double tf = (band_.floor_m - a.h) / dh;
-    double tc = band_.unlimited() ? (dh > 0 ? INFINITY : -INFINITY) : (band_.ceiling_m - a.h) / dh;
+    double tf = (band.floor_m - a.h) / dh;
+    double tc = band.unlimited() ? (dh > 0 ? INFINITY : -INFINITY) : (band.ceiling_m - a.h) / dh;
     double lo = std::min(tf, tc), hi = std::max(tf, tc);
     t0 = std::max(0.0, lo - 1e-9);
     t1 = std::min(1.0, hi + 1e-9);
@@ -211,7 +240,7 @@ bool PrismVolume::intersectsSegment(const Point3& a, const Point3& b) const {
   }
   Point2 p0(a.east + (b.east - a.east) * t0, a.north + (b.north - a.north) * t0);
   Point2 p1(a.east + (b.east - a.east) * t1, a.north + (b.north - a.north) * t1);
-  return area_.intersects(p0, p1);
+  return area_.withinDistance(p0, p1, clearance_m);
 }
 
 }  // namespace dzbrief

@@ -44,6 +44,9 @@ class Area {
   bool contains(double north, double east) const;
   /// Does the closed segment touch the closed area? Exact predicates.
   bool intersects(const Point2& a, const Point2& b) const;
+  /// Does the closed segment come within `clearance_m` of the area (touching
+  /// it included)? With 0, the same as intersects().
+  bool withinDistance(const Point2& a, const Point2& b, double clearance_m) const;
   const std::vector<PolygonWithHoles2>& parts() const { return parts_; }
   const CGAL::Bbox_2& bbox() const { return bbox_; }
   double area_m2() const;
@@ -87,6 +90,8 @@ class PrismVolume {
   /// Exact swept test of the straight 3-D segment a-b: clip it to the band,
   /// then test the 2-D sub-segment against the area.
   bool intersectsSegment(const Point3& a, const Point3& b) const;
+  /// The same test against the volume grown by `clearance_m` sideways, up and down.
+  bool nearSegment(const Point3& a, const Point3& b, double clearance_m) const;
 
   const Area& area() const { return area_; }
   const AltitudeBand& band() const { return band_; }
