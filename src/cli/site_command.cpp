@@ -1,6 +1,7 @@
 // dzbrief site check / site render.
 
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/commands.h"
 #include "cli/request_flags.h"
@@ -8,6 +9,7 @@
 #include "core/file_io.h"
 #include "planner/plan_request.h"
 #include "render/site_layer.h"
+#include "site/site_map.h"
 
 namespace dzbrief {
 
@@ -30,9 +32,32 @@ bool checkOne(const std::string& path) {
   return true;
 }
 
+/// The site's map in RFC 7946 orientation, written to a new file.
+void writeOrientedMap(const std::string& site_path, const std::string& out) {
+  auto site = loadSiteForCommand(site_path);
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec))
+    throw InputError("--fix-orientation: " + out + " already exists: give a new file name (dzbrief overwrites no map)");
+  AtomicFileSet files;
+  files.add(out, geoJsonInRfc7946Orientation(site->map_path));
+  try {
+    files.commit();
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--fix-orientation: ") + e.what());
+  }
+  std::fprintf(stderr, "dzbrief: wrote %s (the map of %s in RFC 7946 orientation; point \"map\" at it to use it)\n",
+               out.c_str(), site_path.c_str());
+}
+
 int runCheck(const Args& args) {
+  const std::vector<std::string> sites = args.all("sites");
+  if (args.has("fix-orientation")) {
+    if (sites.size() != 1) throw InputError("--fix-orientation: give exactly one site file, not " + std::to_string(sites.size()));
+    writeOrientedMap(sites.front(), *args.get("fix-orientation"));
+    return kExitOk;
+  }
   bool all_ok = true;
-  for (const std::string& path : args.all("sites")) all_ok = checkOne(path) && all_ok;
+  for (const std::string& path : sites) all_ok = checkOne(path) && all_ok;
   return all_ok ? kExitOk : kExitBadInput;
 }
 
@@ -65,6 +90,10 @@ std::vector<Subcommand> declareSiteCommands(CLI::App& root) {
       ->expected(1, CLI::detail::expected_max_vector_size)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args();
+  addValueFlag(*check, "fix-orientation", "NEW.geojson",
+               "Write the site's GeoJSON map to a new file with RFC 7946 ring orientation (outer rings\n"
+               "counter-clockwise, holes clockwise), properties kept; never overwrites a file",
+               "Options");
   CLI::App* render = addSubcommand(*site, "render", "Draw a site top-down as a PNG",
                                    "Draws the site top-down: volumes labelled with their bands in ft and m,\n"
                                    "the landing area, a north arrow and a scale bar.",

@@ -4,6 +4,7 @@
 #include <cpl_string.h>
 #include <cpl_vsi.h>
 #include <gdal.h>
+#include <gdal_utils.h>
 #include <ogr_api.h>
 #include <ogr_feature.h>
 #include <ogr_geometry.h>
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -209,8 +211,10 @@ bool checkRing(const Polygon2& ring, const std::string& what, DiagnosticList& di
   return true;
 }
 
+/// `reoriented` is set when a ring runs against RFC 7946 §3.1.6 (outer
+/// rings counter-clockwise, holes clockwise); such rings are read reversed.
 bool convertPolygon(const OGRPolygon& poly, std::vector<PolygonWithHoles2>& out, DiagnosticList& diags, int index,
-                    const std::string& name, const std::string& part) {
+                    const std::string& name, const std::string& part, bool& reoriented) {
   const OGRLinearRing* exterior = poly.getExteriorRing();
   if (!exterior) {
     diags.error(part + "has no outer ring", index, name);
@@ -218,7 +222,10 @@ bool convertPolygon(const OGRPolygon& poly, std::vector<PolygonWithHoles2>& out,
   }
   Polygon2 outer = toPolygon(*exterior);
   if (!checkRing(outer, part + "outer ring", diags, index, name)) return false;
-  if (outer.is_clockwise_oriented()) outer.reverse_orientation();
+  if (outer.is_clockwise_oriented()) {
+    outer.reverse_orientation();
+    reoriented = true;
+  }
   PolygonWithHoles2 pwh(outer);
   for (int h = 0; h < poly.getNumInteriorRings(); ++h) {
     Polygon2 hole = toPolygon(*poly.getInteriorRing(h));
@@ -229,7 +236,10 @@ bool convertPolygon(const OGRPolygon& poly, std::vector<PolygonWithHoles2>& out,
         diags.error(what + " is not inside the outer ring", index, name);
         return false;
       }
-    if (hole.is_counterclockwise_oriented()) hole.reverse_orientation();
+    if (hole.is_counterclockwise_oriented()) {
+      hole.reverse_orientation();
+      reoriented = true;
+    }
     pwh.add_hole(hole);
   }
   out.push_back(pwh);
@@ -289,48 +299,94 @@ std::string textProblem(const std::string& text, bool multi_line) {
 
 namespace {
 
-/// The map's one layer, or an error in `local` and nullptr. `gdal` collects
-/// GDAL's own messages for the whole load (none reach stderr).
-GDALDatasetUniquePtr openMapLayer(const InMemoryFile& memory, const LocalFrame& frame, const GdalMessages& gdal,
-                                  DiagnosticList& local) {
-  const char* drivers[] = {"GeoJSON", nullptr};
+// Fields a driver adds to every feature whatever the author wrote: LIBKML's
+// placemark elements (the placemark's own <name> arrives as "Name").
+const std::set<std::string> kKmlElementFields = {"Name",     "description", "timestamp", "begin",    "end",
+                                                 "altitudeMode", "tessellate", "extrude", "visibility",
+                                                 "drawOrder", "icon",       "snippet"};
+
+/// The map, or an error in `local` and nullptr. `gdal` collects GDAL's own
+/// messages for the whole load (none reach stderr). GeoJSON has one layer;
+/// KML has one per folder and GeoPackage one per table: every layer is read.
+GDALDatasetUniquePtr openMap(const InMemoryFile& memory, const LocalFrame& frame, const GdalMessages& gdal,
+                             DiagnosticList& local) {
+  // LIBKML, not GDAL's older KML driver: only LIBKML reads ExtendedData, where
+  // a KML map keeps kind, floor_m and the other properties.
+  const char* drivers[] = {"GeoJSON", "LIBKML", "GPKG", nullptr};
   GDALDatasetUniquePtr ds(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
   if (!ds) {
     const std::string why = gdal.reason();
-    local.error("not a readable GeoJSON FeatureCollection" + (why.empty() ? std::string() : ": " + why));
+    const std::string ext = std::filesystem::path(memory.name).extension().string();
+    const bool kml = ext == ".kml" || ext == ".kmz" || ext == ".KML" || ext == ".KMZ";
+    local.error(kml && !GetGDALDriverManager()->GetDriverByName("LIBKML")
+                    ? std::string("KML needs GDAL's LIBKML driver, which this GDAL lacks: export the map as GeoJSON")
+                    : "not a readable map (a GeoJSON FeatureCollection, KML/KMZ or GeoPackage)" +
+                          (why.empty() ? std::string() : ": " + why));
     return nullptr;
   }
-  if (ds->GetLayerCount() != 1) {
-    local.error("expected one FeatureCollection, found " + std::to_string(ds->GetLayerCount()) + " layers");
+  if (ds->GetLayerCount() < 1) {
+    local.error("the map has no layers");
     return nullptr;
   }
-  const OGRSpatialReference* srs = ds->GetLayer(0)->GetSpatialRef();
   const char* options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES", "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS",
                            nullptr};
-  if (srs && !srs->IsSame(&frame.geographic(), options)) {
-    const char* srs_name = srs->GetName();
-    local.error(std::string("coordinates must be WGS84 longitude/latitude (RFC 7946), not ") +
-                (srs_name ? srs_name : "another CRS"));
-    return nullptr;
+  for (OGRLayer* layer : ds->GetLayers()) {
+    const OGRSpatialReference* srs = layer->GetSpatialRef();
+    if (srs && !srs->IsSame(&frame.geographic(), options)) {
+      const char* srs_name = srs->GetName();
+      local.error(std::string("coordinates must be WGS84 longitude/latitude (EPSG:4326; RFC 7946 for GeoJSON), not ") +
+                  (srs_name ? srs_name : "another CRS") + " (layer '" + layer->GetName() +
+                  "'): save the layer in EPSG:4326 (QGIS: Export, Save Features As, CRS EPSG:4326)");
+      return nullptr;
+    }
   }
   return ds;
 }
 
-void warnUnknownProperties(OGRLayer& layer, DiagnosticList& local) {
-  OGRFeatureDefn* defn = layer.GetLayerDefn();
-  for (int i = 0; i < defn->GetFieldCount(); ++i) {
-    const std::string field = defn->GetFieldDefn(i)->GetNameRef();
-    if (!kKnownProperties.count(field))
-      local.warning("unknown property '" + field + "' is ignored (known: name, kind, floor_m/_ft, ceiling_m/_ft, "
-                    "reason, source, buffer_m/_ft)");
+/// Unknown properties, each reported once for the whole map, naming the
+/// first feature that carries it and how many others do.
+class UnknownProperties {
+ public:
+  explicit UnknownProperties(bool kml) : kml_(kml) {}
+  void note(OGRFeature& f, int index, const std::string& name) {
+    for (int i = 0; i < f.GetFieldCount(); ++i) {
+      if (!f.IsFieldSetAndNotNull(i)) continue;
+      const std::string field = f.GetFieldDefnRef(i)->GetNameRef();
+      if (kKnownProperties.count(field) || field == "Name" || (kml_ && kKmlElementFields.count(field))) continue;
+      auto [it, added] = seen_.try_emplace(field, First{index, name, 0});
+      if (!added) ++it->second.others;
+      if (added) order_.push_back(field);
+    }
   }
-}
+  void report(DiagnosticList& local) const {
+    for (const std::string& field : order_) {
+      const First& first = seen_.at(field);
+      const std::string others = first.others == 1 ? " (1 other feature has it too)"
+                                 : first.others > 1  ? " (" + std::to_string(first.others) + " other features have it too)"
+                                                     : "";
+      local.warning("unknown property '" + field + "' is ignored" + others +
+                        "; known: name, kind, floor_m/_ft, ceiling_m/_ft, reason, source, buffer_m/_ft",
+                    first.index, first.name);
+    }
+  }
+
+ private:
+  struct First {
+    int index;
+    std::string name;
+    int others;
+  };
+  bool kml_;
+  std::map<std::string, First> seen_;
+  std::vector<std::string> order_;
+};
 
 /// name, kind, reason, source, the band and the buffer.
 void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) {
   const int index = feature.index;
   feature.name = stringProperty(f, "name");
-  if (feature.name.empty()) local.error("has no name (property \"name\")", index);
+  if (feature.name.empty()) feature.name = stringProperty(f, "Name");  // a KML placemark's <name>
+  if (feature.name.empty()) local.error("has no name (property \"name\"; in KML, the placemark's name)", index);
   const std::string& name = feature.name;
   const std::string kind = stringProperty(f, "kind");
   if (kind == "landing_area")
@@ -411,7 +467,7 @@ std::vector<std::vector<Point2>> verticesOf(const OGRGeometry& g) {
 /// stay within kEdgeToleranceM of the map's edges. A line or a point comes
 /// back already widened by its buffer (see SiteFeature::buffered).
 std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const LocalFrame& frame, SiteFeature& feature,
-                                            DiagnosticList& local) {
+                                            DiagnosticList& local, bool& reoriented) {
   const int index = feature.index;
   const std::string& name = feature.name;
   std::vector<PolygonWithHoles2> parts;
@@ -440,13 +496,46 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
   } else if (lines) {
     parts = bufferLines(verticesOf(*projected), feature.buffer_m).parts();
   } else if (type == wkbPolygon) {
-    convertPolygon(*projected->toPolygon(), parts, local, index, name, "");
+    convertPolygon(*projected->toPolygon(), parts, local, index, name, "", reoriented);
   } else {
     const OGRMultiPolygon* multi = projected->toMultiPolygon();
     for (int p = 0; p < multi->getNumGeometries(); ++p)
-      convertPolygon(*multi->getGeometryRef(p), parts, local, index, name, "part " + std::to_string(p + 1) + " ");
+      convertPolygon(*multi->getGeometryRef(p), parts, local, index, name, "part " + std::to_string(p + 1) + " ",
+                     reoriented);
   }
   return parts;
+}
+
+/// The feature's geometry, with a KML MultiGeometry (a GeometryCollection)
+/// of one kind made the matching Multi* type; nullptr when there is none.
+std::unique_ptr<OGRGeometry> singleKindGeometry(const OGRGeometry* geom, const SiteFeature& feature,
+                                                DiagnosticList& local) {
+  if (!geom) return nullptr;
+  std::unique_ptr<OGRGeometry> out(geom->clone());
+  if (wkbFlatten(out->getGeometryType()) != wkbGeometryCollection) return out;
+  std::set<OGRwkbGeometryType> kinds;
+  for (const OGRGeometry* part : *out->toGeometryCollection()) {
+    const OGRwkbGeometryType t = wkbFlatten(part->getGeometryType());
+    kinds.insert(t == wkbMultiPolygon ? wkbPolygon : t == wkbMultiLineString ? wkbLineString
+                                                   : t == wkbMultiPoint      ? wkbPoint
+                                                                             : t);
+  }
+  if (kinds.size() != 1) {
+    local.error("a geometry collection (KML MultiGeometry) must hold one kind of geometry: split its polygons, "
+                "lines and points into features of their own",
+                feature.index, feature.name);
+    return nullptr;
+  }
+  switch (*kinds.begin()) {
+    case wkbPolygon:
+      return std::unique_ptr<OGRGeometry>(OGRGeometryFactory::forceToMultiPolygon(out.release()));
+    case wkbLineString:
+      return std::unique_ptr<OGRGeometry>(OGRGeometryFactory::forceToMultiLineString(out.release()));
+    case wkbPoint:
+      return std::unique_ptr<OGRGeometry>(OGRGeometryFactory::forceToMultiPoint(out.release()));
+    default:
+      return out;  // readGeometry names the type it cannot use
+  }
 }
 
 bool isLineOrPoint(const OGRGeometry* g) {
@@ -477,36 +566,83 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
   }
   GdalMessages gdal;
   const InMemoryFile memory(path, text);
-  GDALDatasetUniquePtr ds = openMapLayer(memory, frame, gdal, local);
+  GDALDatasetUniquePtr ds = openMap(memory, frame, gdal, local);
   if (!ds) {
     diags.append(local);
     return map;
   }
-  OGRLayer* layer = ds->GetLayer(0);
-  warnUnknownProperties(*layer, local);
-  layer->ResetReading();
+  const bool kml = std::string(ds->GetDriverName()) == "LIBKML";
+  UnknownProperties unknown(kml);
+  std::vector<std::pair<int, std::string>> reoriented;  // features whose rings run against RFC 7946
   int index = -1;
-  for (auto& f : *layer) {
-    const size_t diagnostics_before = local.items().size();
-    SiteFeature feature;
-    feature.index = ++index;
-    readProperties(*f, feature, local);
-    const std::vector<PolygonWithHoles2> parts = readGeometry(f->GetGeometryRef(), frame, feature, local);
-    if (errorsSince(local, diagnostics_before)) continue;
-    feature.drawn = Area(parts);
-    feature.buffered = isLineOrPoint(f->GetGeometryRef());
-    // A no-fly area grows by what its chords may cut off (deviations below
-    // 0.1 mm, from short edges, are left: far below any map's precision).
-    const double grow = feature.kind == FeatureKind::kNoFly
-                            ? (feature.buffered ? 0.0 : feature.buffer_m) +
-                                  (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0)
-                            : 0.0;
-    feature.area = grow > 0 ? bufferArea(feature.drawn, grow) : feature.drawn;
-    map.features.push_back(std::move(feature));
+  for (OGRLayer* layer : ds->GetLayers()) {
+    layer->ResetReading();
+    for (auto& f : *layer) {
+      const size_t diagnostics_before = local.items().size();
+      SiteFeature feature;
+      feature.index = ++index;
+      readProperties(*f, feature, local);
+      unknown.note(*f, feature.index, feature.name);
+      std::unique_ptr<OGRGeometry> geometry = singleKindGeometry(f->GetGeometryRef(), feature, local);
+      if (f->GetGeometryRef() && !geometry) continue;  // a mixed collection, already reported
+      bool against_rfc7946 = false;
+      const std::vector<PolygonWithHoles2> parts = readGeometry(geometry.get(), frame, feature, local, against_rfc7946);
+      if (against_rfc7946) reoriented.emplace_back(feature.index, feature.name);
+      if (errorsSince(local, diagnostics_before)) continue;
+      feature.drawn = Area(parts);
+      feature.buffered = isLineOrPoint(geometry.get());
+      // A no-fly area grows by what its chords may cut off (deviations below
+      // 0.1 mm, from short edges, are left: far below any map's precision).
+      const double grow = feature.kind == FeatureKind::kNoFly
+                              ? (feature.buffered ? 0.0 : feature.buffer_m) +
+                                    (feature.edge_deviation_m > 1e-4 ? feature.edge_deviation_m : 0.0)
+                              : 0.0;
+      feature.area = grow > 0 ? bufferArea(feature.drawn, grow) : feature.drawn;
+      map.features.push_back(std::move(feature));
+    }
   }
-  if (index < 0) local.error("the FeatureCollection has no features");
+  unknown.report(local);
+  // KML and GeoPackage set no orientation rule; GeoJSON does.
+  if (!reoriented.empty() && std::string(ds->GetDriverName()) == "GeoJSON") {
+    const size_t others = reoriented.size() - 1;
+    local.warning("its outer rings run clockwise (or holes counter-clockwise), against RFC 7946 section 3.1.6" +
+                      (others ? " (so do " + std::to_string(others) + " more features)" : std::string()) +
+                      "; dzbrief reads them either way, but other tools may not: `dzbrief site check SITE "
+                      "--fix-orientation NEW.geojson` writes a copy in RFC 7946 orientation",
+                  reoriented.front().first, reoriented.front().second);
+  }
+  if (index < 0) local.error("the map has no features");
   diags.append(local);
   return map;
+}
+
+std::string geoJsonInRfc7946Orientation(const std::string& path) {
+  static const bool registered = (GDALAllRegister(), true);
+  (void)registered;
+  std::string text, why_not;
+  if (!readTextFile(path, text, why_not, 64u << 20)) throw InputError(why_not);
+  GdalMessages gdal;
+  const InMemoryFile memory(path, text);
+  const char* drivers[] = {"GeoJSON", nullptr};
+  GDALDatasetUniquePtr in(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
+  if (!in)
+    throw InputError(path + ": --fix-orientation rewrites GeoJSON maps only (KML and GeoPackage set no ring "
+                            "orientation): " + (gdal.reason().empty() ? "not a GeoJSON FeatureCollection" : gdal.reason()));
+  // GDAL's own writer does the orienting (RFC7946=YES); only the precision is ours.
+  const char* argv[] = {"-f", "GeoJSON", "-lco", "RFC7946=YES", "-lco", "COORDINATE_PRECISION=9", nullptr};
+  GDALVectorTranslateOptions* options = GDALVectorTranslateOptionsNew(const_cast<char**>(argv), nullptr);
+  const std::string out_name = memory.name + ".rfc7946.geojson";
+  GDALDatasetH source = GDALDataset::ToHandle(in.get());
+  int usage_error = 0;
+  GDALDatasetH out = GDALVectorTranslate(out_name.c_str(), nullptr, 1, &source, options, &usage_error);
+  GDALVectorTranslateOptionsFree(options);
+  if (!out) throw InputError(path + ": GDAL could not rewrite the map: " + gdal.reason());
+  GDALClose(out);
+  vsi_l_offset size = 0;
+  GByte* bytes = VSIGetMemFileBuffer(out_name.c_str(), &size, TRUE);  // TRUE: the buffer is ours to free
+  std::string result(reinterpret_cast<const char*>(bytes), static_cast<size_t>(size));
+  CPLFree(bytes);
+  return result;
 }
 
 }  // namespace dzbrief

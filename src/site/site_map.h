@@ -46,6 +46,12 @@ struct SiteMap {
 /// the first); features with errors are left out of the result.
 SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags);
 
+/// The GeoJSON map at `path` as GDAL's GeoJSON driver writes it with
+/// RFC7946=YES: outer rings counter-clockwise, holes clockwise, properties
+/// kept, coordinates to 1e-9 degree (0.1 mm). Throws InputError naming the
+/// file when it is not a readable GeoJSON map.
+std::string geoJsonInRfc7946Orientation(const std::string& path);
+
 /// Grows every polygon of `area` outward by `distance_m` (CGAL offset polygons,
 /// approximated by a polygon that contains the exact offset).
 Area bufferArea(const Area& area, double distance_m);
