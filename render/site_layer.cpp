@@ -230,12 +230,17 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
       for (const auto& part : feat.drawn.parts()) {
         // At most kMaxLabelVertices vertices per outline, evenly spread: a
         // detailed outline gives no better label places, only more work.
+        // Spread from the part's own middle: a feature of distant parts (two
+        // fences) has its centroid in neither.
         const auto& outer = part.outer_boundary();
+        double mx = 0, my = 0;
+        for (const Point2& v : outer.vertices()) mx += v.x() / outer.size(), my += v.y() / outer.size();
+        const Point2 mid = feat.drawn.parts().size() > 1 ? Point2(mx, my) : c;
         const size_t stride = std::max<size_t>(1, outer.size() / kMaxLabelVertices);
         for (size_t vi = 0; vi < outer.size(); vi += stride)
-          for (int k = 1; k <= 8; ++k) {
+          for (int k = mid == c ? 1 : 0; k <= 8; ++k) {
             const Point2& v = outer[vi];
-            Point2 q(c.x() + (v.x() - c.x()) * k / 10.0, c.y() + (v.y() - c.y()) * k / 10.0);
+            Point2 q(mid.x() + (v.x() - mid.x()) * k / 10.0, mid.y() + (v.y() - mid.y()) * k / 10.0);
             if (!feat.drawn.contains(q.y(), q.x())) continue;
             double gap = 1e300;
             if (!is_landing)

@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test binary per topic, linked to the highest module it exercises (the
 # modules below come with it); tests read the project's real site files.
 set(test_modules
-  canopy:canopy units:planner volumes:site site:site weather:weather forecast:cli realday:output
+  canopy:canopy units:planner volumes:site site:site map_formats:site weather:weather forecast:cli realday:output
   flysight:flysight planner:planner verify:output golden:planner render:render cli:cli command_line:cli studies:studies corpus:cli
   property:planner)
 foreach(entry IN LISTS test_modules)

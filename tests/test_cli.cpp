@@ -274,6 +274,44 @@ TEST(CliSite, RenderWritesAPng) {
   cairo_surface_destroy(png);
 }
 
+// A site drawn in Google Earth (a KML with a LineString power line) goes
+// through every site command, and its sheet shows the line's corridor.
+TEST(CliSite, AKmlSiteChecksRendersAndBriefs) {
+  const std::string site = sourcePath("tests/data/maps/meadow-kml.json");
+  CommandResult r = runDzbrief("site check " + site);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(": OK: Meadow strip"), std::string::npos) << r.err;
+  ScratchDir out;
+  r = runDzbrief("site render " + site + " --out " + out.file("map.png"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.file("map.png")));
+  r = runDzbrief("brief -q --site " + site + " --out " + out.file("brief") + " --wind-grid 270:270:10@10kt");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("1 of 1 conditions verified"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.file("brief/wind-270-10kt.png")));
+}
+
+TEST(CliSite, FixOrientationWritesANewFileAndNeverOverwrites) {
+  ScratchDir dir;
+  const std::string fixed = dir.file("fixed.geojson");
+  CommandResult r = runDzbrief("site check " + sourcePath("sites/paper-sample.json") + " --fix-orientation " + fixed);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("in RFC 7946 orientation"), std::string::npos) << r.err;
+  const std::string written = readAll(fixed);
+  EXPECT_NE(written.find("\"FeatureCollection\""), std::string::npos);
+  // A second run must not replace the file, nor may a KML map be "fixed".
+  dir.write("fixed.geojson", "mine");
+  r = runDzbrief("site check " + sourcePath("sites/paper-sample.json") + " --fix-orientation " + fixed);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+  EXPECT_EQ(readAll(fixed), "mine");
+  r = runDzbrief("site check " + sourcePath("tests/data/maps/meadow-kml.json") + " --fix-orientation " +
+                 dir.file("kml.geojson"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("rewrites GeoJSON maps only"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("kml.geojson")));
+}
+
 // Issue #8: a plan under a wind profile verifies, its wind columns match the
 // profile, and the KML and GPX exports hold the whole track (read with GDAL).
 TEST(CliWinds, PlanUnderAProfileWithKmlAndGpx) {

@@ -468,5 +468,5 @@ TEST(SiteLines, ALineWithoutAWidthOrAsALandingAreaSaysHowToFixIt) {
   expectRejected(siteJson(),
                  collection({kLanding, feature(R"("name": "Strip", "kind": "landing_area", "buffer_m": 10)", line,
                                                "LineString")}),
-                 "a landing area must be a Polygon or MultiPolygon, not a Line String");
+                 "a landing area must be a Polygon or MultiPolygon, not a LineString");
 }

@@ -316,12 +316,17 @@ GDALDatasetUniquePtr openMap(const InMemoryFile& memory, const LocalFrame& frame
   GDALDatasetUniquePtr ds(GDALDataset::Open(memory.name.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers));
   if (!ds) {
     const std::string why = gdal.reason();
-    const std::string ext = std::filesystem::path(memory.name).extension().string();
-    const bool kml = ext == ".kml" || ext == ".kmz" || ext == ".KML" || ext == ".KMZ";
+    std::string ext = std::filesystem::path(memory.name).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    const bool kml = ext == ".kml" || ext == ".kmz";
+    const std::string expected = kml               ? "KML/KMZ file"
+                                 : ext == ".gpkg" ? "GeoPackage"
+                                 : ext == ".geojson" || ext == ".json"
+                                     ? "GeoJSON FeatureCollection"
+                                     : "map (a GeoJSON FeatureCollection, KML/KMZ or GeoPackage)";
     local.error(kml && !GetGDALDriverManager()->GetDriverByName("LIBKML")
                     ? std::string("KML needs GDAL's LIBKML driver, which this GDAL lacks: export the map as GeoJSON")
-                    : "not a readable map (a GeoJSON FeatureCollection, KML/KMZ or GeoPackage)" +
-                          (why.empty() ? std::string() : ": " + why));
+                    : "not a readable " + expected + (why.empty() ? std::string() : ": " + why));
     return nullptr;
   }
   if (ds->GetLayerCount() < 1) {
@@ -420,6 +425,20 @@ void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) 
   if (heightBound(f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
 }
 
+/// A geometry type as GeoJSON and KML spell it ("LineString"; OGR says "Line String").
+std::string typeName(OGRwkbGeometryType type) {
+  switch (type) {
+    case wkbPoint: return "Point";
+    case wkbLineString: return "LineString";
+    case wkbPolygon: return "Polygon";
+    case wkbMultiPoint: return "MultiPoint";
+    case wkbMultiLineString: return "MultiLineString";
+    case wkbMultiPolygon: return "MultiPolygon";
+    case wkbGeometryCollection: return "GeometryCollection";
+    default: return OGRGeometryTypeToName(type);
+  }
+}
+
 /// A line or a point is a no-fly corridor of its buffer's width: a road, a
 /// power line, a mast. Without a buffer it has no area to avoid.
 bool lineGeometryUsable(const SiteFeature& feature, const std::string& type, DiagnosticList& local) {
@@ -480,11 +499,11 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
   const bool lines = type == wkbLineString || type == wkbMultiLineString || type == wkbPoint || type == wkbMultiPoint;
   if (type != wkbPolygon && type != wkbMultiPolygon && !lines) {
     local.error(std::string("geometry must be a Polygon, MultiPolygon, LineString or Point, not ") +
-                    OGRGeometryTypeToName(type),
+                    typeName(type),
                 index, name);
     return parts;
   }
-  if (lines && !lineGeometryUsable(feature, OGRGeometryTypeToName(type), local)) return parts;
+  if (lines && !lineGeometryUsable(feature, typeName(type), local)) return parts;
   OGREnvelope env;
   projected->getEnvelope(&env);
   if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 || env.MinY < -90 ||
@@ -611,7 +630,8 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
                       "--fix-orientation NEW.geojson` writes a copy in RFC 7946 orientation",
                   reoriented.front().first, reoriented.front().second);
   }
-  if (index < 0) local.error("the map has no features");
+  if (index < 0)
+    local.error(std::string(ds->GetDriverName()) == "GeoJSON" ? "the FeatureCollection has no features" : "the map has no features");
   diags.append(local);
   return map;
 }
