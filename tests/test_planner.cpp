@@ -204,7 +204,7 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
     in.settings.polish_evaluations = 1000;
     PlanOutcome o = planLandingWithRetries(in, 2);
     ASSERT_TRUE(o.verified()) << "wind from " << from << ": " << o.reason;
-    EXPECT_EQ(o.volumes_checked, 4u);
+    EXPECT_EQ(o.volumes_checked, 5u);  // two runways, two raceways, the power line
     const FlightSample& td = o.plan.samples.back();
     EXPECT_TRUE(ConstraintSet(*site).landingAreaAt(td.state.north, td.state.east));
   }

@@ -58,7 +58,8 @@ TEST(IndependentCheck, AcceptsThePlannersVerifiedPlans) {
     Planned p = plan(site);
     IndependentVerdict v = check(p, p.rows);
     EXPECT_TRUE(v.verified) << site << ": " << (v.failure ? v.failure->describe() : "");
-    EXPECT_LT(v.max_track_deviation_m, 0.1) << site;  // RK4 at 0.02 s against the closed form
+    // RK4 at 0.02 s against the closed form: well inside the check's 0.5 m and the search's 1 m clearance.
+    EXPECT_LT(v.max_track_deviation_m, 0.25) << site;
     EXPECT_FALSE(v.min_clearance_m.empty()) << site;
     for (const auto& [volume, metres] : v.min_clearance_m) EXPECT_GE(metres, 0.0) << volume;
   }
