@@ -385,6 +385,22 @@ void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
 }
 
+/// The red note over the map when the plan does not go to the main landing
+/// area: which area it uses, and why each better one was out of reach.
+/// Where the note goes (empty when there is none): kept clear of labels, drawn over the track.
+PageBox landingNoteBox(cairo_t* cr, const MapFrame& f, const std::string& note) {
+  if (note.empty()) return {0, 0, 0, 0};
+  const double x = f.x + 14 + kWindBoxW + 14, w = f.w - (kWindBoxW + 14) - 14 - 130;
+  return {x, f.y + 14, w, measureText(cr, note, 15, true, w - 20) + 16};
+}
+
+void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
+  if (note.empty()) return;
+  drawOverlayBox(cr, box.x, box.y, box.w, box.h);
+  setColour(cr, {0.75, 0.05, 0.05});
+  drawText(cr, box.x + 10, box.y + 8, note, 15, true, Align::kLeft, box.w - 20);
+}
+
 void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   const Site& site = *in.site;
   const MapFrame f = sheetFrame(in, o);
@@ -396,8 +412,12 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const She
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});          // north arrow
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});  // scale bar
   placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});  // legend
+  const std::string note = landingNote(o);
+  const PageBox note_box = landingNoteBox(cr, f, note);
+  if (!note.empty()) placer.occupy(note_box);
   if (o.verified()) drawTrack(cr, in, o, f, placer);
   drawFeatureLabels(cr, f, site, placer);
+  drawLandingNote(cr, note_box, note);
   drawWindBox(cr, in, ctx, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
@@ -457,6 +477,15 @@ void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
 }
 
 }  // namespace
+
+std::string landingNote(const PlanOutcome& o) {
+  const LandingChoice& l = o.landing;
+  if (!o.verified() || (!l.alternate() && !l.off_field)) return "";
+  std::string note = (l.off_field ? "OFF-FIELD LANDING: this plan lands in '" : "ALTERNATE AREA: this plan lands in '") +
+                     l.name + "'" + (l.off_field ? ", outside the dropzone." : " (priority " + std::to_string(l.priority) + ").");
+  for (const auto& [name, why] : l.passed_over) note += " '" + name + "' was out of reach: " + why + ".";
+  return note;
+}
 
 void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   cairo_set_source_rgb(cr, 1, 1, 1);

@@ -33,6 +33,11 @@ struct SheetContext {
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.
 void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx);
 
+/// The red note of a plan that does not land in the main landing area
+/// (plain text: which area, and why each better one was out of reach); ""
+/// for a plan to the main area.
+std::string landingNote(const PlanOutcome& outcome);
+
 /// The Pango markup of the plan summary and of the no-safe-plan advice; every
 /// text from a file in them is escaped (exposed so that tests can parse them).
 std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& outcome);

@@ -201,6 +201,12 @@ void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& f, const Site& site)
       }
 }
 
+/// "LANDING AREA", "ALTERNATE 2" or "OFF-FIELD": the area's place in the order of areas.
+std::string landingLabel(const SiteFeature& area) {
+  if (area.off_field) return "OFF-FIELD";
+  return area.priority > 1 ? "ALTERNATE " + std::to_string(area.priority) : "LANDING AREA";
+}
+
 void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
   constexpr double kMinLabelledPx = 6.0;
   constexpr size_t kMaxLabelVertices = 64;
@@ -270,7 +276,7 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
         cairo_stroke(cr);
       }
       const std::string label =
-          feat.name + "\n" + (is_landing ? "LANDING AREA" : "NO FLY " + bandLabel(feat.band));
+          feat.name + "\n" + (is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band));
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
       cairo_rectangle(cr, b.x, b.y, b.w, b.h);
       cairo_fill(cr);

@@ -1,6 +1,8 @@
 // The dzbrief command line end to end: real files in, real files out.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -289,6 +291,48 @@ TEST(CliSite, AKmlSiteChecksRendersAndBriefs) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("1 of 1 conditions verified"), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::is_regular_file(out.file("brief/wind-270-10kt.png")));
+}
+
+// Landing areas in order: a tree line east of the main field leaves no final
+// into a west wind, so that wind's plan goes to the student field (priority
+// 2), with the red note; an east wind's plan goes to the main field. Without
+// the student field, the west wind's plan goes to the off-field area.
+TEST(CliSite, AnUnreachableMainAreaGivesAPlanToTheAlternateWithItsReason) {
+  const std::string site = sourcePath("tests/data/maps/two-fields.json");
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + site + " --out " + out.file("b") + " --wind-grid 90:270:180@10kt");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("wind-270-10kt: ALTERNATE AREA: this plan lands in 'Student field' (priority 2). 'Main "
+                       "field' was out of reach: "),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("wind-090-10kt: ALTERNATE"), std::string::npos) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(readAll(out.file("b/summary.json")));
+  for (const auto& c : summary["conditions"]) {
+    const bool west = c["condition"] == "wind-270-10kt";
+    EXPECT_EQ(c["status"], "verified") << c["condition"];
+    EXPECT_EQ(c["landing_area"]["name"], west ? "Student field" : "Main field") << c["condition"];
+    EXPECT_EQ(c["landing_area"]["alternate"], west);
+    EXPECT_EQ(c["landing_area"]["passed_over"].size(), west ? 1u : 0u);
+  }
+  // The same site without its student field: the farmer's field, said to be off-field.
+  nlohmann::json map = nlohmann::json::parse(readAll(sourcePath("tests/data/maps/two-fields.geojson")));
+  auto& features = map["features"];
+  features.erase(std::remove_if(features.begin(), features.end(),
+                                [](const nlohmann::json& f) { return f["properties"]["name"] == "Student field"; }),
+                 features.end());
+  out.write("two-fields.geojson", map.dump());
+  std::string site_text = readAll(site);
+  out.write("two-fields.json", site_text);
+  r = runDzbrief("plan --site " + out.file("two-fields.json") + " --out " + out.file("p") +
+                 " --wind-from 270 --wind-speed 10kt");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("OFF-FIELD LANDING: this plan lands in 'Farmer's field', outside the dropzone."),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(readAll(out.file("p/summary.json")));
+  EXPECT_EQ(plan["landing_area"]["off_field"], true);
+  EXPECT_EQ(plan["landing_area"]["passed_over"][0]["name"], "Main field");
 }
 
 TEST(CliSite, FixOrientationWritesANewFileAndNeverOverwrites) {

@@ -470,3 +470,35 @@ TEST(SiteLines, ALineWithoutAWidthOrAsALandingAreaSaysHowToFixIt) {
                                                "LineString")}),
                  "a landing area must be a Polygon or MultiPolygon, not a LineString");
 }
+
+TEST(SiteLandingOrder, PriorityAndOffFieldAreRead) {
+  auto area = [](const std::string& props) { return feature(props, ring(-100, -100, 100, 100)); };
+  expectRejected(siteJson(), collection({area(R"("name": "A", "kind": "landing_area", "priority": "first")")}),
+                 "feature 0 'A': \"priority\" must be a whole number from 1 (the main area) to 99, not \"first\"");
+  expectRejected(siteJson(), collection({area(R"("name": "A", "kind": "landing_area", "priority": 0)")}), "not \"0\"");
+  expectRejected(siteJson(), collection({area(R"("name": "A", "kind": "landing_area", "off_field": "maybe")")}),
+                 "feature 0 'A': \"off_field\" must be true or false, not \"maybe\"");
+  bool loaded = false;
+  const std::string text = problems(
+      siteJson(), collection({area(R"("name": "A", "kind": "landing_area", "priority": 2, "off_field": true)"),
+                              feature(R"("name": "B", "kind": "no_fly", "floor_m": 150, "priority": 1)",
+                                      ring(300, 300, 400, 400))}),
+      &loaded);
+  EXPECT_TRUE(loaded) << text;
+  EXPECT_NE(text.find("feature 1 'B': \"priority\" and \"off_field\" are for landing areas; ignored"), std::string::npos)
+      << text;
+}
+
+TEST(SiteLandingOrder, GroupsGoByPriorityWithOffFieldLast) {
+  std::vector<SiteFeature> f(5);
+  for (auto& x : f) x.kind = FeatureKind::kLandingArea;
+  f[0].off_field = true;          // off-field, priority 1: still last
+  f[1].priority = 2;
+  f[2].kind = FeatureKind::kNoFly;  // not a landing area
+  f[4].priority = 2;                // ties share a group
+  const std::vector<std::vector<int>> groups = landingAreaGroups(f);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0], std::vector<int>({3}));
+  EXPECT_EQ(groups[1], std::vector<int>({1, 4}));
+  EXPECT_EQ(groups[2], std::vector<int>({0}));
+}

@@ -11,6 +11,7 @@
 #include "core/progress.h"
 #include "core/time.h"
 #include "core/units.h"
+#include "render/briefing_sheet.h"
 #include "studies/briefing.h"
 
 namespace dzbrief {
@@ -69,6 +70,7 @@ void printProgress(size_t done, size_t total, const BriefingCondition& c, const 
   progress(fmt::format("[{}/{}] {}: {}", done, total, c.name,
                        o.verified() ? fmt::format("verified, cost {:.3f}, flight {:.0f} s", o.plan.cost, o.plan.flight_time_s)
                                   : "NO SAFE PLAN: " + o.reason));
+  if (const std::string note = landingNote(o); !note.empty()) progress(fmt::format("  {}: {}", c.name, note));
   if (p.checks_disagree)
     std::fprintf(stderr, "dzbrief: internal error: %s: the two safety checks disagree. %s\n", c.name.c_str(),
                  o.reason.c_str());

@@ -9,6 +9,7 @@
 #include "core/units.h"
 #include "output/plan_files.h"
 #include "planner/landing_planner.h"
+#include "render/briefing_sheet.h"
 #include "studies/briefing.h"
 #include "studies/checked_plan.h"
 
@@ -41,6 +42,7 @@ void printOutcome(const PlanRequest& in, const PlanOutcome& o) {
                            in.site->name, p.cost, p.flight_time_s, radToDeg(p.max_bank_rad), o.search.iterations,
                            o.search.planning_time_s, in.settings.seed, methodName(in.settings.method))
                    .c_str());
+  if (const std::string note = landingNote(o); !note.empty()) std::fprintf(stderr, "dzbrief: %s\n", note.c_str());
 }
 
 /// The one wind of a plan: --winds/--forecast (one time), else the flags or the site's.

@@ -254,6 +254,13 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
             {"wind_source", windSourceSummary(wind, in.site->time_zone)}};
   s.update(searchSummary(in, o));
   s.update(inputsSummary(in));
+  json passed = json::array();
+  for (const auto& [name, why] : o.landing.passed_over) passed.push_back({{"name", name}, {"reason", why}});
+  s["landing_area"] = {{"name", o.landing.name},
+                       {"priority", o.landing.priority},
+                       {"off_field", o.landing.off_field},
+                       {"alternate", o.verified() && o.landing.alternate()},
+                       {"passed_over", passed}};
   if (o.verified()) {
     addPlanFigures(s, *in.site, o, independent);
   } else {

@@ -123,7 +123,7 @@ PlanOutcome planOnce(const PlanRequest& in) {
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
   checkOpening(site, ConstraintSet(site), in.start);  // the site's rules exactly, for the message
-  const ConstraintSet constraints(site, kSearchClearanceM);
+  const ConstraintSet constraints(site, kSearchClearanceM, in.landing_areas);
   FlightCheck check(constraints, sim);
 
   PlanOutcome out;

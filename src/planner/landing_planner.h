@@ -21,6 +21,18 @@ enum class PlanStatus {
 /// "ruled_out", "not_found", "rejected", "withheld" or "verified" (summary.json).
 const char* planStatusName(PlanStatus status);
 
+/// Which landing area a plan ends in, when the site has more than one rank
+/// of them (see landingAreaGroups), and why the better ones were passed over.
+struct LandingChoice {
+  std::vector<int> areas;  ///< positions in site.map.features; empty: every landing area (one rank)
+  std::string name;        ///< the areas' names, joined by " or "
+  int priority = 1;
+  bool off_field = false;
+  /// Each better rank tried first: its names, and why no safe plan reached it.
+  std::vector<std::pair<std::string, std::string>> passed_over;
+  bool alternate() const { return !passed_over.empty(); }
+};
+
 struct PlanOutcome {
   PlanStatus status = PlanStatus::kRuledOut;
   /// The one test of success: a plan is shown as safe only when this holds.
@@ -32,6 +44,7 @@ struct PlanOutcome {
   VerifiedPlan plan;
   size_t volumes_checked = 0;
   unsigned search_seed = 0;  ///< seed of the search whose plan this is (see settings.threads)
+  LandingChoice landing;
 };
 
 /// Independent searches per plan unless the user says otherwise.

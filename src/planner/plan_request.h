@@ -67,6 +67,9 @@ struct PlanRequest {
   SurfaceWindSpread surface_spread;  ///< gusts and a variable direction: checked, not flown
   FlightState start;                 ///< see setWind and setOpening
   PlannerSettings settings;
+  /// The landing areas the plan may end in (positions in site->map.features);
+  /// empty: every one. The studies set it to try the main area first.
+  std::vector<int> landing_areas;
 
   /// The site's defaults: its canopy, its wind, the opening its rule gives
   /// for that wind, and its planner section. Throws InputError naming the

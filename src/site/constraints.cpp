@@ -8,11 +8,14 @@
 
 namespace dzbrief {
 
-ConstraintSet::ConstraintSet(const Site& site, double clearance_m) : site_(site), clearance_m_(clearance_m) {
-  for (const auto& f : site.map.features) {
+ConstraintSet::ConstraintSet(const Site& site, double clearance_m, const std::vector<int>& goal_areas)
+    : site_(site), clearance_m_(clearance_m) {
+  const auto& features = site.map.features;
+  for (size_t i = 0; i < features.size(); ++i) {
+    const SiteFeature& f = features[i];
     if (f.kind == FeatureKind::kNoFly)
       volumes_.push_back({PrismVolume(f.area, f.band), &f});
-    else
+    else if (goal_areas.empty() || std::find(goal_areas.begin(), goal_areas.end(), static_cast<int>(i)) != goal_areas.end())
       landing_.push_back(&f);
   }
   buildGrid();

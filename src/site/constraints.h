@@ -16,7 +16,9 @@ class ConstraintSet {
   /// `clearance_m` is kept beyond every no-fly volume and added to the
   /// touchdown margin: a search keeps it so that a check that re-flies its
   /// plan slightly differently cannot find a graze (0: the site's rules exactly).
-  explicit ConstraintSet(const Site& site, double clearance_m = 0.0);
+  /// `goal_areas` (positions in site.map.features) are the landing areas a
+  /// flight may end in; empty: every one.
+  explicit ConstraintSet(const Site& site, double clearance_m = 0.0, const std::vector<int>& goal_areas = {});
 
   /// The no-fly feature the straight segment a-b touches (or comes within
   /// the clearance of), or nullptr.

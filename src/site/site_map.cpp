@@ -29,8 +29,8 @@ namespace dzbrief {
 
 namespace {
 
-const std::set<std::string> kKnownProperties = {"name",      "kind",   "floor_m", "ceiling_m", "floor_ft",
-                                                "ceiling_ft", "reason", "source",  "buffer_m",  "buffer_ft"};
+const std::set<std::string> kKnownProperties = {"name",     "kind",   "floor_m",  "ceiling_m", "floor_ft", "ceiling_ft",
+                                                "reason",   "source", "buffer_m", "buffer_ft", "priority", "off_field"};
 
 std::string fmt(double v) {
   std::ostringstream o;
@@ -370,7 +370,8 @@ class UnknownProperties {
                                  : first.others > 1  ? " (" + std::to_string(first.others) + " other features have it too)"
                                                      : "";
       local.warning("unknown property '" + field + "' is ignored" + others +
-                        "; known: name, kind, floor_m/_ft, ceiling_m/_ft, reason, source, buffer_m/_ft",
+                        "; known: name, kind, floor_m/_ft, ceiling_m/_ft, reason, source, buffer_m/_ft, priority, "
+                        "off_field",
                     first.index, first.name);
     }
   }
@@ -385,6 +386,37 @@ class UnknownProperties {
   std::map<std::string, First> seen_;
   std::vector<std::string> order_;
 };
+
+/// A landing area's place in the order of areas: `priority` (a whole number
+/// from 1, the main area) and `off_field` (true or false; KML gives text).
+void readLandingOrder(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) {
+  const int index = feature.index;
+  const std::string& name = feature.name;
+  const int p = f.GetFieldIndex("priority"), o = f.GetFieldIndex("off_field");
+  const bool has_priority = p >= 0 && f.IsFieldSetAndNotNull(p), has_off_field = o >= 0 && f.IsFieldSetAndNotNull(o);
+  if (feature.kind != FeatureKind::kLandingArea) {
+    if (has_priority || has_off_field) local.warning("\"priority\" and \"off_field\" are for landing areas; ignored", index, name);
+    return;
+  }
+  if (has_priority) {
+    const char* text = f.GetFieldAsString(p);
+    char* end = nullptr;
+    const long v = std::strtol(text, &end, 10);
+    if (end == text || *end != '\0' || v < 1 || v > 99)
+      local.error(std::string("\"priority\" must be a whole number from 1 (the main area) to 99, not \"") + text + "\"",
+                  index, name);
+    else
+      feature.priority = static_cast<int>(v);
+  }
+  if (has_off_field) {
+    std::string text = f.GetFieldAsString(o);  // GeoJSON booleans read as 1/0, KML's as text
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (text == "1" || text == "true" || text == "yes")
+      feature.off_field = true;
+    else if (!(text == "0" || text == "false" || text == "no"))
+      local.error("\"off_field\" must be true or false, not \"" + text + "\"", index, name);
+  }
+}
 
 /// name, kind, reason, source, the band and the buffer.
 void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) {
@@ -423,6 +455,7 @@ void readProperties(OGRFeature& f, SiteFeature& feature, DiagnosticList& local) 
   }
   double buffer = 0;
   if (heightBound(f, "buffer", buffer, local, index, name)) feature.buffer_m = buffer;
+  readLandingOrder(f, feature, local);
 }
 
 /// A geometry type as GeoJSON and KML spell it ("LineString"; OGR says "Line String").
@@ -634,6 +667,16 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
     local.error(std::string(ds->GetDriverName()) == "GeoJSON" ? "the FeatureCollection has no features" : "the map has no features");
   diags.append(local);
   return map;
+}
+
+std::vector<std::vector<int>> landingAreaGroups(const std::vector<SiteFeature>& features) {
+  std::map<std::pair<bool, int>, std::vector<int>> ordered;  // (off field, priority) -> indices
+  for (size_t i = 0; i < features.size(); ++i)
+    if (features[i].kind == FeatureKind::kLandingArea)
+      ordered[{features[i].off_field, features[i].priority}].push_back(static_cast<int>(i));
+  std::vector<std::vector<int>> groups;
+  for (auto& [rank, indices] : ordered) groups.push_back(std::move(indices));
+  return groups;
 }
 
 std::string geoJsonInRfc7946Orientation(const std::string& path) {

@@ -1,6 +1,6 @@
 #pragma once
-// A site map: a GeoJSON FeatureCollection in WGS84 lon/lat, read with GDAL and
-// projected into the site's local frame. The properties are the site format
+// A site map: a GeoJSON FeatureCollection, a KML/KMZ file or a GeoPackage in
+// WGS84 lon/lat, read with GDAL and projected into the site's local frame. The properties are the site format
 // (see sites/README.md).
 
 #include <string>
@@ -30,9 +30,17 @@ struct SiteFeature {
   /// A LineString or Point widened by its buffer: `drawn` is then the
   /// corridor, and `area` adds only the edge deviation.
   bool buffered = false;
+  /// Landing areas in the order the planner tries them: 1 the main area,
+  /// then alternates; off-field areas come after every other.
+  int priority = 1;
+  bool off_field = false;
   Area drawn;           ///< the polygon as mapped (a line's or point's corridor)
   Area area;            ///< the polygon used for planning (drawn + buffer)
 };
+
+/// The landing areas' indices in `features`, grouped in the order a plan
+/// tries them: by priority, off-field areas last.
+std::vector<std::vector<int>> landingAreaGroups(const std::vector<SiteFeature>& features);
 
 /// Map edges are split in longitude/latitude until each projected piece is within this of the true edge.
 constexpr double kEdgeToleranceM = 0.01;

@@ -19,8 +19,12 @@ struct CheckedPlan {
   bool checks_disagree = false;
 };
 
-/// planLandingWithRetries (attempts seeds), then the independent check.
-/// `request.settings.seed` is left at the seed used.
+/// planLandingWithRetries (attempts seeds), then the independent check, to
+/// the site's main landing areas; when no plan to them passes both checks,
+/// to each rank of alternates in turn (off-field areas last). The first
+/// verified plan is returned with outcome.landing saying which areas it uses
+/// and why the better ones were out of reach; with none, the main areas'
+/// outcome. `request.settings.seed` is left at the seed used.
 CheckedPlan planAndCheck(PlanRequest& request, unsigned attempts = 1);
 /// Puts an outcome of the planner through the independent check (as planAndCheck).
 CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome);
