@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libbenchmark-dev nlohmann-json3-dev
   libhowardhinnant-date-dev tzdata libfmt-dev libcurl4-openssl-dev libcli11-dev
   clang libclang-rt-14-dev
+  python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do

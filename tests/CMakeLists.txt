@@ -19,3 +19,14 @@ foreach(entry IN LISTS test_modules)
   add_dependencies(test_${module} dzbrief)
   gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The site schema (sites/site.schema.json) against every shipped site and the
+# listed expected failures, with Debian's python3-jsonschema; `dzbrief site
+# check` must agree on each file.
+file(GLOB schema_valid_sites ${PROJECT_SOURCE_DIR}/sites/*.json ${PROJECT_SOURCE_DIR}/tests/data/maps/*.json)
+list(FILTER schema_valid_sites EXCLUDE REGEX "site\\.schema\\.json$")
+file(GLOB schema_invalid_sites ${PROJECT_SOURCE_DIR}/tests/data/sites-invalid/*.json)
+add_test(NAME SiteSchema.ShippedSitesValidateAndTheReaderAgrees
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validate_sites.py --dzbrief $<TARGET_FILE:dzbrief>
+                 ${PROJECT_SOURCE_DIR}/sites/site.schema.json ${schema_valid_sites} --expect-invalid ${schema_invalid_sites}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

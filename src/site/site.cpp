@@ -99,6 +99,7 @@ size_t Site::noFlyCount() const {
 namespace {
 
 void readIdentity(JsonObject& root, const std::string& path, Site& site, DiagnosticList& diags) {
+  root.string("$schema");  // for editors (sites/site.schema.json); dzbrief checks the file itself
   if (auto v = root.string("name", true)) {
     site.name = *v;
     if (v->empty()) diags.error("\"name\" must not be empty");
