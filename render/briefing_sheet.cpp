@@ -385,15 +385,16 @@ void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
 }
 
-/// The red note over the map when the plan does not go to the main landing
-/// area: which area it uses, and why each better one was out of reach.
-/// Where the note goes (empty when there is none): kept clear of labels, drawn over the track.
+/// Where the landing note goes (empty when there is none): kept clear of
+/// labels, drawn over the track.
 PageBox landingNoteBox(cairo_t* cr, const MapFrame& f, const std::string& note) {
   if (note.empty()) return {0, 0, 0, 0};
   const double x = f.x + 14 + kWindBoxW + 14, w = f.w - (kWindBoxW + 14) - 14 - 130;
   return {x, f.y + 14, w, measureText(cr, note, 15, true, w - 20) + 16};
 }
 
+/// The red note over the map when the plan does not go to the main landing
+/// area: which area it uses, and why each better one was out of reach.
 void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
   if (note.empty()) return;
   drawOverlayBox(cr, box.x, box.y, box.w, box.h);

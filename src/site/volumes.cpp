@@ -138,16 +138,21 @@ bool Area::intersects(const Point2& a, const Point2& b) const {
   // otherwise it lies wholly outside or wholly inside one hole.
   if (containsPoint(a) || containsPoint(b)) return true;
   Segment2 s(a, b);
-  auto crosses = [&](const Edge& e) { return boxesOverlap(box, e.box) && CGAL::do_intersect(s, Segment2(e.a, e.b)); };
-  if (grid_.cols > 0) {  // only the edges whose cells the segment's box covers
+  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::do_intersect(s, Segment2(e.a, e.b)); });
+}
+
+template <class Test>
+bool Area::anyEdgeIn(const CGAL::Bbox_2& box, const Test& test) const {
+  auto tested = [&](const Edge& e) { return boxesOverlap(box, e.box) && test(e); };
+  if (grid_.cols > 0) {  // only the edges whose cells the box covers
     for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
       for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
         for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])
-          if (crosses(edges_[i])) return true;
+          if (tested(edges_[i])) return true;
     return false;
   }
   for (const auto& e : edges_)
-    if (crosses(e)) return true;
+    if (tested(e)) return true;
   return false;
 }
 
@@ -161,19 +166,7 @@ bool Area::withinDistance(const Point2& a, const Point2& b, double clearance_m) 
   // Outside (or in a hole): near only if some edge is nearer than the clearance.
   const Segment2 s(a, b);
   const double limit = clearance_m * clearance_m;
-  auto near = [&](const Edge& e) {
-    return boxesOverlap(box, e.box) && CGAL::squared_distance(s, Segment2(e.a, e.b)) < limit;
-  };
-  if (grid_.cols > 0) {
-    for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
-      for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
-        for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])
-          if (near(edges_[i])) return true;
-    return false;
-  }
-  for (const auto& e : edges_)
-    if (near(e)) return true;
-  return false;
+  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::squared_distance(s, Segment2(e.a, e.b)) < limit; });
 }
 
 double Area::area_m2() const {

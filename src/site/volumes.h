@@ -72,6 +72,9 @@ class Area {
   };
   static constexpr size_t kGridFromEdges = 64;
   void buildGrid();
+  /// Does `test` hold for some edge whose box overlaps `box`? Uses the grid when there is one.
+  template <class Test>
+  bool anyEdgeIn(const CGAL::Bbox_2& box, const Test& test) const;
   bool containsPoint(const Point2& p) const;
   bool containsPointExactly(const Point2& p) const;
 
