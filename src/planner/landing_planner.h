@@ -24,7 +24,6 @@ const char* planStatusName(PlanStatus status);
 /// Which landing area a plan ends in, when the site has more than one rank
 /// of them (see landingAreaGroups), and why the better ones were passed over.
 struct LandingChoice {
-  std::vector<int> areas;  ///< positions in site.map.features; empty: every landing area (one rank)
   std::string name;        ///< the areas' names, joined by " or "
   int priority = 1;
   bool off_field = false;

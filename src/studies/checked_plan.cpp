@@ -30,7 +30,6 @@ namespace {
 
 LandingChoice choiceOf(const Site& site, const std::vector<int>& areas) {
   LandingChoice c;
-  c.areas = areas;
   for (int i : areas) {
     const SiteFeature& f = site.map.features[static_cast<size_t>(i)];
     c.name += (c.name.empty() ? "" : " or ") + f.name;
