@@ -2,7 +2,7 @@
 # cmake/DzbriefModule.cmake: an include of a module not listed in DEPENDS
 # does not compile):
 #
-#   core -> canopy -> site, weather -> planner, verify, flysight
+#   core -> canopy -> pattern, site, weather -> planner, verify, flysight
 #        -> output, render -> studies -> cli
 include(DzbriefModule)
 
@@ -14,6 +14,11 @@ target_compile_definitions(dzbrief_core PUBLIC DZBRIEF_VERSION="${PROJECT_VERSIO
 dzbrief_module(canopy DIR ${CMAKE_CURRENT_SOURCE_DIR}/canopy
   SOURCES canopy/wind.cpp canopy/canopy_model.cpp canopy/flight.cpp
   DEPENDS core)
+
+# A flown trajectory in a pilot's terms (turns and legs), for sheets and files.
+dzbrief_module(pattern DIR ${CMAKE_CURRENT_SOURCE_DIR}/pattern
+  SOURCES pattern/pattern.cpp
+  DEPENDS canopy core)
 
 dzbrief_module(site DIR ${CMAKE_CURRENT_SOURCE_DIR}/site
   SOURCES site/volumes.cpp site/geo_frame.cpp site/site_map.cpp site/buffer.cpp site/site.cpp site/constraints.cpp
@@ -27,7 +32,7 @@ dzbrief_module(weather DIR ${CMAKE_CURRENT_SOURCE_DIR}/weather
 
 dzbrief_module(planner DIR ${CMAKE_CURRENT_SOURCE_DIR}/planner
   SOURCES planner/flight_check.cpp planner/plan_request.cpp planner/sst_planner.cpp planner/verifier.cpp planner/smoother.cpp
-          planner/gates.cpp planner/landing_planner.cpp
+          planner/gates.cpp planner/landing_planner.cpp planner/holding_area.cpp
   DEPENDS site canopy core
   LIBS ${OMPL_LIBRARIES} Eigen3::Eigen Threads::Threads)
 target_include_directories(dzbrief_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
@@ -45,24 +50,24 @@ dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
 
 dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
   SOURCES output/plan_files.cpp
-  DEPENDS planner verify weather core)
+  DEPENDS pattern planner verify weather core)
 
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
           ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
           ${PROJECT_SOURCE_DIR}/render/charts.cpp
-  DEPENDS planner verify weather site core
+  DEPENDS pattern planner verify weather site core
   LIBS PkgConfig::PANGOCAIRO)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
           studies/map_scaling.cpp
-  DEPENDS render output flysight planner verify weather site core)
+  DEPENDS render output flysight pattern planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
   SOURCES cli/args.cpp cli/command_line.cpp cli/request_flags.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
           cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
-  DEPENDS studies render output flysight planner verify weather site core
+  DEPENDS studies render output flysight pattern planner verify weather site core
   LIBS CLI11::CLI11)
 
 add_executable(dzbrief cli/main.cpp)

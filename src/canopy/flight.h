@@ -25,6 +25,18 @@ struct FinalApproachRules {
   /// always straight into the wind, as in the paper. Otherwise the final is
   /// flown on the allowed direction closest to into-wind.
   std::vector<double> landing_headings_rad;
+  /// Below this height the bank may not exceed low_bank_limit_rad, so that
+  /// no plan makes a steep turn near the ground (0: no such rule).
+  double low_bank_height_m = 0.0;
+  double low_bank_limit_rad = 0.0;
+  /// At the hand-over the heading must be within this of the final heading,
+  /// so that the law never needs a big turn low (pi: no such rule).
+  double handover_heading_tolerance_rad = 3.141592653589793;
+
+  /// The largest bank allowed at height h (the canopy's own limit aside).
+  double bankLimitAt(double h) const {
+    return low_bank_height_m > 0.0 && h < low_bank_height_m ? low_bank_limit_rad : 3.141592653589793;
+  }
 
   /// The heading of the final approach for a surface wind, radians in (-pi, pi].
   double finalHeading(const WindVector& surface) const;

@@ -15,6 +15,11 @@ std::string at(const FlightSample& s) {
   return buf;
 }
 Point3 point(const FlightSample& s) { return {s.state.north, s.state.east, s.state.h}; }
+
+// A search (a ConstraintSet with a clearance) also keeps this far inside the
+// angular rules below, for the same reason as its clearance: the independent
+// check re-flies the plan with its own integrator.
+constexpr double kSearchAngleMarginRad = 0.5 * 3.141592653589793 / 180.0;
 }  // namespace
 
 FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const FlightSample& to,
@@ -22,12 +27,21 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
   if (where) *where = &to;
   const double max_bank = sim_.canopy().maxBank() + 1e-9;
   if (!(std::abs(to.bank) <= max_bank) || !(std::abs(from.bank) <= max_bank)) return Rule::kBank;
+  const FinalApproachRules& rules = sim_.rules();
+  const double angle_margin = constraints_.clearance() > 0.0 ? kSearchAngleMarginRad : 0.0;
+  for (const FlightSample* s : {&from, &to})
+    if (std::abs(s->bank) > rules.bankLimitAt(s->state.h) - angle_margin + 1e-9) {
+      if (where) *where = s;
+      return Rule::kLowBank;
+    }
   if (!constraints_.insideWorkspace(point(to))) return Rule::kWorkspace;
   if (const SiteFeature* f = constraints_.volumeHit(point(from), point(to))) {
     if (volume) *volume = f;
     return Rule::kVolume;
   }
-  const FinalApproachRules& rules = sim_.rules();
+  if (to.final_approach && !from.final_approach &&
+      std::abs(wrapPi(sim_.finalHeading() - to.state.heading)) > rules.handover_heading_tolerance_rad - angle_margin + 1e-12)
+    return Rule::kHandoverHeading;
   for (const FlightSample* s : {&from, &to}) {
     if (s->state.h >= rules.final_m) continue;
     if (where) *where = s;
@@ -49,6 +63,13 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
       return {};
     case Rule::kBank:
       return "bank exceeds the canopy limit" + at(*where);
+    case Rule::kLowBank:
+      return "banks more than the site's " + std::to_string(std::lround(radToDeg(sim_.rules().low_bank_limit_rad))) +
+             " deg below " + std::to_string(std::lround(metresToFeet(sim_.rules().low_bank_height_m))) + " ft" + at(*where);
+    case Rule::kHandoverHeading:
+      return "reaches the hand-over more than " +
+             std::to_string(std::lround(radToDeg(sim_.rules().handover_heading_tolerance_rad))) +
+             " deg off the final heading" + at(*where);
     case Rule::kWorkspace:
       return "leaves the workspace" + at(*where);
     case Rule::kVolume:

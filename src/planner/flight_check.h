@@ -22,7 +22,7 @@ class FlightCheck {
   const ConstraintSet& constraints() const { return constraints_; }
 
  private:
-  enum class Rule { kNone, kBank, kWorkspace, kVolume, kFinalBank, kFinalHeading, kOutsideLanding };
+  enum class Rule { kNone, kBank, kLowBank, kWorkspace, kVolume, kHandoverHeading, kFinalBank, kFinalHeading, kOutsideLanding };
   /// The first rule the chunk breaks, and the sample it breaks it at.
   Rule firstBroken(const FlightSample& from, const FlightSample& to, const FlightSample** where = nullptr,
                    const SiteFeature** volume = nullptr) const;

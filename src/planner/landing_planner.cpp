@@ -110,13 +110,6 @@ void checkOpening(const Site& site, const ConstraintSet& constraints, const Flig
                                            s.h, site.final_approach.handover_m));
 }
 
-// Kept beyond every no-fly volume and inside the touchdown margin. The
-// independent check re-flies a plan with its own integrator (agreeing within
-// 0.5 m) and grows volumes by its chord bound (centimetres at the plan's
-// rows): without this, a least-effort plan that grazes a limit exactly is
-// accepted here and refused there.
-constexpr double kSearchClearanceM = 1.0;
-
 PlanOutcome planOnce(const PlanRequest& in) {
   const auto t_start = std::chrono::steady_clock::now();
   const Site& site = *in.site;

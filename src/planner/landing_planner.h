@@ -46,6 +46,14 @@ struct PlanOutcome {
   LandingChoice landing;
 };
 
+/// The search's clearance (see ConstraintSet), kept beyond every no-fly
+/// volume and inside the touchdown margin. The independent check re-flies a
+/// plan with its own integrator (agreeing within
+/// 0.5 m) and grows volumes by its chord bound (centimetres at the plan's
+/// rows): without this, a least-effort plan that grazes a limit exactly is
+/// accepted here and refused there.
+constexpr double kSearchClearanceM = 1.0;
+
 /// Independent searches per plan unless the user says otherwise.
 constexpr unsigned kDefaultSearches = 2;
 

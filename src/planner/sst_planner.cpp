@@ -124,18 +124,32 @@ class FlightStateSpace : public ob::RealVectorStateSpace {
   unsigned seed_;
 };
 
+// Samples a bank uniformly within what the rules allow where a motion from
+// the state can end: the canopy's limit, or the site's low-turn limit for a
+// motion that may descend below its height (OMPL's default sampler would
+// ignore the state; SST's directed sampler passes it to these overloads).
 class BankSampler : public oc::ControlSampler {
  public:
-  BankSampler(const oc::ControlSpace* space, double max_bank, unsigned seed)
-      : ControlSampler(space), max_bank_(max_bank) {
+  BankSampler(const oc::ControlSpace* space, double max_bank, const FinalApproachRules& rules, double lookahead_m,
+              unsigned seed)
+      : ControlSampler(space), max_bank_(max_bank), rules_(rules), lookahead_m_(lookahead_m) {
     rng_.setLocalSeed(streamSeed(seed, 2));
   }
-  void sample(oc::Control* control) override {
-    control->as<oc::RealVectorControlSpace::ControlType>()->values[0] = rng_.uniformReal(-max_bank_, max_bank_);
+  void sample(oc::Control* control) override { set(control, max_bank_); }
+  void sample(oc::Control* control, const ob::State* state) override {
+    set(control, std::min(max_bank_, rules_.bankLimitAt(values(state)[kH] - lookahead_m_)));
+  }
+  void sampleNext(oc::Control* control, const oc::Control* /*previous*/, const ob::State* state) override {
+    sample(control, state);
   }
 
  private:
+  void set(oc::Control* control, double limit) {
+    control->as<oc::RealVectorControlSpace::ControlType>()->values[0] = rng_.uniformReal(-limit, limit);
+  }
   double max_bank_;
+  FinalApproachRules rules_;
+  double lookahead_m_;
 };
 
 // Flies one propagation step with the simulator and raises the violation flag
@@ -431,8 +445,11 @@ SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const Fli
   controls->setBounds(cb);
   const double max_bank = in.canopy.max_bank_rad;
   const unsigned seed = cfg.seed;
-  controls->setControlSamplerAllocator(
-      [max_bank, seed](const oc::ControlSpace* cs) { return std::make_shared<BankSampler>(cs, max_bank, seed); });
+  const FinalApproachRules rules = sim.rules();
+  const double lookahead_m = cfg.max_steps * cfg.step_s * sim.canopy().sinkRate(max_bank);
+  controls->setControlSamplerAllocator([max_bank, rules, lookahead_m, seed](const oc::ControlSpace* cs) {
+    return std::make_shared<BankSampler>(cs, max_bank, rules, lookahead_m, seed);
+  });
 
   auto si = std::make_shared<oc::SpaceInformation>(space, controls);
   si->setStateValidityChecker(std::make_shared<NoViolation>(si));

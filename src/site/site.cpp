@@ -184,6 +184,30 @@ void readFinalApproach(JsonObject& f, FinalApproachRules& r, LandingRules& rules
     diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
 }
 
+/// The "pattern" section: the decision height and the rules that keep turns
+/// high (both verifiers enforce them; the simulator only reads them).
+void readPattern(JsonObject& p, Site& site, DiagnosticList& diags) {
+  FinalApproachRules& r = site.final_approach;
+  if (auto v = p.length("decision_height")) site.decision_height_m = *v;
+  const auto below = p.length("max_bank_below");
+  const auto limit = p.number("max_bank_below_deg");
+  if (below.has_value() != limit.has_value())
+    diags.error("\"pattern\": give \"max_bank_below_ft\" (or _m) and \"max_bank_below_deg\" together, e.g. 1000 ft and 15");
+  if (below && limit) {
+    r.low_bank_height_m = *below;
+    r.low_bank_limit_rad = degToRad(*limit);
+    if (!(*below > 0.0)) diags.error("\"pattern.max_bank_below\" must be above the ground");
+    if (!(*limit > 0.0 && *limit <= 60.0)) diags.error("\"pattern.max_bank_below_deg\" must be from 0 to 60 degrees");
+  }
+  if (auto v = p.number("handover_heading_tolerance_deg")) {
+    r.handover_heading_tolerance_rad = degToRad(*v);
+    if (!(*v > 0.0 && *v <= 180.0))
+      diags.error("\"pattern.handover_heading_tolerance_deg\" must be from 0 to 180 degrees");
+  }
+  p.rejectUnknownKeys();
+  if (!(site.decision_height_m > 0.0)) diags.error("\"pattern.decision_height\" must be above the ground");
+}
+
 /// "alternate", "time_zone" and "max_variable_wind".
 void readBriefingKeys(JsonObject& root, Site& site, DiagnosticList& diags) {
   if (auto v = root.string("alternate")) {
@@ -214,6 +238,7 @@ void readSections(JsonObject& root, Site& site, DiagnosticList& diags) {
     if (auto v = readWindObject(*w, diags)) site.wind = WindProfile(*v);
   if (auto w = root.object("workspace")) readWorkspace(*w, site.workspace, diags);
   if (auto f = root.object("final_approach")) readFinalApproach(*f, site.final_approach, site.landing_rules, diags);
+  if (auto p = root.object("pattern")) readPattern(*p, site, diags);
   if (auto p = root.object("planner")) site.planner_section = p->asJson();  // the planner reads it
   readBriefingKeys(root, site, diags);
   root.rejectUnknownKeys();

@@ -62,6 +62,9 @@ struct Site {
   WindProfile wind;
   FinalApproachRules final_approach;
   LandingRules landing_rules;
+  /// The pattern-entry (decision) height: the sheet marks where the plan
+  /// passes it and the holding area there (the "pattern" section).
+  double decision_height_m = 304.8;  // 1000 ft
   Workspace workspace;
   /// The site file's "planner" section as written (null: none); the
   /// planner reads it (see planner/plan_request.h).

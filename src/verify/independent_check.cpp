@@ -162,7 +162,19 @@ class Checker {
     if (crosswind_ms_ > policy.max_crosswind_ms + 1e-9 || tailwind_)
       note(SafetyRule::kCrosswind, rows.front(),
            fmt::format("{:.1f} kt across the final{}", crosswind_ms_ * 3600 / 1852, tailwind_ ? ", and a tailwind" : ""));
+    bool handed_over = false;
     for (const TrackRow& p : rows) {
+      if (r.low_bank_height_m > 0 && p.h < r.low_bank_height_m && std::abs(p.bank) > r.low_bank_limit_rad + 1e-9)
+        note(SafetyRule::kLowBank, p, fmt::format("{:.1f} deg below {:.0f} ft, limit {:.0f} deg", std::abs(p.bank) * 180 / kPiHere,
+                                                  r.low_bank_height_m / 0.3048, r.low_bank_limit_rad * 180 / kPiHere));
+      // The first row at or below the hand-over height: where the law takes over.
+      if (!handed_over && p.h <= r.handover_m + 1e-6 && &p != &rows.front()) {
+        handed_over = true;
+        const double off = std::abs(wrap(p.heading - final_heading_));
+        if (off > r.handover_heading_tolerance_rad + 1e-9)
+          note(SafetyRule::kHandoverHeading, p, fmt::format("{:.1f} deg off the final heading, limit {:.0f} deg",
+                                                            off * 180 / kPiHere, r.handover_heading_tolerance_rad * 180 / kPiHere));
+      }
       if (std::abs(p.bank) > canopy_.max_bank_rad + 1e-9)
         note(SafetyRule::kBankLimit, p, fmt::format("{:.1f} deg, limit {:.0f} deg", std::abs(p.bank) * 180 / kPiHere,
                                                     canopy_.max_bank_rad * 180 / kPiHere));
@@ -281,6 +293,8 @@ const char* safetyRuleName(SafetyRule rule) {
   switch (rule) {
     case SafetyRule::kModel: return "model";
     case SafetyRule::kBankLimit: return "bank_limit";
+    case SafetyRule::kLowBank: return "low_bank";
+    case SafetyRule::kHandoverHeading: return "handover_heading";
     case SafetyRule::kWorkspace: return "workspace";
     case SafetyRule::kVolume: return "volume";
     case SafetyRule::kFinalHeading: return "final_heading";
@@ -297,6 +311,8 @@ std::string SafetyViolation::describe() const {
   static const std::map<SafetyRule, const char*> what = {
       {SafetyRule::kModel, "the track does not follow the canopy model"},
       {SafetyRule::kBankLimit, "bank above the canopy's limit"},
+      {SafetyRule::kLowBank, "banked more than the site allows low down"},
+      {SafetyRule::kHandoverHeading, "too far off the final heading at the hand-over"},
       {SafetyRule::kWorkspace, "outside the workspace"},
       {SafetyRule::kVolume, "inside no-fly volume"},
       {SafetyRule::kFinalHeading, "off the final heading below the final height"},

@@ -32,6 +32,8 @@ struct TrackRow {
 enum class SafetyRule {
   kModel,         ///< the track does not follow the canopy model with its own bank
   kBankLimit,     ///< |bank| above the canopy's limit
+  kLowBank,       ///< |bank| above the site's limit below its low-turn height
+  kHandoverHeading,  ///< off the final heading by more than the site allows when the law takes over
   kWorkspace,     ///< outside the site's box or ceiling
   kVolume,        ///< inside a no-fly volume
   kFinalHeading,  ///< below the final height, off the final heading by more than the tolerance
@@ -41,7 +43,7 @@ enum class SafetyRule {
   kCrosswind,     ///< the surface wind crosses the final by more than the site's limit, or is a tailwind
   kMalformed,     ///< too few rows, time not increasing, non-finite values
 };
-/// "model", "bank_limit", "workspace", "volume", "final_heading", "final_bank",
+/// "model", "bank_limit", "low_bank", "handover_heading", "workspace", "volume", "final_heading", "final_bank",
 /// "no_touchdown", "touchdown", "crosswind", "malformed".
 const char* safetyRuleName(SafetyRule rule);
 
