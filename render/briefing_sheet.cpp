@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "core/time.h"
 #include "core/units.h"
+#include "pattern/pattern.h"
 #include "render/canvas.h"
 #include "render/plot.h"
 #include "render/site_layer.h"
@@ -34,9 +36,19 @@ Rgb altitudeColour(double fraction) {
           stops[i].b + (stops[i + 1].b - stops[i].b) * u};
 }
 
+/// The main map: the pattern and the landing areas it may use, with a
+/// margin, at no less than kMinMapSpanM across; without a plan, the whole
+/// site. A long runway or road then no longer shrinks the pattern.
+constexpr double kMinMapSpanM = 600.0;
+
 MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
   double ext[4];
-  siteExtent(*in.site, ext);
+  if (!o.verified()) {
+    siteExtent(*in.site, ext);
+  } else {
+    ext[0] = ext[2] = std::numeric_limits<double>::infinity();
+    ext[1] = ext[3] = -std::numeric_limits<double>::infinity();
+  }
   auto include = [&](double n, double e) {
     ext[0] = std::min(ext[0], n);
     ext[1] = std::max(ext[1], n);
@@ -44,15 +56,41 @@ MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
     ext[3] = std::max(ext[3], e);
   };
   include(in.start.north, in.start.east);
-  if (o.verified())
+  if (o.verified()) {
     for (const auto& s : o.plan.samples) include(s.state.north, s.state.east);
-  return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
+    const auto& features = in.site->map.features;
+    for (size_t i = 0; i < features.size(); ++i) {
+      const bool used = in.landing_areas.empty() ? features[i].kind == FeatureKind::kLandingArea
+                                                 : std::count(in.landing_areas.begin(), in.landing_areas.end(), int(i)) > 0;
+      if (!used) continue;
+      const CGAL::Bbox_2& b = features[i].drawn.bbox();
+      include(b.ymin(), b.xmin());
+      include(b.ymax(), b.xmax());
+    }
+    for (double* lo_hi : {ext, ext + 2}) {
+      const double grow = std::max(0.0, kMinMapSpanM - (lo_hi[1] - lo_hi[0])) / 2 + 0.04 * (lo_hi[1] - lo_hi[0]);
+      lo_hi[0] -= grow;
+      lo_hi[1] += grow;
+    }
+  }
+  if (!o.verified()) return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
+  // The pattern fits inside the corners' furniture (wind box, legend, inset):
+  // fitted to a rectangle inset from the map, then widened back about the
+  // same centre and scale.
+  constexpr double kInsetX = 220, kInsetY = 140;
+  MapFrame f = MapFrame::fit(kMapX + kInsetX, kMapY + kInsetY, kMapW - 2 * kInsetX, kMapH - 2 * kInsetY, ext[0], ext[1],
+                             ext[2], ext[3]);
+  f.x = kMapX;
+  f.y = kMapY;
+  f.w = kMapW;
+  f.h = kMapH;
+  return f;
 }
 
 // A boxed label beside a map point: right, left, above or below it, or a
 // little further away, wherever it hides the least.
 void label(cairo_t* cr, double x, double y, const std::string& text, LabelPlacer& placer, double size = 14) {
-  const double w = text.size() * size * 0.6 + 10, h = size * 1.5, gap = 12;
+  const double w = textWidth(cr, text, size, true) + 10, h = size * 1.5, gap = 12;
   std::vector<PageBox> candidates;
   for (double shift : {0.0, 1.2, -1.2, 2.4, -2.4}) {
     const double dy = shift * h;
@@ -155,34 +193,51 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
   }
 }
 
-void drawLegend(cairo_t* cr, const MapFrame& f, double top_h) {
-  double w = 300, h = 176, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
+constexpr double kLegendW = 300, kLegendH = 204;
+
+void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h) {
+  const double w = kLegendW, h = kLegendH, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
   drawOverlayBox(cr, x, y, w, h);
+  const std::string holding = "Holding area at " + format("%.0f ft", metresToFeet(decision_h));
   struct Item {
     Rgb c;
-    const char* text;
-  } items[] = {{kLandingColour, "Landing area"},
-               {kGroundVolumeColour, "No fly from the ground"},
-               {kAloftVolumeColour, "No fly above its floor"}};
-  for (int i = 0; i < 3; ++i) {
-    setColour(cr, items[i].c, 0.6);
+    double alpha;
+    std::string text;
+  } items[] = {{kLandingColour, 0.6, "Landing area"},
+               {kGroundVolumeColour, 0.6, "No fly from the ground"},
+               {kAloftVolumeColour, 0.6, "No fly above its floor"},
+               {{0.10, 0.45, 0.85}, 0.3, holding}};
+  for (int i = 0; i < 4; ++i) {
+    setColour(cr, items[i].c, items[i].alpha);
     cairo_rectangle(cr, x + 12, y + 12 + i * 28, 28, 18);
     cairo_fill(cr);
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, x + 50, y + 12 + i * 28, items[i].text, 14);
   }
-  drawText(cr, x + 12, y + 98, "Track, by height:", 14);
+  drawText(cr, x + 12, y + 126, "Track, by height:", 14);
   for (int i = 0; i < 240; ++i) {
     setColour(cr, altitudeColour(1.0 - i / 240.0));
-    cairo_rectangle(cr, x + 12 + i, y + 122, 1.2, 14);
+    cairo_rectangle(cr, x + 12 + i, y + 150, 1.2, 14);
     cairo_fill(cr);
   }
   setColour(cr, {0.1, 0.1, 0.1});
-  drawText(cr, x + 12, y + 140, format("%.0f ft", metresToFeet(top_h)), 13);
-  drawText(cr, x + 252, y + 140, "0 ft", 13, false, Align::kRight);
+  drawText(cr, x + 12, y + 168, format("%.0f ft", metresToFeet(top_h)), 13);
+  drawText(cr, x + 252, y + 168, "0 ft", 13, false, Align::kRight);
 }
 
-void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& f, LabelPlacer& placer) {
+/// The holding area: its cells, filled, under the track.
+void drawHoldingArea(cairo_t* cr, const HoldingArea& area, const MapFrame& f) {
+  if (!area.found || area.cells.empty()) return;
+  const double half = area.cell_m / 2 * f.px_per_m;
+  cairo_save(cr);
+  cairo_set_source_rgba(cr, 0.10, 0.45, 0.85, 0.22);
+  for (const auto& [n, e] : area.cells) cairo_rectangle(cr, f.px(e) - half, f.py(n) - half, 2 * half, 2 * half);
+  cairo_fill(cr);
+  cairo_restore(cr);
+}
+
+void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const PatternDescription& pattern,
+               double decision_h, const MapFrame& f, LabelPlacer& placer) {
   const auto& s = o.plan.samples;
   const FinalApproachRules& rules = in.site->final_approach;
   // Halo under the final approach, then a white casing, then the coloured track.
@@ -211,14 +266,6 @@ void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
     cairo_line_to(cr, f.px(s[i].state.east), f.py(s[i].state.north));
     cairo_stroke(cr);
   }
-  // Turn points: where the pilot's bank changes by more than 5 degrees.
-  setColour(cr, {0.1, 0.1, 0.1});
-  for (size_t i = 1; i < s.size(); ++i)
-    if (!s[i].final_approach && std::abs(s[i].bank - s[i - 1].bank) > degToRad(5)) {
-      cairo_new_path(cr);
-      cairo_arc(cr, f.px(s[i].state.east), f.py(s[i].state.north), 4.5, 0, 2 * kPi);
-      cairo_fill(cr);
-    }
   // Altitude marks: opening, every 1000 ft, hand-over, final, touchdown.
   struct Mark {
     const FlightSample* at;
@@ -241,12 +288,19 @@ void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
       break;
     }
   marks.push_back({&s.front(), "OPEN " + altitudeText(s.front().state.h), {0.22, 0.12, 0.50}});
-  for (double ft = 1000; feetToMetres(ft) < top - 60; ft += 1000)
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i - 1].state.h > decision_h && s[i].state.h <= decision_h) {
+      marks.push_back({&s[i], "DECISION " + altitudeText(decision_h), {0.10, 0.45, 0.85}});
+      break;
+    }
+  for (double ft = 1000; feetToMetres(ft) < top - 60; ft += 1000) {
+    if (std::abs(feetToMetres(ft) - decision_h) < 30) continue;  // the decision mark says it
     for (size_t i = 1; i < s.size(); ++i)
       if (s[i - 1].state.h > feetToMetres(ft) && s[i].state.h <= feetToMetres(ft)) {
         marks.push_back({&s[i], altitudeText(feetToMetres(ft)), altitudeColour(feetToMetres(ft) / top)});
         break;
       }
+  }
   // Labels keep off the track, the marks and each other; the most important first.
   for (size_t i = 0; i < s.size(); i += 3) placer.avoid(f.px(s[i].state.east), f.py(s[i].state.north));
   for (const Mark& m : marks) placer.occupy({f.px(m.at->state.east) - 9, f.py(m.at->state.north) - 9, 18, 18});
@@ -259,6 +313,20 @@ void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_set_line_width(cr, 2);
     cairo_stroke(cr);
+  }
+  // Each turn's start: a numbered disc, the number of its row in the turn table.
+  for (size_t k = 0; k < pattern.turns.size(); ++k) {
+    const Turn& t = pattern.turns[k];
+    const double x = f.px(t.start_east_m), y = f.py(t.start_north_m);
+    placer.occupy({x - 12, y - 12, 24, 24});
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 11, 0, 2 * kPi);
+    setColour(cr, {0.08, 0.08, 0.08});
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 2);
+    cairo_stroke(cr);
+    drawText(cr, x, y - 8, std::to_string(k + 1), 13, true, Align::kCentre);
   }
   for (const Mark& m : marks) label(cr, f.px(m.at->state.east), f.py(m.at->state.north), m.text, placer);
 }
@@ -284,12 +352,6 @@ void drawTimePanel(cairo_t* cr, double x, double y, double w, double h, const st
   drawText(cr, x, panel.top() + 4, unit, 12);
   panel.drawLine(cr, s.t, s.v, {0.15, 0.35, 0.75}, 2.2);
   panel.drawBorder(cr);
-}
-
-void drawSummary(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w) {
-  setColour(cr, {0.1, 0.1, 0.1});
-  drawText(cr, x, y, "Plan summary", 18, true);
-  drawText(cr, x, y + 30, summaryMarkup(in, o), 15, false, Align::kLeft, w, true);
 }
 
 void drawNoPlan(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w) {
@@ -336,9 +398,9 @@ std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
       format("    airspeed %.0f kt (%.1f m/s), glide %.1f : 1, bank limit %.0f\u00b0\n", msToKnots(c.airspeed_ms),
              c.airspeed_ms, c.glide_ratio, radToDeg(c.max_bank_rad)) +
       "<b>Opening</b>  " + altitudeText(in.start.h) + format(" AGL, heading %03.0f\u00b0\n", headingDeg(in.start.heading)) +
-      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + format("%.0f m N, %.0f m E of the origin)\n", std::round(in.start.north) + 0.0, std::round(in.start.east) + 0.0) +
-      format("<b>Flight time</b>  %.0f s (%.1f min)\n", p.flight_time_s, p.flight_time_s / 60) +
-      format("<b>Maximum bank</b>  %.0f\u00b0     <b>Cost</b> \u222b\u03c6\u00b2dt = %.2f rad\u00b2s\n", radToDeg(p.max_bank_rad), p.cost) +
+      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + offsetInWords(in.start.north, in.start.east) + " of the origin)\n" +
+      format("<b>Flight time</b>  %.0f s (%.1f min)     ", p.flight_time_s, p.flight_time_s / 60) +
+      format("<b>Maximum bank</b>  %.0f\u00b0\n", radToDeg(p.max_bank_rad)) +
       format("<b>Final approach</b>  %03.0f\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
       altitudeText(in.site->final_approach.final_m) + "\n" +
       format("    %.0f ft (%.0f m) long, ", metresToFeet(p.final_leg_m), p.final_leg_m) +
@@ -349,6 +411,19 @@ std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
     text += format("\n<b>Touchdown</b> at least %.0f ft (%.0f m) inside the landing area's edge", metresToFeet(margin),
                    margin);
   return text;
+}
+
+std::vector<std::string> planWarnings(const PlanRequest& in, const PlanOutcome& o) {
+  std::vector<std::string> out;
+  if (!o.verified()) return out;
+  const double limit = in.canopy.max_bank_rad;
+  for (const FlightSample& s : o.plan.samples)
+    if (std::abs(s.bank) >= limit - degToRad(0.5)) {
+      out.push_back(format("This plan uses the canopy's full %.0f\u00b0 bank limit (first at ", radToDeg(limit)) +
+                    altitudeText(s.state.h) + "): there is no bank left in reserve. Brief it with care.");
+      break;
+    }
+  return out;
 }
 
 std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& o) {
@@ -402,48 +477,194 @@ void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
   drawText(cr, box.x + 10, box.y + 8, note, 15, true, Align::kLeft, box.w - 20);
 }
 
-void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+/// The overview inset: the whole site, small, with the main map's window
+/// and the track, so that the zoomed map keeps its bearings.
+constexpr double kInsetW = 280, kInsetH = 210;
+
+void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& main, double x, double y) {
+  double ext[4];
+  siteExtent(*in.site, ext);
+  const MapFrame f = MapFrame::fit(x, y, kInsetW, kInsetH, ext[0], ext[1], ext[2], ext[3]);
+  cairo_save(cr);
+  cairo_rectangle(cr, x, y, kInsetW, kInsetH);
+  cairo_clip(cr);
+  drawSiteLayer(cr, f, *in.site, false);
+  if (o.verified()) {
+    setColour(cr, {0.1, 0.1, 0.1});
+    cairo_set_line_width(cr, 1.5);
+    const auto& s = o.plan.samples;
+    cairo_move_to(cr, f.px(s.front().state.east), f.py(s.front().state.north));
+    for (const auto& p : s) cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
+    cairo_stroke(cr);
+  }
+  // The main map's window.
+  const double e0 = main.centre_east - main.w / 2 / main.px_per_m, e1 = main.centre_east + main.w / 2 / main.px_per_m;
+  const double n0 = main.centre_north - main.h / 2 / main.px_per_m, n1 = main.centre_north + main.h / 2 / main.px_per_m;
+  setColour(cr, {0.05, 0.3, 0.8});
+  cairo_set_line_width(cr, 2);
+  cairo_rectangle(cr, f.px(e0), f.py(n1), f.px(e1) - f.px(e0), f.py(n0) - f.py(n1));
+  cairo_stroke(cr);
+  cairo_restore(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  cairo_set_line_width(cr, 1.5);
+  cairo_rectangle(cr, x, y, kInsetW, kInsetH);
+  cairo_stroke(cr);
+  drawText(cr, x + 6, y + 4, "Whole site", 12, true);
+}
+
+void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const PatternDescription& pattern,
+             const SheetContext& ctx) {
   const Site& site = *in.site;
   const MapFrame f = sheetFrame(in, o);
+  cairo_save(cr);
+  cairo_rectangle(cr, f.x, f.y, f.w, f.h);
+  cairo_clip(cr);
   drawSiteLayer(cr, f, site, false);
+  if (ctx.holding) drawHoldingArea(cr, *ctx.holding, f);
   // Labels keep clear of the map furniture drawn over the map below.
+  const bool inset = o.verified();
+  const double inset_x = f.x + 14, inset_y = f.y + f.h - kInsetH - 14;
+  const double scale_y = inset ? inset_y - 40 : f.y + f.h - 44;
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
   placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, windBoxText(in, ctx))});
-  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});          // north arrow
-  placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});  // scale bar
-  placer.occupy({f.x + f.w - 314, f.y + f.h - 190, 300, 176});  // legend
+  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});         // north arrow
+  placer.occupy({f.x + 20, scale_y - 28, f.w / 5 + 30, 60});   // scale bar
+  placer.occupy({f.x + f.w - kLegendW - 14, f.y + f.h - kLegendH - 14, kLegendW, kLegendH});
+  if (inset) placer.occupy({inset_x, inset_y, kInsetW, kInsetH});
   const std::string note = landingNote(o);
   const PageBox note_box = landingNoteBox(cr, f, note);
   if (!note.empty()) placer.occupy(note_box);
-  if (o.verified()) drawTrack(cr, in, o, f, placer);
+  if (o.verified()) drawTrack(cr, in, o, pattern, site.decision_height_m, f, placer);
   drawFeatureLabels(cr, f, site, placer);
+  cairo_restore(cr);
   drawLandingNote(cr, note_box, note);
   drawWindBox(cr, in, ctx, f);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
-  drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
-  drawLegend(cr, f, in.start.h);
+  drawScaleBar(cr, f, f.x + 34, scale_y);
+  drawLegend(cr, f, in.start.h, site.decision_height_m);
+  if (inset) drawInset(cr, in, o, f, inset_x, inset_y);
 }
 
-/// Height and bank against time, every 0.5 s of the verified samples.
-void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o) {
-  Series alt, bank;
-  for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
-    const auto& s = o.plan.samples[i];
-    alt.t.push_back(s.t);
-    alt.v.push_back(metresToFeet(s.state.h));
-    bank.t.push_back(s.t);
-    bank.v.push_back(radToDeg(s.bank));
+/// Height against distance flown over the ground, with each no-fly volume's
+/// band drawn where the track passes over the volume.
+void drawSideView(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w, double h) {
+  const auto& s = o.plan.samples;
+  std::vector<double> dist{0.0}, height{metresToFeet(s.front().state.h)};
+  for (size_t i = 1; i < s.size(); ++i) {
+    dist.push_back(dist.back() + std::hypot(s[i].state.north - s[i - 1].state.north, s[i].state.east - s[i - 1].state.east));
+    height.push_back(metresToFeet(s[i].state.h));
   }
-  alt.t.push_back(o.plan.samples.back().t);
-  alt.v.push_back(0);
-  const FinalApproachRules& r = in.site->final_approach;
   const double top_ft = std::ceil(metresToFeet(in.start.h) / 500) * 500;
-  drawTimePanel(cr, kPanelX, 104, kPanelW, 300, "Height", alt, 0, top_ft, 500, "ft",
-                {{metresToFeet(r.handover_m), "hand-over"}, {metresToFeet(r.final_m), "final"}});
-  // The axis reaches the canopy's bank limit, so that no plan draws off it.
+  const PlotPanel panel(x + 64, y + 30, w - 74, h - 62, {0.0, std::max(1.0, dist.back())}, {0.0, top_ft});
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, x, y, "Side view: height along the track", 18, true);
+  panel.drawBackground(cr);
+  // Volume bands under the track, sampled every 1 s of flight.
+  for (const SiteFeature& f : in.site->map.features) {
+    if (f.kind != FeatureKind::kNoFly) continue;
+    setColour(cr, f.band.floor_m > 0 ? kAloftVolumeColour : kGroundVolumeColour, 0.35);
+    const double lo = metresToFeet(f.band.floor_m), hi = std::min(top_ft, metresToFeet(f.band.ceiling_m));
+    for (size_t i = 0; i + 10 < s.size(); i += 10)
+      if (f.area.contains(s[i].state.north, s[i].state.east))
+        cairo_rectangle(cr, panel.px(dist[i]), panel.py(hi), panel.px(dist[i + 10]) - panel.px(dist[i]),
+                        panel.py(lo) - panel.py(hi));
+    cairo_fill(cr);
+  }
+  panel.drawYGrid(cr, axisTicks(0.0, top_ft, 500), [](double v) { return format("%.0f", v); });
+  const FinalApproachRules& r = in.site->final_approach;
+  panel.drawGuide(cr, metresToFeet(r.handover_m), "hand-over");
+  panel.drawGuide(cr, metresToFeet(in.site->decision_height_m), "decision");
+  const double step = dist.back() > 4000 ? 1000 : dist.back() > 1500 ? 500 : 200;
+  panel.drawXLabels(cr, axisTicks(0.0, dist.back(), step), [](double d) { return format("%.0f", d); },
+                    "over the ground, m");
+  drawText(cr, x, panel.top() + 4, "ft", 12);
+  panel.drawLine(cr, dist, height, {0.15, 0.35, 0.75}, 2.2);
+  panel.drawBorder(cr);
+}
+
+/// Bank against time, every 0.5 s of the verified samples; the axis reaches
+/// the canopy's bank limit, so that no plan draws off it.
+void drawBankPanel(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double x, double y, double w, double h) {
+  Series bank;
+  for (size_t i = 0; i < o.plan.samples.size(); i += 5) {
+    bank.t.push_back(o.plan.samples[i].t);
+    bank.v.push_back(radToDeg(o.plan.samples[i].bank));
+  }
   const double bank_top = std::max(30.0, std::ceil(radToDeg(in.canopy.max_bank_rad) / 10.0) * 10.0);
-  drawTimePanel(cr, kPanelX, 414, kPanelW, 250, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", {});
+  std::vector<std::pair<double, std::string>> guides;
+  if (const double low = in.site->final_approach.low_bank_height_m; low > 0)
+    guides = {{radToDeg(in.site->final_approach.low_bank_limit_rad), ""},
+              {-radToDeg(in.site->final_approach.low_bank_limit_rad), format("limit below %.0f ft", metresToFeet(low))}};
+  drawTimePanel(cr, x, y, w, h, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", guides);
+}
+
+/// The pattern in words and the turn table; returns the height used.
+double drawPatternTable(cairo_t* cr, const PatternDescription& pattern, double x, double y, double w) {
+  setColour(cr, {0.1, 0.1, 0.1});
+  double at = y;
+  drawText(cr, x, at, "How to fly it", 18, true);
+  at += 26;
+  at += drawText(cr, x, at, pattern.words(), 14, false, Align::kLeft, w) + 8;
+  if (pattern.turns.empty()) return at - y;
+  const double cols[] = {0, 22, 222, 276, 314, 414, 470};
+  const char* heads[] = {"#", "height, start \u2192 end", "turn", "bank", "track in \u2192 out", "crab", "GS"};
+  for (int c = 0; c < 7; ++c) drawText(cr, x + cols[c], at, heads[c], 12, true);
+  at += 18;
+  constexpr size_t kMaxRows = 9;
+  for (size_t k = 0; k < pattern.turns.size() && k < kMaxRows; ++k) {
+    const Turn& t = pattern.turns[k];
+    const std::string cells[] = {
+        std::to_string(k + 1),
+        format("%.0f\u2192%.0f ft (%.0f\u2192%.0f m)", metresToFeet(t.start_h_m), metresToFeet(t.end_h_m), t.start_h_m, t.end_h_m),
+        std::string(t.right ? "R " : "L ") + format("%.0f\u00b0", radToDeg(t.heading_change_rad)),
+        format("%.0f\u00b0", radToDeg(t.max_bank_rad)),
+        format("%03.0f\u00b0 \u2192 %03.0f\u00b0", headingDeg(t.track_before_rad), headingDeg(t.track_after_rad)),
+        format("%.0f\u00b0", std::abs(radToDeg(t.crab_after_rad))) + (std::abs(radToDeg(t.crab_after_rad)) < 0.5 ? "" : t.crab_after_rad > 0 ? " R" : " L"),
+        format("%.0f kt", msToKnots(t.ground_speed_after_ms))};
+    if (k % 2 == 0) {
+      cairo_set_source_rgba(cr, 0.1, 0.3, 0.7, 0.07);
+      cairo_rectangle(cr, x - 4, at - 1, w + 4, 19);
+      cairo_fill(cr);
+      setColour(cr, {0.1, 0.1, 0.1});
+    }
+    for (int c = 0; c < 7; ++c) drawText(cr, x + cols[c], at, cells[c], 13);
+    at += 19;
+  }
+  if (pattern.turns.size() > kMaxRows)
+    at += drawText(cr, x, at, std::to_string(pattern.turns.size() - kMaxRows) + " more turns: see summary.json", 12);
+  return at - y + 4;
+}
+
+/// The right-hand column of a sheet with a plan.
+void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const PatternDescription& pattern,
+                const SheetContext& ctx) {
+  drawSideView(cr, in, o, kPanelX, 104, kPanelW, 250);
+  drawBankPanel(cr, in, o, kPanelX, 362, kPanelW, 190);
+  double y = 560;
+  y += drawPatternTable(cr, pattern, kPanelX, y, kPanelW);
+  std::string text = summaryMarkup(in, o);
+  if (ctx.holding && ctx.holding->found)
+    text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
+            format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
+  if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
+  std::string warnings;
+  for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + escapeMarkup(w);
+  const double room = 1140 - y;
+  double size = 15;
+  auto height = [&](double px) {
+    return 28 + measureText(cr, text, px, false, kPanelW, true) +
+           (warnings.empty() ? 0 : 6 + measureText(cr, warnings, px, true, kPanelW));
+  };
+  while (size > 10 && height(size) > room) size -= 0.5;
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawText(cr, kPanelX, y, "Plan summary", 18, true);
+  y += 28;
+  y += drawText(cr, kPanelX, y, text, size, false, Align::kLeft, kPanelW, true) + 6;
+  if (!warnings.empty()) {
+    setColour(cr, {0.75, 0.05, 0.05});
+    drawText(cr, kPanelX, y, warnings, size, true, Align::kLeft, kPanelW);
+  }
 }
 
 void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
@@ -452,9 +673,10 @@ void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   cairo_move_to(cr, 20, 1150);
   cairo_line_to(cr, kSheetWidth - 20, 1150);
   cairo_stroke(cr);
-  const std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
-                           methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
-  drawTextLine(cr, 20, 1160, left, 15, false, 700);
+  std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
+                     methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
+  if (o.verified()) left += format("   \u00b7   effort \u222b\u03c6\u00b2dt %.2f rad\u00b2s", o.plan.cost);
+  drawTextLine(cr, 20, 1160, left, 15, false, 820);
   const std::string right = o.verified() ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
                                                " constraint volumes, the workspace and the final-approach rules"
                                          : "No plan on this sheet: nothing was verified";
@@ -491,11 +713,13 @@ std::string landingNote(const PlanOutcome& o) {
 void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
+  const PatternDescription pattern =
+      o.verified() ? describePattern(o.plan.samples, in.site->final_approach.finalHeading(in.wind.surface()))
+                   : PatternDescription{};
   drawHeader(cr, in, o, ctx);
-  drawMap(cr, in, o, ctx);
+  drawMap(cr, in, o, pattern, ctx);
   if (o.verified()) {
-    drawPanels(cr, in, o);
-    drawSummary(cr, in, o, kPanelX, 680, kPanelW);
+    drawPanels(cr, in, o, pattern, ctx);
   } else {
     drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
   }

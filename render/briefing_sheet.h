@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/holding_area.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
 #include "weather/wind_sources.h"
@@ -28,6 +29,10 @@ struct SheetContext {
   std::string time_zone = "UTC";  ///< the site's, for the valid time
   /// The independent check's verdict for the footer; not owned. Null: not run.
   const IndependentVerdict* independent = nullptr;
+  /// The holding area at the decision height; not owned. Null: not computed.
+  const HoldingArea* holding = nullptr;
+  /// Which other sheets to use when the day's wind falls between them ("" : none).
+  std::string bracket;
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

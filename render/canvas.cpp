@@ -3,6 +3,9 @@
 #include <cairo-pdf.h>
 #include <pango/pangocairo.h>
 
+#include <zlib.h>
+
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <stdexcept>
@@ -87,6 +90,14 @@ double measureText(cairo_t* cr, const std::string& text, double size_px, bool bo
   return h;
 }
 
+double textWidth(cairo_t* cr, const std::string& text, double size_px, bool bold) {
+  PangoLayout* layout = makeLayout(cr, text, {size_px, bold, Align::kLeft, -1, false, false});
+  int w, h;
+  pango_layout_get_pixel_size(layout, &w, &h);
+  g_object_unref(layout);
+  return w;
+}
+
 namespace {
 cairo_status_t appendBytes(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
@@ -105,7 +116,27 @@ std::string renderPng(int width, int height, const std::function<void(cairo_t*)>
   cairo_status_t status = cairo_surface_write_to_png_stream(surface, appendBytes, &bytes);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error("Cairo could not encode a PNG");
-  return bytes;
+  return withResolution(bytes, kSheetDpi);
+}
+
+std::string withResolution(const std::string& png, double dpi) {
+  // Cairo's PNG writer has no resolution setting, so the pHYs chunk (PNG
+  // spec 11.3.5.3) goes in by hand, right after the 8-byte signature and
+  // the 25-byte IHDR chunk, with zlib's CRC-32.
+  constexpr size_t kAfterIhdr = 8 + 25;
+  if (png.size() < kAfterIhdr || png.compare(12, 4, "IHDR") != 0) return png;
+  const uint32_t per_metre = static_cast<uint32_t>(dpi / 0.0254 + 0.5);
+  std::string chunk;
+  auto be32 = [&](uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) chunk.push_back(static_cast<char>((v >> shift) & 0xff));
+  };
+  be32(9);
+  chunk += "pHYs";
+  be32(per_metre);
+  be32(per_metre);
+  chunk.push_back(1);  // unit: the metre
+  be32(static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(chunk.data() + 4), 13)));
+  return png.substr(0, kAfterIhdr) + chunk + png.substr(kAfterIhdr);
 }
 
 PdfDocument::PdfDocument(double page_w_pt, double page_h_pt, int width_px, const std::string& title,

@@ -34,12 +34,22 @@ double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, do
 double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width,
                    bool markup = false);
 
+/// Width in pixels of one line of plain text, as Pango lays it out.
+double textWidth(cairo_t* cr, const std::string& text, double size_px, bool bold);
+
 /// A box over the map for furniture (the wind box, the legend): white at
 /// 92 % with a thin dark border.
 void drawOverlayBox(cairo_t* cr, double x, double y, double w, double h);
 
-/// Renders width x height pixels with `draw` and returns the PNG bytes.
+/// The resolution every PNG records: a sheet prints at A4 at this.
+constexpr double kSheetDpi = 150.0;
+
+/// Renders width x height pixels with `draw` and returns the PNG bytes,
+/// marked as kSheetDpi.
 std::string renderPng(int width, int height, const std::function<void(cairo_t*)>& draw);
+
+/// The PNG with a pHYs chunk saying it is `dpi` dots per inch.
+std::string withResolution(const std::string& png, double dpi);
 
 /// Collects pages, each drawn in a width x height pixel space, into one PDF.
 class PdfDocument {

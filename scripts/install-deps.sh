@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config
   libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev libode-dev
   libeigen3-dev libcgal-dev libgdal-dev gdal-bin
-  libcairo2-dev libpango1.0-dev fonts-dejavu-core
+  libcairo2-dev libpango1.0-dev fonts-dejavu-core zlib1g-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev
   libhowardhinnant-date-dev tzdata libfmt-dev libcurl4-openssl-dev libcli11-dev
   clang libclang-rt-14-dev

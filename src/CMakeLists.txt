@@ -50,14 +50,15 @@ dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
 
 dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
   SOURCES output/plan_files.cpp
-  DEPENDS pattern planner verify weather core)
+  DEPENDS pattern planner verify weather core
+  LIBS PkgConfig::GLIB)
 
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
           ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
           ${PROJECT_SOURCE_DIR}/render/charts.cpp
   DEPENDS pattern planner verify weather site core
-  LIBS PkgConfig::PANGOCAIRO)
+  LIBS PkgConfig::PANGOCAIRO ZLIB::ZLIB)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp

@@ -16,6 +16,7 @@
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
+#include "flysight/track.h"
 #include "render/site_layer.h"
 #include "site/geo_frame.h"
 #include "weather/wind_sources.h"
@@ -374,24 +375,47 @@ TEST(CliWinds, PlanUnderAProfileWithKmlAndGpx) {
     EXPECT_NEAR(rows[i][10], w.east, 1e-3);
   }
   GDALAllRegister();
-  for (const char* f : {"plan.kml", "plan.gpx"}) {
-    GDALDatasetUniquePtr ds(GDALDataset::Open(out.file(f).c_str(), GDAL_OF_VECTOR));
-    ASSERT_TRUE(ds) << f;
-    OGRLayer* layer = std::string(f) == "plan.gpx" ? ds->GetLayerByName("track_points") : ds->GetLayer(0);
-    ASSERT_TRUE(layer) << f;
-    if (std::string(f) == "plan.gpx") {
-      EXPECT_EQ(layer->GetFeatureCount(), static_cast<GIntBig>(rows.size()));
-    } else {
-      ASSERT_EQ(layer->GetFeatureCount(), 1);
-      OGRFeatureUniquePtr feat(layer->GetNextFeature());
-      const OGRGeometry* g = feat->GetGeometryRef();
-      ASSERT_EQ(wkbFlatten(g->getGeometryType()), wkbLineString);
+  // KML (GDAL's LIBKML reader): the time-stamped track and a placemark per
+  // key point in "Plan", and every site feature in "Site volumes".
+  GDALDatasetUniquePtr kml(GDALDataset::Open(out.file("plan.kml").c_str(), GDAL_OF_VECTOR));
+  ASSERT_TRUE(kml);
+  OGRLayer* plan_layer = kml->GetLayerByName("Plan");
+  ASSERT_TRUE(plan_layer);
+  std::vector<std::string> names;
+  for (auto& feat : *plan_layer) {
+    const OGRGeometry* g = feat->GetGeometryRef();
+    ASSERT_TRUE(g);
+    names.push_back(feat->GetFieldAsString("Name"));
+    if (wkbFlatten(g->getGeometryType()) == wkbLineString) {
       const OGRLineString* line = g->toLineString();
       EXPECT_EQ(line->getNumPoints(), static_cast<int>(rows.size()));
       EXPECT_NEAR(line->getZ(0), 1000.0, 0.01);  // MSL: field elevation 0 at the sample
       EXPECT_NEAR(line->getZ(line->getNumPoints() - 1), 0.0, 0.01);
+    } else {
+      EXPECT_EQ(wkbFlatten(g->getGeometryType()), wkbPoint) << names.back();
     }
   }
+  ASSERT_GE(names.size(), 6u);
+  EXPECT_EQ(names[1], "Opening");
+  EXPECT_EQ(names.back(), "Touchdown");
+  for (const char* key : {"Decision height", "Hand-over", "Final", "Turn 1"})
+    EXPECT_NE(std::find(names.begin(), names.end(), key), names.end()) << key;
+  OGRLayer* volumes = kml->GetLayerByName("Site volumes");
+  ASSERT_TRUE(volumes);
+  EXPECT_EQ(volumes->GetFeatureCount(), 2);  // the sample's landing area and its no-fly band
+  EXPECT_NE(readAll(out.file("plan.kml")).find("<gx:Track>"), std::string::npos);
+  // GPX: the same key points as waypoints, and every track point with its time.
+  GDALDatasetUniquePtr gpx(GDALDataset::Open(out.file("plan.gpx").c_str(), GDAL_OF_VECTOR));
+  ASSERT_TRUE(gpx);
+  EXPECT_EQ(gpx->GetLayerByName("waypoints")->GetFeatureCount(), static_cast<GIntBig>(names.size() - 1));
+  OGRLayer* points = gpx->GetLayerByName("track_points");
+  EXPECT_EQ(points->GetFeatureCount(), static_cast<GIntBig>(rows.size()));
+  OGRFeatureUniquePtr first(points->GetNextFeature());
+  EXPECT_TRUE(first->IsFieldSetAndNotNull(first->GetFieldIndex("time")));
+  // The FlySight export reads back as a FlySight track: same start and touchdown.
+  const dzbrief::Track track = dzbrief::loadFlySight(out.file("plan-flysight.csv"));
+  ASSERT_GE(track.points.size(), rows.size() / 2 - 2);
+  EXPECT_NEAR(track.points.back().h_msl, 0.0, 0.5);
 }
 
 TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {

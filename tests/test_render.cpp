@@ -11,6 +11,7 @@
 #include <set>
 
 #include "planner/landing_planner.h"
+#include "pattern/pattern.h"
 #include "render/briefing_sheet.h"
 #include "render/canvas.h"
 #include "render/site_layer.h"
@@ -282,4 +283,36 @@ TEST(WindBox, ListsTheDescentsLevelsLowestFirstAndNamesTheSurfaceOnlyWhenItIsOne
   EXPECT_EQ(box.title, "SURFACE WIND");
   ASSERT_EQ(box.rows.size(), 2u);
   EXPECT_NE(box.rows[0].find("     0 ft     0 m"), std::string::npos) << box.rows[0];
+}
+
+TEST(Png, RecordsItsResolution) {
+  const std::string png = renderPng(20, 10, [](cairo_t*) {});
+  const size_t at = png.find("pHYs");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(at, 8u + 25u + 4u);  // right after IHDR, behind its length
+  auto be32 = [&](size_t i) {
+    return (uint32_t(uint8_t(png[i])) << 24) | (uint32_t(uint8_t(png[i + 1])) << 16) | (uint32_t(uint8_t(png[i + 2])) << 8) |
+           uint32_t(uint8_t(png[i + 3]));
+  };
+  EXPECT_EQ(be32(at + 4), 5906u);  // 150 dpi in dots per metre
+  EXPECT_EQ(be32(at + 8), 5906u);
+  EXPECT_EQ(png[at + 12], 1);
+  Image img(png);  // and Cairo still reads it (the CRC is right)
+  EXPECT_EQ(cairo_surface_status(img.surface), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(img.width(), 20);
+}
+
+TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
+  PlanOutcome o = planLanding(in_);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  const PatternDescription p = describePattern(o.plan.samples, site_->final_approach.finalHeading(in_.wind.surface()));
+  ASSERT_FALSE(p.turns.empty());
+  Image img(sheet(o));
+  for (const Turn& t : p.turns) {
+    double x, y;
+    sheetMapPoint(in_, o, t.start_north_m, t.start_east_m, x, y);
+    // The disc is near-black with a white number: look a few pixels off its centre.
+    const Rgb c = img.at(static_cast<int>(x) - 7, static_cast<int>(y));
+    EXPECT_LT(c.r + c.g + c.b, 0.6) << "turn at " << t.start_t_s << " s";
+  }
 }

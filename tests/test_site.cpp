@@ -220,6 +220,25 @@ TEST(Site, AValidSmallSiteLoadsWithHolesAndMultiPolygons) {
   EXPECT_FALSE(twins.area.contains(-650, 0));  // between the two parts
 }
 
+TEST(Site, ThePatternSectionSetsTheLowTurnRules) {
+  ScratchDir dir;
+  dir.write("map.geojson", collection({kLanding}));
+  auto site = loadSiteOrThrow(dir.write("site.json", siteJson(R"(, "pattern": {"decision_height_ft": 1200,
+      "max_bank_below_ft": 1000, "max_bank_below_deg": 15, "handover_heading_tolerance_deg": 20})")));
+  EXPECT_NEAR(site->decision_height_m, 365.76, 1e-9);
+  EXPECT_NEAR(site->final_approach.low_bank_height_m, 304.8, 1e-9);
+  EXPECT_NEAR(site->final_approach.bankLimitAt(300), degToRad(15), 1e-12);
+  EXPECT_GT(site->final_approach.bankLimitAt(310), 3.0);  // no site limit above the height
+  EXPECT_NEAR(site->final_approach.handover_heading_tolerance_rad, degToRad(20), 1e-12);
+}
+TEST(SiteErrors, ALowTurnHeightWithoutItsLimit) {
+  expectRejected(siteJson(R"(, "pattern": {"max_bank_below_ft": 1000})"), collection({kLanding}),
+                 "give \"max_bank_below_ft\" (or _m) and \"max_bank_below_deg\" together");
+}
+TEST(SiteErrors, APatternTypo) {
+  expectRejected(siteJson(R"(, "pattern": {"decision_hieght_ft": 1000})"), collection({kLanding}),
+                 "\"pattern.decision_hieght_ft\" is not a known key");
+}
 TEST(SiteErrors, InvalidJson) { expectRejected("{\"name\": ", collection({kLanding}), "invalid JSON at byte"); }
 TEST(SiteErrors, EmptyFile) { expectRejected("  \n", collection({kLanding}), "the file is empty"); }
 TEST(SiteErrors, UnknownKey) { expectRejected(siteJson(R"(, "colour": "red")"), collection({kLanding}), "\"colour\" is not a known key"); }

@@ -1,5 +1,7 @@
 #include "core/json_reader.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -174,8 +176,24 @@ std::optional<json> readJsonFile(const std::string& path, DiagnosticList& diags)
   return std::nullopt;
 }
 
+namespace {
+// nlohmann's dump prints the shortest text that reads back to the same
+// double, so arithmetic noise shows (29.999999999999996, -0.0). Twelve
+// significant digits keep a 1e-9 degree position and drop the noise.
+void tidyNumbers(nlohmann::json& j) {
+  if (j.is_number_float()) {
+    const double v = std::strtod(fmt::format("{:.12g}", j.get<double>()).c_str(), nullptr);
+    j = v == 0.0 ? 0.0 : v;
+  } else if (j.is_structured()) {
+    for (auto& item : j) tidyNumbers(item);
+  }
+}
+}  // namespace
+
 std::string jsonFileText(const nlohmann::json& doc, int indent) {
-  return doc.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  nlohmann::json tidy = doc;
+  tidyNumbers(tidy);
+  return tidy.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace dzbrief

@@ -4,10 +4,15 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <date/date.h>
+#include <fmt/format.h>
+#include <glib.h>
+
 #include "core/file_io.h"
 #include "core/json_reader.h"
 #include "core/time.h"
 #include "core/units.h"
+#include "pattern/pattern.h"
 
 #ifndef DZBRIEF_VERSION
 #define DZBRIEF_VERSION "dev"
@@ -55,51 +60,195 @@ std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const json& 
   return jsonFileText(doc, 1);
 }
 
+
+std::vector<KeyPoint> keyPoints(const PlanRequest& in, const VerifiedPlan& plan) {
+  const auto& s = plan.samples;
+  std::vector<KeyPoint> out;
+  if (s.empty()) return out;
+  const FinalApproachRules& r = in.site->final_approach;
+  out.push_back({"Opening", "open the canopy here", s.front()});
+  const PatternDescription pattern = describePattern(s, r.finalHeading(in.wind.surface()));
+  std::vector<KeyPoint> timed;
+  for (size_t k = 0; k < pattern.turns.size(); ++k) {
+    const Turn& t = pattern.turns[k];
+    for (const FlightSample& p : s)
+      if (p.t >= t.start_t_s) {
+        timed.push_back({"Turn " + std::to_string(k + 1),
+                         fmt::format("{} {:.0f} deg, bank up to {:.0f} deg, from {:.0f} ft to {:.0f} ft", t.right ? "right" : "left",
+                                     radToDeg(t.heading_change_rad), radToDeg(t.max_bank_rad), metresToFeet(t.start_h_m),
+                                     metresToFeet(t.end_h_m)),
+                         p});
+        break;
+      }
+  }
+  auto crossing = [&](double h, const char* name, const std::string& what) {
+    for (size_t i = 1; i < s.size(); ++i)
+      if (s[i - 1].state.h > h && s[i].state.h <= h) {
+        timed.push_back({name, what, s[i]});
+        return;
+      }
+  };
+  crossing(in.site->decision_height_m, "Decision height",
+           fmt::format("{:.0f} ft: in the holding area, commit to the pattern", metresToFeet(in.site->decision_height_m)));
+  crossing(r.handover_m, "Hand-over", fmt::format("{:.0f} ft: straight at the final heading from here", metresToFeet(r.handover_m)));
+  crossing(r.final_m, "Final", fmt::format("{:.0f} ft: wings level on {:03.0f} deg", metresToFeet(r.final_m),
+                                             headingDeg(r.finalHeading(in.wind.surface()))));
+  std::stable_sort(timed.begin(), timed.end(), [](const KeyPoint& a, const KeyPoint& b) { return a.at.t < b.at.t; });
+  out.insert(out.end(), timed.begin(), timed.end());
+  out.push_back({"Touchdown", "", s.back()});
+  return out;
+}
+
 namespace {
-std::string xmlEscape(const std::string& s) {
+
+// GDAL's KML and LIBKML writers make placemarks from features, but neither
+// writes a gx:Track (time-stamped positions) or extruded polygons at an
+// altitude band, which is what makes the plan play back in Google Earth; so
+// these few elements are written here, with every text escaped by GLib.
+std::string xmlEscape(const std::string& text) {
+  gchar* escaped = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
+  std::string out(escaped);
+  g_free(escaped);
+  return out;
+}
+
+std::string isoTime(UtcTime opening, double t_s) {
+  const auto ms = std::chrono::time_point_cast<std::chrono::milliseconds>(opening) +
+                  std::chrono::milliseconds(std::llround(t_s * 1000.0));
+  return date::format("%FT%TZ", ms);
+}
+
+std::string kmlRing(const Site& site, const std::vector<Point2>& ring, double alt_msl) {
+  std::string out = "<LinearRing><coordinates>";
+  for (size_t i = 0; i <= ring.size(); ++i) {
+    const Point2& p = ring[i % ring.size()];
+    const GeoPoint g = site.frame->toGeo({CGAL::to_double(p.y()), CGAL::to_double(p.x())});
+    out += fmt::format("{:.9f},{:.9f},{:.1f} ", g.lon_deg, g.lat_deg, alt_msl);
+  }
+  return out + "</coordinates></LinearRing>";
+}
+
+/// A feature's outline as KML polygons at alt_msl (extruded to the ground when asked).
+std::string kmlPolygons(const Site& site, const Area& area, double alt_msl, bool extrude) {
   std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
+  for (const auto& part : area.parts()) {
+    out += fmt::format("<Polygon><extrude>{}</extrude><altitudeMode>{}</altitudeMode><outerBoundaryIs>", extrude ? 1 : 0,
+                       alt_msl > 0 ? "absolute" : "clampToGround");
+    out += kmlRing(site, std::vector<Point2>(part.outer_boundary().vertices_begin(), part.outer_boundary().vertices_end()), alt_msl);
+    out += "</outerBoundaryIs>";
+    for (auto h = part.holes_begin(); h != part.holes_end(); ++h)
+      out += "<innerBoundaryIs>" + kmlRing(site, std::vector<Point2>(h->vertices_begin(), h->vertices_end()), alt_msl) +
+             "</innerBoundaryIs>";
+    out += "</Polygon>";
   }
   return out;
 }
+
 }  // namespace
 
-std::string planKml(const VerifiedPlan& plan, const Site& site, const std::string& name) {
+std::string planKml(const PlanRequest& in, const VerifiedPlan& plan, const std::string& name, UtcTime opening) {
+  const Site& site = *in.site;
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n<name>" + xmlEscape(name) + "</name>\n"
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\" xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n<Document>\n<name>" +
+      xmlEscape(name) + "</name>\n"
       "<Style id=\"track\"><LineStyle><color>ff0080ff</color><width>3</width></LineStyle></Style>\n"
-      "<Placemark>\n<name>" + xmlEscape(name) + "</name>\n<styleUrl>#track</styleUrl>\n"
-      "<LineString>\n<altitudeMode>absolute</altitudeMode>\n<coordinates>\n";
-  char buf[96];
+      "<Style id=\"point\"><IconStyle><scale>0.8</scale></IconStyle></Style>\n"
+      "<Style id=\"nofly\"><LineStyle><color>ff1a1ad9</color><width>2</width></LineStyle><PolyStyle><color>551a1ad9</color></PolyStyle></Style>\n"
+      "<Style id=\"landing\"><LineStyle><color>ff40a633</color><width>2</width></LineStyle><PolyStyle><color>8840a633</color></PolyStyle></Style>\n"
+      "<Folder><name>Plan</name>\n<Placemark>\n<name>" + xmlEscape(name) + "</name>\n<styleUrl>#track</styleUrl>\n"
+      "<gx:Track>\n<altitudeMode>absolute</altitudeMode>\n";
+  std::string coords;
   for (const FlightSample& s : plan.samples) {
-    GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
-    std::snprintf(buf, sizeof buf, "%.9f,%.9f,%.2f\n", g.lon_deg, g.lat_deg, s.state.h + site.field_elevation_m);
-    out += buf;
+    const GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
+    out += "<when>" + isoTime(opening, s.t) + "</when>\n";
+    coords += fmt::format("<gx:coord>{:.9f} {:.9f} {:.2f}</gx:coord>\n", g.lon_deg, g.lat_deg, s.state.h + site.field_elevation_m);
   }
-  return out + "</coordinates>\n</LineString>\n</Placemark>\n</Document>\n</kml>\n";
+  out += coords + "</gx:Track>\n</Placemark>\n";
+  for (const KeyPoint& k : keyPoints(in, plan)) {
+    const GeoPoint g = site.frame->toGeo({k.at.state.north, k.at.state.east});
+    out += "<Placemark><name>" + xmlEscape(k.name) + "</name><description>" +
+           xmlEscape(fmt::format("{:.0f} ft ({:.0f} m) AGL at {:.1f} s{}{}", metresToFeet(k.at.state.h), k.at.state.h, k.at.t,
+                                 k.what.empty() ? "" : ": ", k.what)) +
+           "</description><styleUrl>#point</styleUrl><TimeStamp><when>" + isoTime(opening, k.at.t) +
+           "</when></TimeStamp><Point><altitudeMode>absolute</altitudeMode><coordinates>" +
+           fmt::format("{:.9f},{:.9f},{:.2f}", g.lon_deg, g.lat_deg, k.at.state.h + site.field_elevation_m) +
+           "</coordinates></Point></Placemark>\n";
+  }
+  out += "</Folder>\n<Folder><name>Site volumes</name>\n";
+  for (const SiteFeature& f : site.map.features) {
+    const bool landing = f.kind == FeatureKind::kLandingArea;
+    out += "<Placemark><name>" + xmlEscape(f.name) + "</name><description>" +
+           xmlEscape(landing ? "landing area" : "no fly " + std::string(f.reason.empty() ? "" : f.reason + ", ") +
+                                                fmt::format("{:.0f} to {} ft", metresToFeet(f.band.floor_m),
+                                                            f.band.unlimited() ? std::string("any height") : fmt::format("{:.0f}", metresToFeet(f.band.ceiling_m)))) +
+           "</description><styleUrl>#" + (landing ? "landing" : "nofly") + "</styleUrl><MultiGeometry>";
+    if (landing) {
+      out += kmlPolygons(site, f.drawn, 0.0, false);
+    } else {
+      // A ground-up volume is its top extruded to the ground; one aloft is its floor and its top.
+      const double top = site.field_elevation_m + std::min(f.band.ceiling_m, site.workspace.ceiling_m);
+      out += kmlPolygons(site, f.drawn, top, f.band.floor_m <= 0);
+      if (f.band.floor_m > 0) out += kmlPolygons(site, f.drawn, site.field_elevation_m + f.band.floor_m, false);
+    }
+    out += "</MultiGeometry></Placemark>\n";
+  }
+  return out + "</Folder>\n</Document>\n</kml>\n";
 }
 
-std::string planGpx(const VerifiedPlan& plan, const Site& site, const std::string& name) {
+std::string planGpx(const PlanRequest& in, const VerifiedPlan& plan, const std::string& name, UtcTime opening) {
+  // Written by hand for the same reason as the KML: GDAL's GPX writer needs a
+  // layer per element type and field mapping for <time>, more code than this.
+  const Site& site = *in.site;
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<gpx version=\"1.1\" creator=\"dzbrief\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n<trk>\n<name>" +
-      xmlEscape(name) + "</name>\n<trkseg>\n";
-  char buf[128];
+      "<gpx version=\"1.1\" creator=\"dzbrief " DZBRIEF_VERSION "\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
+      "<metadata><name>" + xmlEscape(name) + "</name><time>" + isoTime(opening, 0.0) + "</time></metadata>\n";
+  for (const KeyPoint& k : keyPoints(in, plan)) {
+    const GeoPoint g = site.frame->toGeo({k.at.state.north, k.at.state.east});
+    out += fmt::format("<wpt lat=\"{:.9f}\" lon=\"{:.9f}\"><ele>{:.2f}</ele><time>{}</time><name>{}</name><desc>{}</desc></wpt>\n",
+                       g.lat_deg, g.lon_deg, k.at.state.h + site.field_elevation_m, isoTime(opening, k.at.t),
+                       xmlEscape(k.name), xmlEscape(fmt::format("{:.0f} ft AGL{}{}", metresToFeet(k.at.state.h),
+                                                                 k.what.empty() ? "" : ": ", k.what)));
+  }
+  out += "<trk>\n<name>" + xmlEscape(name) + "</name>\n<trkseg>\n";
   for (const FlightSample& s : plan.samples) {
-    GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
-    std::snprintf(buf, sizeof buf, "<trkpt lat=\"%.9f\" lon=\"%.9f\"><ele>%.2f</ele></trkpt>\n", g.lat_deg, g.lon_deg,
-                  s.state.h + site.field_elevation_m);
-    out += buf;
+    const GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
+    out += fmt::format("<trkpt lat=\"{:.9f}\" lon=\"{:.9f}\"><ele>{:.2f}</ele><time>{}</time></trkpt>\n", g.lat_deg,
+                       g.lon_deg, s.state.h + site.field_elevation_m, isoTime(opening, s.t));
   }
   return out + "</trkseg>\n</trk>\n</gpx>\n";
+}
+
+std::string planFlySightCsv(const VerifiedPlan& plan, const Site& site, UtcTime opening) {
+  // FlySight 1's TRACK.CSV: a header row, a units row, then 5 Hz rows. The
+  // accuracies are those of a perfect fix, since the plan is exact.
+  std::string out =
+      "time,lat,lon,hMSL,velN,velE,velD,hAcc,vAcc,sAcc,heading,cAcc,gpsFix,numSV\n"
+      ",(deg),(deg),(m),(m/s),(m/s),(m/s),(m),(m),(m/s),(deg),(deg),,\n";
+  const auto& s = plan.samples;
+  double next_t = s.empty() ? 0.0 : s.front().t;
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (s[i].t + 1e-9 < next_t && i + 1 < s.size()) continue;
+    next_t = s[i].t + 0.2;
+    const FlightSample& a = s[i - 1];
+    const FlightSample& b = s[i];
+    const double dt = std::max(b.t - a.t, 1e-6);
+    const double vn = (b.state.north - a.state.north) / dt, ve = (b.state.east - a.state.east) / dt;
+    const double vd = (a.state.h - b.state.h) / dt;
+    const GeoPoint g = site.frame->toGeo({b.state.north, b.state.east});
+    out += fmt::format("{},{:.7f},{:.7f},{:.3f},{:.2f},{:.2f},{:.2f},0.500,0.500,0.10,{:.5f},0.10000,3,12\n",
+                       isoTime(opening, b.t), g.lat_deg, g.lon_deg, b.state.h + site.field_elevation_m, vn, ve, vd,
+                       headingDeg(std::atan2(ve, vn)));
+  }
+  return out;
+}
+
+UtcTime openingTime(const WindCondition& wind, const Site& site, const std::string& date) {
+  if (wind.valid_utc) return *wind.valid_utc;
+  const std::string day = date.empty() ? dateInZone(nowUtc(), site.time_zone) : date;
+  if (auto t = parseLocalDateTime(day + "T12:00", site.time_zone)) return *t;
+  return nowUtc();
 }
 
 json windSourceSummary(const WindCondition& w, const std::string& zone) {
@@ -188,7 +337,11 @@ json inputsSummary(const PlanRequest& in) {
             {"heading_tolerance_deg", radToDeg(r.heading_tolerance_rad)},
             {"bank_tolerance_deg", radToDeg(r.bank_tolerance_rad)},
             {"goal_height_m", r.goal_height_m},
-            {"touchdown_margin_m", site.landing_rules.touchdown_margin_m}}}};
+            {"touchdown_margin_m", site.landing_rules.touchdown_margin_m},
+            {"handover_heading_tolerance_deg", radToDeg(r.handover_heading_tolerance_rad)},
+            {"max_bank_below_m", r.low_bank_height_m > 0 ? json(r.low_bank_height_m) : json(nullptr)},
+            {"max_bank_below_deg", r.low_bank_height_m > 0 ? json(radToDeg(r.low_bank_limit_rad)) : json(nullptr)},
+            {"decision_height_m", site.decision_height_m}}}};
 }
 
 /// How the search ran.
@@ -217,7 +370,8 @@ json searchSummary(const PlanRequest& in, const PlanOutcome& o) {
 }
 
 /// The verified plan's figures, touchdown and bank schedule, into s.
-void addPlanFigures(json& s, const Site& site, const PlanOutcome& o, const IndependentVerdict& independent) {
+void addPlanFigures(json& s, const Site& site, const WindProfile& wind, const PlanOutcome& o,
+                    const IndependentVerdict& independent) {
   const VerifiedPlan& p = o.plan;
   const FlightSample& last = p.samples.back();
   const GeoPoint td = site.frame->toGeo({last.state.north, last.state.east});
@@ -241,12 +395,39 @@ void addPlanFigures(json& s, const Site& site, const PlanOutcome& o, const Indep
   for (const auto& seg : o.search.schedule)
     schedule.push_back({{"bank_deg", radToDeg(seg.bank_start)}, {"duration_s", seg.duration_s}});
   s["schedule"] = schedule;
+  const PatternDescription pattern = describePattern(p.samples, site.final_approach.finalHeading(wind.surface()));
+  json turns = json::array();
+  for (const Turn& t : pattern.turns)
+    turns.push_back({{"start_t_s", t.start_t_s},
+                     {"end_t_s", t.end_t_s},
+                     {"start_h_m", t.start_h_m},
+                     {"end_h_m", t.end_h_m},
+                     {"direction", t.right ? "right" : "left"},
+                     {"heading_change_deg", radToDeg(t.heading_change_rad)},
+                     {"max_bank_deg", radToDeg(t.max_bank_rad)},
+                     {"track_before_deg", headingDeg(t.track_before_rad)},
+                     {"track_after_deg", headingDeg(t.track_after_rad)},
+                     {"crab_after_deg", radToDeg(t.crab_after_rad)},
+                     {"ground_speed_after_kt", msToKnots(t.ground_speed_after_ms)}});
+  s["turns"] = turns;
+  json legs = json::array();
+  for (const Leg& l : pattern.legs)
+    legs.push_back({{"name", l.name.empty() ? json(nullptr) : json(l.name)},
+                    {"start_t_s", l.start_t_s},
+                    {"start_h_m", l.start_h_m},
+                    {"end_h_m", l.end_h_m},
+                    {"track_deg", headingDeg(l.track_rad)}});
+  s["pattern"] = {{"standard", pattern.standard},
+                  {"left_hand", pattern.standard ? json(pattern.left_hand) : json(nullptr)},
+                  {"words", pattern.words()},
+                  {"legs", legs}};
 }
 
 }  // namespace
 
 json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindCondition& wind, const IndependentVerdict& independent) {
   json s = {{"dzbrief_version", DZBRIEF_VERSION},
+            {"summary_version", kSummaryVersion},
             {"status", planStatusName(o.status)},
             {"solved", o.search.found},
             {"verified", o.verified()},
@@ -262,7 +443,7 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
                        {"alternate", o.verified() && o.landing.alternate()},
                        {"passed_over", passed}};
   if (o.verified()) {
-    addPlanFigures(s, *in.site, o, independent);
+    addPlanFigures(s, *in.site, in.wind, o, independent);
   } else {
     s["cost"] = nullptr;
     s["flight_time_s"] = nullptr;
@@ -278,8 +459,10 @@ void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutco
   if (outcome.verified()) {
     files.emplace_back("plan.csv", planCsv(outcome.plan, *in.site->frame, in.wind));
     files.emplace_back("plan.geojson", planGeoJson(outcome.plan, *in.site, summary));
-    files.emplace_back("plan.kml", planKml(outcome.plan, *in.site, in.site->name + " landing plan"));
-    files.emplace_back("plan.gpx", planGpx(outcome.plan, *in.site, in.site->name + " landing plan"));
+    const UtcTime opening = openingTime(wind, *in.site);
+    files.emplace_back("plan.kml", planKml(in, outcome.plan, in.site->name + " landing plan", opening));
+    files.emplace_back("plan.gpx", planGpx(in, outcome.plan, in.site->name + " landing plan", opening));
+    files.emplace_back("plan-flysight.csv", planFlySightCsv(outcome.plan, *in.site, opening));
   }
   files.emplace_back("summary.json", jsonFileText(summary));
   folder.commit(std::move(files));

@@ -40,7 +40,7 @@ void groundVelocity(const std::vector<FlightSample>& s, size_t i, int direction,
   size_t a = i, b = i;
   if (direction < 0)
     while (a > 0 && s[i].t - s[a].t < kTrackWindowS) --a;
-  else
+  if (direction > 0 || a == i)  // a turn from the very first sample: its first second
     while (b + 1 < s.size() && s[b].t - s[i].t < kTrackWindowS) ++b;
   const double dn = s[b].state.north - s[a].state.north, de = s[b].state.east - s[a].state.east;
   const double dt = s[b].t - s[a].t;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "core/diagnostics.h"
@@ -77,6 +78,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   const size_t n = b.conditions.size();
   b.requests.assign(n, base);
   b.plans.resize(n);
+  b.holding.resize(n);
   for (size_t i = 0; i < n; ++i) b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
   std::atomic<size_t> next{0};
   size_t done = 0;
@@ -86,6 +88,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
     for (size_t i; (i = next++) < n;) {
       try {
         b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
+        b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
       } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
         b.plans[i] = CheckedPlan{};
         b.plans[i].outcome.reason = e.what();
@@ -101,6 +104,49 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   return b;
 }
 
+std::string bracketText(const std::vector<BriefingCondition>& conditions, size_t i) {
+  // A grid point: a constant what-if wind named wind-DDD-SSkt (DDD is the
+  // grid's own direction, even at 0 kt).
+  auto gridWind = [&](size_t k, double& from_deg, double& speed_kt) {
+    const BriefingCondition& c = conditions[k];
+    if (c.wind.valid_utc || !c.wind.wind.isConstant() || c.name.size() < 13 || c.name.rfind("wind-", 0) != 0 ||
+        !std::all_of(c.name.begin() + 5, c.name.begin() + 8, [](char ch) { return ch >= '0' && ch <= '9'; }))
+      return false;
+    speed_kt = msToKnots(c.wind.wind.surface().speed());
+    from_deg = std::stod(c.name.substr(5, 3));
+    return true;
+  };
+  double d0, s0;
+  if (!gridWind(i, d0, s0) || s0 < 0.5) return "";
+  // Nearest neighbours: counter-clockwise and clockwise at this speed, lower and higher at this direction.
+  double ccw = 360, cw = 360, lower = 1e9, higher = 1e9;
+  std::string ccw_name, cw_name, lower_name, higher_name;
+  for (size_t k = 0; k < conditions.size(); ++k) {
+    double d, sp;
+    if (k == i || !gridWind(k, d, sp)) continue;
+    if (std::abs(sp - s0) < 0.5) {
+      const double right = std::fmod(d - d0 + 720, 360), left = 360 - right;
+      if (right > 0 && right < cw) cw = right, cw_name = conditions[k].name;
+      if (left > 0 && left < ccw) ccw = left, ccw_name = conditions[k].name;
+    } else if (std::abs(d - d0) < 0.5) {
+      if (sp < s0 && s0 - sp < lower) lower = s0 - sp, lower_name = conditions[k].name;
+      if (sp > s0 && sp - s0 < higher) higher = sp - s0, higher_name = conditions[k].name;
+    }
+  }
+  if (ccw_name.empty() && cw_name.empty() && lower_name.empty() && higher_name.empty()) return "";
+  const double from_lo = std::fmod(d0 - (ccw_name.empty() ? 0 : ccw / 2) + 360, 360);
+  const double from_hi = std::fmod(d0 + (cw_name.empty() ? 0 : cw / 2) + 360, 360);
+  const double kt_lo = lower_name.empty() ? s0 : s0 - lower / 2, kt_hi = higher_name.empty() ? s0 : s0 + higher / 2;
+  std::string text = fmt::format("nearest sheet for winds from {:03.0f}–{:03.0f}° at {:.0f}–{:.0f} kt, "
+                                 "verified only for {:03.0f}° {:.0f} kt.",
+                                 from_lo, from_hi, kt_lo, kt_hi, d0, s0);
+  std::vector<std::string> next;
+  for (const std::string* name : {&ccw_name, &cw_name, &lower_name, &higher_name})
+    if (!name->empty() && std::find(next.begin(), next.end(), *name) == next.end()) next.push_back(*name);
+  if (!next.empty()) text += fmt::format(" Neighbours: {}.", fmt::join(next, ", "));
+  return text;
+}
+
 std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b, const std::string& date,
                                                                unsigned jobs) {
   const size_t n = b.conditions.size();
@@ -109,7 +155,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
   for (size_t i = 0; i < n; ++i) {
     const WindCondition& w = b.conditions[i].wind;
     contexts[i] = {w.valid_utc ? dateInZone(*w.valid_utc, site.time_zone) : date, DZBRIEF_VERSION, &w, site.time_zone,
-                   &b.plans[i].independent};
+                   &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i)};
   }
   auto drawSheet = [&](cairo_t* cr, size_t i) {
     drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
@@ -123,8 +169,10 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     auto draw = [&](cairo_t* cr) { drawSheet(cr, i); };
     files.emplace_back(name + ".png", renderPng(kSheetWidth, kSheetHeight, draw));
     if (o.verified()) {
-      files.emplace_back(name + ".kml", planKml(o.plan, site, site.name + " " + name));
-      files.emplace_back(name + ".gpx", planGpx(o.plan, site, site.name + " " + name));
+      const UtcTime opening = openingTime(b.conditions[i].wind, site, contexts[i].date);
+      files.emplace_back(name + ".kml", planKml(b.requests[i], o.plan, site.name + " " + name, opening));
+      files.emplace_back(name + ".gpx", planGpx(b.requests[i], o.plan, site.name + " " + name, opening));
+      files.emplace_back(name + "-flysight.csv", planFlySightCsv(o.plan, site, opening));
     }
     pdf.addPage(draw, name);
     nlohmann::json r = planSummary(b.requests[i], o, b.conditions[i].wind, b.plans[i].independent);
@@ -132,6 +180,16 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     r["condition"] = name;
     r["sheet"] = name + ".png";
     r["date"] = contexts[i].date;
+    if (!contexts[i].bracket.empty()) r["nearest_sheet_for"] = contexts[i].bracket;
+    if (const HoldingArea& h = b.holding[i]; h.found)
+      r["holding_area"] = {{"height_m", h.height_m},
+                           {"heading_deg", headingDeg(h.entry.state.heading)},
+                           {"entry", {{"north_m", h.entry.state.north}, {"east_m", h.entry.state.east}}},
+                           {"cell_m", h.cell_m},
+                           {"cells_safe", h.cells.size()},
+                           {"cells_tried", h.tried},
+                           {"area_m2", h.cells.size() * h.cell_m * h.cell_m},
+                           {"time_s", h.time_s}};
     results.push_back(r);
   }
   const size_t verified = b.verifiedCount();
@@ -141,6 +199,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
                                            n, drawSheet));
   files.emplace_back("briefing.pdf", pdf.finish());
   const nlohmann::json summary = {{"dzbrief_version", DZBRIEF_VERSION},
+                                  {"summary_version", kSummaryVersion},
                                   {"site", site.file},
                                   {"date", contexts.front().date},
                                   {"time_zone", site.time_zone},

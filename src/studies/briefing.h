@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "planner/holding_area.h"
 #include "planner/plan_request.h"
 #include "studies/checked_plan.h"
 #include "weather/wind_sources.h"
@@ -34,6 +35,7 @@ struct Briefing {
   std::vector<BriefingCondition> conditions;
   std::vector<PlanRequest> requests;  ///< one per condition
   std::vector<CheckedPlan> plans;     ///< one per condition
+  std::vector<HoldingArea> holding;   ///< one per condition (found: false without a plan)
   double wall_s = 0.0;
 
   size_t verifiedCount() const;
@@ -49,6 +51,11 @@ using BriefingProgress = std::function<void(size_t done, size_t total, const Bri
 /// wind) gets no plan, with the reason.
 Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> conditions, unsigned jobs,
                       const BriefingProgress& progress);
+
+/// For a what-if condition of a wind grid: the wind range this sheet is the
+/// nearest for (halfway to its neighbours in direction and in speed), and
+/// the neighbouring sheets' names; "" for a forecast condition.
+std::string bracketText(const std::vector<BriefingCondition>& conditions, size_t i);
 
 /// The files of a briefing, by name. `date` is printed on sheets whose wind
 /// has no valid time of its own.
