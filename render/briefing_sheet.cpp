@@ -17,7 +17,7 @@ namespace dzbrief {
 
 namespace {
 
-constexpr double kMapX = 20, kMapY = 104, kMapW = 1090, kMapH = 1036;
+constexpr double kMapX = 20, kMapY = 104, kMapW = kMapPixelsW, kMapH = kMapPixelsH;
 constexpr double kPanelX = 1130, kPanelW = 604;
 
 std::string format(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
@@ -726,23 +726,48 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
   drawFooter(cr, in, o, ctx);
 }
 
-std::string renderContactSheetPng(const std::string& title, size_t sheets,
-                                  const std::function<void(cairo_t*, size_t)>& draw) {
-  const int cols = 4, rows = static_cast<int>((sheets + cols - 1) / cols);
-  const double thumb = 0.25;
-  const int width = static_cast<int>(kSheetWidth * thumb * cols) + 50;
-  const int height = static_cast<int>(kSheetHeight * thumb * rows) + 10 * rows + 70;
+void drawBriefingMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+  const PatternDescription pattern =
+      o.verified() ? describePattern(o.plan.samples, in.site->final_approach.finalHeading(in.wind.surface()))
+                   : PatternDescription{};
+  cairo_save(cr);
+  cairo_translate(cr, -kMapX, -kMapY);
+  cairo_rectangle(cr, kMapX, kMapY, kMapW, kMapH);
+  cairo_clip(cr);
+  drawMap(cr, in, o, pattern, ctx);
+  cairo_restore(cr);
+}
+
+std::string renderIndexPng(const std::string& title, const std::vector<IndexCell>& cells,
+                           const std::function<void(cairo_t*, size_t)>& draw_map) {
+  constexpr double kScale = 0.36, kCaptionH = 34, kGap = 12, kTitleH = 56;
+  const double cell_w = kMapPixelsW * kScale, cell_h = kMapPixelsH * kScale + kCaptionH;
+  int rows = 1, cols = 1;
+  for (const IndexCell& c : cells) {
+    rows = std::max(rows, c.row + 1);
+    cols = std::max(cols, c.col + 1);
+  }
+  const int width = static_cast<int>(kGap + cols * (cell_w + kGap));
+  const int height = static_cast<int>(kTitleH + rows * (cell_h + kGap));
   return renderPng(width, height, [&](cairo_t* cr) {
     setColour(cr, {0.1, 0.1, 0.1});
-    drawText(cr, 10, 10, title, 26, true);
-    for (size_t i = 0; i < sheets; ++i) {
+    drawTextLine(cr, kGap, 12, title, 26, true, width - 2 * kGap);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const double x = kGap + cells[i].col * (cell_w + kGap), y = kTitleH + cells[i].row * (cell_h + kGap);
+      setColour(cr, cells[i].verified ? Rgb{0.1, 0.1, 0.1} : Rgb{0.75, 0.05, 0.05});
+      drawTextLine(cr, x, y + 4, cells[i].caption, 18, true, cell_w * 0.62);
+      drawText(cr, x + cell_w, y + 6, cells[i].verified ? "VERIFIED" : "NO SAFE PLAN", 16, true, Align::kRight);
       cairo_save(cr);
-      cairo_translate(cr, 10 + (i % cols) * (kSheetWidth * thumb + 10), 60 + (i / cols) * (kSheetHeight * thumb + 10));
-      cairo_scale(cr, thumb, thumb);
-      cairo_rectangle(cr, 0, 0, kSheetWidth, kSheetHeight);
-      cairo_clip(cr);  // the sheet paints its own background
-      draw(cr, i);
+      cairo_translate(cr, x, y + kCaptionH);
+      cairo_scale(cr, kScale, kScale);
+      cairo_rectangle(cr, 0, 0, kMapPixelsW, kMapPixelsH);
+      cairo_clip(cr);
+      draw_map(cr, i);
       cairo_restore(cr);
+      setColour(cr, cells[i].verified ? Rgb{0.3, 0.3, 0.3} : Rgb{0.75, 0.05, 0.05});
+      cairo_set_line_width(cr, cells[i].verified ? 1.5 : 4);
+      cairo_rectangle(cr, x, y + kCaptionH, cell_w, cell_h - kCaptionH);
+      cairo_stroke(cr);
     }
   });
 }

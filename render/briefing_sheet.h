@@ -61,9 +61,22 @@ WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx);
 /// Where a point of the site lands on the sheet's map (for tests and overlays).
 void sheetMapPoint(const PlanRequest& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
 
-/// The index of a briefing: a title line, then every sheet at a quarter of
-/// its size, four to a row; draw(cr, i) draws sheet i at full size.
-std::string renderContactSheetPng(const std::string& title, size_t sheets,
-                                  const std::function<void(cairo_t*, size_t)>& draw);
+/// Draws only the sheet's map (kMapPixelsW x kMapPixelsH, its top-left at 0, 0).
+constexpr int kMapPixelsW = 1090, kMapPixelsH = 1036;
+void drawBriefingMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx);
+
+/// A cell of a briefing's index: where it goes and what its caption says.
+struct IndexCell {
+  int row = 0, col = 0;
+  std::string caption;  ///< e.g. "from 270° at 10 kt"
+  bool verified = false;
+};
+
+/// The index of a briefing: a title line, then a grid of map thumbnails
+/// (rows and columns as the cells say, e.g. speeds by directions), each with
+/// its caption and its verdict; draw_map(cr, i) draws cell i's map at full
+/// size (see drawBriefingMap).
+std::string renderIndexPng(const std::string& title, const std::vector<IndexCell>& cells,
+                           const std::function<void(cairo_t*, size_t)>& draw_map);
 
 }  // namespace dzbrief

@@ -50,6 +50,35 @@ TEST(Studies, ABriefingPlansEveryConditionAndNamesEveryFile) {
     EXPECT_TRUE(names.count(expected)) << expected;
 }
 
+TEST(Studies, TheIndexIsDirectionsBySpeedsAndEachSheetNamesItsNeighbours) {
+  const std::vector<BriefingCondition> grid = windGridConditions({0, 90, 180, 270}, {knotsToMs(5), knotsToMs(10)});
+  std::vector<CheckedPlan> plans(grid.size());
+  plans[5].outcome.status = PlanStatus::kVerified;  // from 090 at 10 kt
+  const std::vector<IndexCell> cells = indexCells(grid, plans);
+  ASSERT_EQ(cells.size(), 8u);
+  for (size_t i = 0; i < cells.size(); ++i) {
+    EXPECT_EQ(cells[i].col, static_cast<int>(i % 4)) << grid[i].name;  // directions across
+    EXPECT_EQ(cells[i].row, static_cast<int>(i / 4)) << grid[i].name;  // speeds down
+    EXPECT_EQ(cells[i].verified, i == 5);
+  }
+  EXPECT_EQ(cells[5].caption, "from 090\u00b0 at 10 kt");
+  // 090 at 10 kt: halfway to 000 and 180, and from 10 kt halfway down to 5 kt.
+  EXPECT_EQ(bracketText(grid, 5),
+            "nearest sheet for winds from 045\u2013135\u00b0 at 8\u201310 kt, verified only for 090\u00b0 10 kt. "
+            "Neighbours: wind-000-10kt, wind-180-10kt, wind-090-05kt.");
+  // The wrap past north: 000's neighbours are 270 and 090.
+  EXPECT_NE(bracketText(grid, 0).find("from 315\u2013045\u00b0"), std::string::npos) << bracketText(grid, 0);
+  // A forecast's conditions lie on no grid: in order, four to a row, and no neighbours named.
+  WindCondition hour;
+  hour.label = "open-meteo-2026-12-14-1000";
+  hour.valid_utc = UtcTime{};
+  const std::vector<BriefingCondition> hours = forecastConditions({hour, hour, hour, hour, hour});
+  const std::vector<IndexCell> by_hour = indexCells(hours, std::vector<CheckedPlan>(5));
+  EXPECT_EQ(by_hour[4].row, 1);
+  EXPECT_EQ(by_hour[4].col, 0);
+  EXPECT_EQ(bracketText(hours, 0), "");
+}
+
 TEST(Studies, ForecastConditionsGetUniqueNames) {
   WindCondition w;
   w.label = "open-meteo-2026-12-14-1000";

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -104,16 +105,23 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   return b;
 }
 
+namespace {
+/// A grid point's direction: a constant what-if wind named wind-DDD-SSkt
+/// (DDD is the grid's own direction, even at 0 kt); nullopt for a forecast.
+std::optional<double> gridDirection(const BriefingCondition& c) {
+  if (c.wind.valid_utc || !c.wind.wind.isConstant() || c.name.size() < 13 || c.name.rfind("wind-", 0) != 0 ||
+      !std::all_of(c.name.begin() + 5, c.name.begin() + 8, [](char ch) { return ch >= '0' && ch <= '9'; }))
+    return std::nullopt;
+  return std::stod(c.name.substr(5, 3));
+}
+}  // namespace
+
 std::string bracketText(const std::vector<BriefingCondition>& conditions, size_t i) {
-  // A grid point: a constant what-if wind named wind-DDD-SSkt (DDD is the
-  // grid's own direction, even at 0 kt).
   auto gridWind = [&](size_t k, double& from_deg, double& speed_kt) {
-    const BriefingCondition& c = conditions[k];
-    if (c.wind.valid_utc || !c.wind.wind.isConstant() || c.name.size() < 13 || c.name.rfind("wind-", 0) != 0 ||
-        !std::all_of(c.name.begin() + 5, c.name.begin() + 8, [](char ch) { return ch >= '0' && ch <= '9'; }))
-      return false;
-    speed_kt = msToKnots(c.wind.wind.surface().speed());
-    from_deg = std::stod(c.name.substr(5, 3));
+    const auto d = gridDirection(conditions[k]);
+    if (!d) return false;
+    from_deg = *d;
+    speed_kt = msToKnots(conditions[k].wind.wind.surface().speed());
     return true;
   };
   double d0, s0;
@@ -145,6 +153,44 @@ std::string bracketText(const std::vector<BriefingCondition>& conditions, size_t
     if (!name->empty() && std::find(next.begin(), next.end(), *name) == next.end()) next.push_back(*name);
   if (!next.empty()) text += fmt::format(" Neighbours: {}.", fmt::join(next, ", "));
   return text;
+}
+
+std::vector<IndexCell> indexCells(const std::vector<BriefingCondition>& conditions, const std::vector<CheckedPlan>& plans) {
+  std::vector<IndexCell> cells(conditions.size());
+  // A wind grid: a column per direction and a row per speed; otherwise (a
+  // forecast's hours) in order, four to a row.
+  std::vector<double> directions, speeds;
+  bool grid = true;
+  for (const BriefingCondition& c : conditions) {
+    const auto d = gridDirection(c);
+    if (!d) {
+      grid = false;
+      break;
+    }
+    directions.push_back(*d);
+    speeds.push_back(std::round(msToKnots(c.wind.wind.surface().speed())));
+  }
+  auto sortedUnique = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  const std::vector<double> cols = sortedUnique(directions), rows = sortedUnique(speeds);
+  for (size_t i = 0; i < conditions.size(); ++i) {
+    const WindVector w = conditions[i].wind.wind.surface();
+    const std::string wind = w.isCalm() ? std::string("calm")
+                                        : fmt::format("from {:03.0f}\u00b0 at {:.0f} kt", headingDeg(w.fromRad()), msToKnots(w.speed()));
+    cells[i].caption = grid ? wind : conditions[i].name + "  " + wind;
+    cells[i].verified = plans[i].outcome.verified();
+    if (grid) {
+      cells[i].col = static_cast<int>(std::find(cols.begin(), cols.end(), directions[i]) - cols.begin());
+      cells[i].row = static_cast<int>(std::find(rows.begin(), rows.end(), speeds[i]) - rows.begin());
+    } else {
+      cells[i].col = static_cast<int>(i % 4);
+      cells[i].row = static_cast<int>(i / 4);
+    }
+  }
+  return cells;
 }
 
 std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b, const std::string& date,
@@ -194,9 +240,10 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
   }
   const size_t verified = b.verifiedCount();
   files.emplace_back("index.png",
-                     renderContactSheetPng(fmt::format("{} \u2014 {}: {} of {} conditions have a verified plan",
-                                                       site.name, contexts.front().date, verified, n),
-                                           n, drawSheet));
+                     renderIndexPng(fmt::format("{} \u2014 {}: {} of {} conditions have a verified plan", site.name,
+                                                contexts.front().date, verified, n),
+                                    indexCells(b.conditions, b.plans),
+                                    [&](cairo_t* cr, size_t i) { drawBriefingMap(cr, b.requests[i], b.plans[i].outcome, contexts[i]); }));
   files.emplace_back("briefing.pdf", pdf.finish());
   const nlohmann::json summary = {{"dzbrief_version", DZBRIEF_VERSION},
                                   {"summary_version", kSummaryVersion},

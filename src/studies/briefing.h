@@ -10,6 +10,7 @@
 
 #include "planner/holding_area.h"
 #include "planner/plan_request.h"
+#include "render/briefing_sheet.h"
 #include "studies/checked_plan.h"
 #include "weather/wind_sources.h"
 
@@ -56,6 +57,9 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
 /// nearest for (halfway to its neighbours in direction and in speed), and
 /// the neighbouring sheets' names; "" for a forecast condition.
 std::string bracketText(const std::vector<BriefingCondition>& conditions, size_t i);
+
+/// Where each condition's thumbnail goes in index.png, and its caption.
+std::vector<IndexCell> indexCells(const std::vector<BriefingCondition>& conditions, const std::vector<CheckedPlan>& plans);
 
 /// The files of a briefing, by name. `date` is printed on sheets whose wind
 /// has no valid time of its own.
