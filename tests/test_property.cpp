@@ -175,5 +175,5 @@ TEST(Property, EveryVerifiedSamplePlanPassesAnIndependentRecheck) {
 }
 
 TEST(Property, EveryVerifiedElsinorePlanPassesAnIndependentRecheck) {
-  property("sites/elsinore.json", 4, 8000, 12);
+  property("sites/elsinore.json", 4, 16000, 12);
 }
