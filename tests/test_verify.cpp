@@ -93,6 +93,38 @@ TEST(IndependentCheck, CatchesAHeadingOffBy11DegreesBelowTheFinalHeight) {
   EXPECT_EQ(v.failure->rule, SafetyRule::kFinalHeading) << v.failure->describe();
 }
 
+TEST(IndependentCheck, CatchesA20DegreeBankBelowTheSitesLowTurnHeight) {
+  Planned p = plan("sites/paper-sample.json");
+  p.site->final_approach.low_bank_height_m = feetToMetres(1000);
+  p.site->final_approach.low_bank_limit_rad = degToRad(15);
+  EXPECT_TRUE(check(p, p.rows).verified) << "the plan banks under 15 deg anyway";
+  std::vector<TrackRow> rows = p.rows;
+  size_t low = 0;
+  while (rows[low].h >= feetToMetres(900)) ++low;
+  rows[low].bank = degToRad(20);  // one row at 900 ft
+  IndependentVerdict v = check(p, rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kLowBank) << v.failure->describe();
+  EXPECT_NEAR(v.failure->t_s, rows[low].t, 1e-9);
+  EXPECT_NE(v.failure->detail.find("limit 15 deg"), std::string::npos) << v.failure->detail;
+}
+
+TEST(IndependentCheck, CatchesAHandOverFurtherOffTheFinalHeadingThanTheSiteAllows) {
+  Planned p = plan("sites/paper-sample.json");
+  const FinalApproachRules& r = p.site->final_approach;
+  const double final_heading = r.finalHeading(p.in.wind.surface());
+  size_t at = 1;
+  while (p.rows[at].h > r.handover_m + 1e-6) ++at;
+  const double off = std::abs(wrapPi(p.rows[at].heading - final_heading));
+  ASSERT_GT(off, degToRad(0.2)) << "the test needs a hand-over that is not exactly on the final heading";
+  p.site->final_approach.handover_heading_tolerance_rad = off + degToRad(0.1);
+  EXPECT_TRUE(check(p, p.rows).verified);
+  p.site->final_approach.handover_heading_tolerance_rad = off - degToRad(0.1);
+  IndependentVerdict v = check(p, p.rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kHandoverHeading) << v.failure->describe();
+}
+
 TEST(IndependentCheck, CatchesATouchdownMoved1mInsideTheMargin) {
   Planned p = plan("sites/elsinore.json");  // 10 m touchdown margin
   ConstraintSet constraints(*p.site);
