@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include "planner/landing_planner.h"
+#include "planner/verifier.h"
 #include "site/constraints.h"
 #include "test_util.h"
 #include "verify/independent_check.h"
@@ -91,6 +92,29 @@ TEST(IndependentCheck, CatchesAHeadingOffBy11DegreesBelowTheFinalHeight) {
   IndependentVerdict v = check(p, rows);
   ASSERT_FALSE(v.verified);
   EXPECT_EQ(v.failure->rule, SafetyRule::kFinalHeading) << v.failure->describe();
+}
+
+// Small bank steps (slower than kStepRateDegS between rows) are steps, and
+// ramps are ramps: the re-flight follows both within centimetres. Read as
+// ramps, 1.5 deg steps every second drift 0.5 m from the plan in a few
+// minutes (a plan withheld at Elsinore, 180 deg at 10 kt, before this).
+TEST(IndependentCheck, SmallBankStepsAndSlowRampsAreBothFlownAsPlanned) {
+  Planned p = plan("sites/paper-sample.json");
+  CanopyModel canopy(p.in.canopy);
+  FlightSimulator sim(canopy, p.in.wind, p.site->final_approach);
+  BankSchedule stepped, ramped;
+  for (int k = 0; k < 120; ++k) {
+    const double b = degToRad(1.5 * ((k % 4 == 3) ? 1 : k % 4));  // 0, 1.5, 3, 1.5, 0, ...
+    stepped.push_back({b, b, 1.0});
+    ramped.push_back({degToRad(4.0 * (k % 2)), degToRad(4.0 * ((k + 1) % 2)), 2.0});  // 2 deg/s up and down
+  }
+  for (const BankSchedule* s : {&stepped, &ramped}) {
+    std::vector<TrackRow> rows;
+    for (const FlightSample& f : sim.trajectory(p.in.start, *s, kVerifyStep))
+      rows.push_back({f.t, f.state.north, f.state.east, f.state.h, f.state.heading, f.bank});
+    const IndependentVerdict v = check(p, rows);
+    EXPECT_LT(v.max_track_deviation_m, 0.05) << (s == &stepped ? "steps" : "ramps");
+  }
 }
 
 TEST(IndependentCheck, CatchesA20DegreeBankBelowTheSitesLowTurnHeight) {

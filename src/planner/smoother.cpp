@@ -21,6 +21,7 @@ Parametrization knotsEvery(double spacing, size_t n) {
     return s;
   };
   p.Q = Eigen::MatrixXd::Zero(n, n);
+  for (size_t i = 0; i < n; ++i) p.times.push_back(i * spacing);
   for (size_t i = 0; i + 1 < n; ++i) {
     p.Q(i, i) += spacing / 3;
     p.Q(i + 1, i + 1) += spacing / 3;
@@ -40,7 +41,11 @@ Parametrization piecesOf(const BankSchedule& initial) {
     return s;
   };
   p.Q = Eigen::MatrixXd::Zero(durations.size(), durations.size());
-  for (size_t i = 0; i < durations.size(); ++i) p.Q(i, i) = durations[i];
+  double end = 0;
+  for (size_t i = 0; i < durations.size(); ++i) {
+    p.Q(i, i) = durations[i];
+    p.times.push_back(end += durations[i]);
+  }
   p.smooth = false;
   return p;
 }
@@ -159,8 +164,21 @@ class Smoother {
   }
   double value(const Score& s) const { return s.cost + p_.penalty_weight * s.penalty; }
   Score evaluate(const Parametrization& param, const std::vector<double>& x);
-  void clampAll(std::vector<double>& x) const {
-    for (double& v : x) v = std::clamp(v, -max_bank_, max_bank_);
+  /// The largest bank a parameter may take: the canopy's limit, or the
+  /// site's low-turn limit where the flight is expected below its height
+  /// (the height at a level glide's sink rate: turns sink faster, and the
+  /// flight check still grades what this misses).
+  double limitAt(const Parametrization& param, size_t i) const {
+    const FinalApproachRules& r = sim_.rules();
+    if (r.low_bank_height_m <= 0 || i >= param.times.size()) return max_bank_;
+    const double h = start_.h - param.times[i] * sim_.canopy().sinkRate(0.0);
+    return std::min(max_bank_, r.bankLimitAt(h) * 0.97);
+  }
+  void clampAll(const Parametrization& param, std::vector<double>& x) const {
+    for (size_t i = 0; i < x.size(); ++i) {
+      const double limit = limitAt(param, i);
+      x[i] = std::clamp(x[i], -limit, limit);
+    }
   }
   /// A stop after a fraction f of what remains of the budget.
   Stop share(double f) const;
@@ -281,7 +299,7 @@ bool Smoother::lineSearch(const Parametrization& param, std::vector<double>& x, 
   std::vector<double> trial(x.size());
   for (double alpha = 1.0; alpha > p_.min_backtrack && !outOfBudget(); alpha *= 0.5) {
     for (size_t i = 0; i < x.size(); ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
-    clampAll(trial);
+    clampAll(param, trial);
     const Score s = evaluate(param, trial);
     if (better(s, current)) {
       x = trial;
@@ -305,7 +323,7 @@ void Smoother::randomMoves(const Parametrization& param, std::vector<double>& x,
       for (size_t i = centre >= width ? centre - width : 0; i < std::min(n, centre + width + 1); ++i)
         trial[i] += step.sigma() * normal_(rng_);
     }
-    clampAll(trial);
+    clampAll(param, trial);
     const Score s = evaluate(param, trial);
     if (better(s, current)) {
       x.swap(trial);
@@ -337,8 +355,10 @@ std::pair<std::vector<double>, Score> Smoother::descend(const Parametrization& p
 
 std::vector<double> Smoother::knotsOf(const BankSchedule& s, double noise) {
   std::vector<double> k(n_);
-  for (size_t i = 0; i < n_; ++i)  // a draw for every knot, noise or not: the stream stays the same
-    k[i] = std::clamp(bankAt(s, i * p_.knot_spacing_s) + noise * normal_(rng_), -max_bank_, max_bank_);
+  for (size_t i = 0; i < n_; ++i) {  // a draw for every knot, noise or not: the stream stays the same
+    const double limit = limitAt(knots_, i);
+    k[i] = std::clamp(bankAt(s, i * p_.knot_spacing_s) + noise * normal_(rng_), -limit, limit);
+  }
   return k;
 }
 

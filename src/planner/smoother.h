@@ -82,6 +82,9 @@ struct Parametrization {
   std::function<BankSchedule(const std::vector<double>&)> schedule;
   Eigen::MatrixXd Q;
   bool smooth = true;  ///< bank continuous in time
+  /// When each parameter's bank is flown last (a knot's time, a piece's
+  /// end), seconds from the start: where a site's low-turn limit applies.
+  std::vector<double> times;
 };
 /// Bank piecewise linear between n knots `spacing` seconds apart, then held.
 Parametrization knotsEvery(double spacing, size_t n);

@@ -45,13 +45,38 @@ State axpy(const State& s, const State& k, double dt) {
 }
 
 // The track's rows re-flown from the first, with the track's own bank.
+// Whether the bank steps at row i + 1 (rather than ramping from row i): a
+// change faster than kStepRateDegS, or one whose rate neither neighbouring
+// interval shares. A ramp spans many rows at one rate (a smooth schedule's
+// pieces, the final-approach law); a step is a lone change between rows
+// that hold their bank, however small it is.
+std::vector<bool> bankSteps(const std::vector<TrackRow>& track) {
+  const size_t n = track.size();
+  std::vector<double> rate(n > 0 ? n - 1 : 0);
+  for (size_t i = 0; i + 1 < n; ++i) rate[i] = (track[i + 1].bank - track[i].bank) / (track[i + 1].t - track[i].t);
+  constexpr double kSameRateAbs = 0.05 * kPiHere / 180.0;  // rad/s: bank_deg's 4 decimals over short rows
+  constexpr double kSameRateRel = 0.25;
+  auto same = [&](size_t i, size_t j) {
+    return std::abs(rate[i] - rate[j]) <= std::max(kSameRateAbs, kSameRateRel * std::abs(rate[i]));
+  };
+  std::vector<bool> step(rate.size(), false);
+  for (size_t i = 0; i < rate.size(); ++i) {
+    if (track[i + 1].bank == track[i].bank) continue;
+    const bool ramp = std::abs(rate[i]) <= kStepRateDegS * kPiHere / 180.0 &&
+                      ((i > 0 && same(i, i - 1)) || (i + 1 < rate.size() && same(i, i + 1)));
+    step[i] = !ramp;
+  }
+  return step;
+}
+
 std::vector<TrackRow> reFly(const std::vector<TrackRow>& track, const CanopyParams& c, const WindProfile& wind) {
   std::vector<TrackRow> out{track.front()};
   State s{track[0].north, track[0].east, track[0].h, track[0].heading};
+  const std::vector<bool> steps = bankSteps(track);
   for (size_t i = 0; i + 1 < track.size(); ++i) {
     const double t0 = track[i].t, dt = track[i + 1].t - t0;
     const double b0 = track[i].bank, b1 = track[i + 1].bank;
-    const bool step = std::abs(b1 - b0) / dt > kStepRateDegS * kPiHere / 180.0;
+    const bool step = steps[i];
     auto bank = [&](double tau) { return step ? b0 : b0 + (b1 - b0) * tau / dt; };
     const int n = std::max(1, static_cast<int>(std::ceil(dt / kRk4Step - 1e-9)));
     const double h = dt / n;

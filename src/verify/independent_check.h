@@ -7,8 +7,10 @@
 // both checks pass; when they disagree the plan is not written.
 //
 // The input is a track in the plan.csv contract: time, position, heading and
-// bank. bank_deg is the bank from that instant on; a change faster than
-// kStepRateDegS between two rows is read as a step at the later row.
+// bank. bank_deg is the bank from that instant on. Between two rows the bank
+// ramps when the change is part of a ramp (a neighbouring interval changes at
+// nearly the same rate, and no faster than kStepRateDegS); any other change
+// is a step at the later row.
 
 #include <map>
 #include <optional>
@@ -72,7 +74,7 @@ struct IndependentVerdict {
 IndependentVerdict checkTrackIndependently(const Site& site, const CanopyParams& canopy, const WindProfile& wind,
                                            const std::vector<TrackRow>& track);
 
-/// A change of bank faster than this between two rows is a step, not a ramp.
+/// A change of bank faster than this between two rows is always a step.
 constexpr double kStepRateDegS = 20.0;
 
 }  // namespace dzbrief
