@@ -648,8 +648,14 @@ void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
     text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
             format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
   if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
-  std::string warnings;
-  for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + escapeMarkup(w);
+  std::string warnings;  // plain text, drawn as such (no markup)
+  for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + w;
+  if (ctx.envelope && ctx.envelope->computed) {
+    if (ctx.envelope->level >= 1)
+      text += "\n<b>Wind envelope</b>  " + escapeMarkup(ctx.envelope->words());
+    else  // no margin for a wind off the forecast: in red
+      warnings += std::string(warnings.empty() ? "" : "\n") + "Wind envelope: " + ctx.envelope->words();
+  }
   const double room = 1140 - y;
   double size = 15;
   auto height = [&](double px) {

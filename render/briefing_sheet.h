@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pilot/wind_envelope.h"
 #include "planner/holding_area.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
@@ -33,6 +34,8 @@ struct SheetContext {
   const HoldingArea* holding = nullptr;
   /// Which other sheets to use when the day's wind falls between them ("" : none).
   std::string bracket;
+  /// The plan's wind envelope (pilot model); not owned. Null: not computed.
+  const WindEnvelope* envelope = nullptr;
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

@@ -3,7 +3,7 @@
 # does not compile):
 #
 #   core -> canopy -> pattern, site, weather -> planner, verify, flysight
-#        -> output, render -> studies -> cli
+#        -> pilot -> output, render -> studies -> cli
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
@@ -43,6 +43,11 @@ dzbrief_module(verify DIR ${CMAKE_CURRENT_SOURCE_DIR}/verify
   DEPENDS site canopy core
   LIBS GDAL::GDAL)
 
+# A pilot who follows a plan's track, and the wind envelope it flies.
+dzbrief_module(pilot DIR ${CMAKE_CURRENT_SOURCE_DIR}/pilot
+  SOURCES pilot/pilot_model.cpp pilot/wind_envelope.cpp
+  DEPENDS planner verify site canopy core)
+
 dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
   SOURCES flysight/track.cpp
   DEPENDS site canopy core
@@ -50,25 +55,25 @@ dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
 
 dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
   SOURCES output/plan_files.cpp
-  DEPENDS pattern planner verify weather core
+  DEPENDS pilot pattern planner verify weather core
   LIBS PkgConfig::GLIB)
 
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
           ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
           ${PROJECT_SOURCE_DIR}/render/charts.cpp
-  DEPENDS pattern planner verify weather site core
+  DEPENDS pilot pattern planner verify weather site core
   LIBS PkgConfig::PANGOCAIRO ZLIB::ZLIB)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
           studies/map_scaling.cpp
-  DEPENDS render output flysight pattern planner verify weather site core)
+  DEPENDS render output flysight pilot pattern planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
   SOURCES cli/args.cpp cli/command_line.cpp cli/request_flags.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
           cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
-  DEPENDS studies render output flysight pattern planner verify weather site core
+  DEPENDS studies render output flysight pilot pattern planner verify weather site core
   LIBS CLI11::CLI11)
 
 add_executable(dzbrief cli/main.cpp)

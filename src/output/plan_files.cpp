@@ -266,6 +266,24 @@ json windSourceSummary(const WindCondition& w, const std::string& zone) {
   return s;
 }
 
+json windEnvelopeSummary(const WindEnvelope& e) {
+  json failure = nullptr;
+  if (e.failed)
+    failure = {{"rule", safetyRuleName(e.failure.rule)},
+               {"detail", e.failure.describe()},
+               {"wind", {{"from_deg", e.failure_from_deg}, {"speed_kt", e.failure_speed_kt}}}};
+  return {{"from_deg", e.level >= 0 ? json::array({e.fromLo(), e.fromHi()}) : json(nullptr)},
+          {"speed_kt", e.level >= 0 ? json::array({e.speedLo(), e.speedHi()}) : json(nullptr)},
+          {"level", e.level},
+          {"speed_step_kt", e.speed_step_kt},
+          {"direction_step_deg", e.direction_step_deg},
+          {"flights", e.flights},
+          {"time_s", e.time_s},
+          {"pilot_model", "follows the track (src/pilot/pilot_model.h)"},
+          {"first_failure", failure},
+          {"words", e.words()}};
+}
+
 json independentSummary(const IndependentVerdict& v) {
   json failure = nullptr;
   if (v.failure)

@@ -7,6 +7,7 @@
 
 #include "core/output_folder.h"
 #include "core/time.h"
+#include "pilot/wind_envelope.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
 #include "weather/wind_sources.h"
@@ -41,6 +42,9 @@ UtcTime openingTime(const WindCondition& wind, const Site& site, const std::stri
 /// Where the wind came from: source, valid time (UTC and in the site's zone),
 /// gusts, variable direction and every warning about how it was read.
 nlohmann::json windSourceSummary(const WindCondition& wind, const std::string& time_zone);
+/// summary.json's "wind_envelope": {"from_deg": [lo, hi], "speed_kt": [lo, hi],
+/// "flights", "level", "first_failure": {"rule", "wind": {"from_deg", "speed_kt"}, ...} | null}.
+nlohmann::json windEnvelopeSummary(const WindEnvelope& envelope);
 /// The independent check's verdict, step, first failure and clearances.
 nlohmann::json independentSummary(const IndependentVerdict& verdict);
 /// The version of summary.json's layout (README, "Output files"): raised

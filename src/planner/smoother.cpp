@@ -339,6 +339,7 @@ std::pair<std::vector<double>, Score> Smoother::descend(const Parametrization& p
                                                         const Gate* gate) {
   const size_t n = x.size();
   const Eigen::LDLT<Eigen::MatrixXd> q_inverse(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
+  clampAll(param, x);  // a start (a coarse pattern, a plan) may bank more than a low-turn limit allows
   Score current = evaluate(param, x);
   StepSize step(p_);
   for (int stalls = 0; stalls < p_.stalls_allowed && !outOfBudget() && result_.evaluations < stop.evals &&

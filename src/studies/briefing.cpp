@@ -80,6 +80,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   b.requests.assign(n, base);
   b.plans.resize(n);
   b.holding.resize(n);
+  b.envelope.resize(n);
   for (size_t i = 0; i < n; ++i) b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
   std::atomic<size_t> next{0};
   size_t done = 0;
@@ -90,6 +91,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
       try {
         b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
         b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
+        b.envelope[i] = windEnvelope(b.requests[i], b.plans[i].outcome);
       } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
         b.plans[i] = CheckedPlan{};
         b.plans[i].outcome.reason = e.what();
@@ -201,7 +203,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
   for (size_t i = 0; i < n; ++i) {
     const WindCondition& w = b.conditions[i].wind;
     contexts[i] = {w.valid_utc ? dateInZone(*w.valid_utc, site.time_zone) : date, DZBRIEF_VERSION, &w, site.time_zone,
-                   &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i)};
+                   &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i), &b.envelope[i]};
   }
   auto drawSheet = [&](cairo_t* cr, size_t i) {
     drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
@@ -227,6 +229,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     r["sheet"] = name + ".png";
     r["date"] = contexts[i].date;
     if (!contexts[i].bracket.empty()) r["nearest_sheet_for"] = contexts[i].bracket;
+    if (const WindEnvelope& e = b.envelope[i]; e.computed) r["wind_envelope"] = windEnvelopeSummary(e);
     if (const HoldingArea& h = b.holding[i]; h.found)
       r["holding_area"] = {{"height_m", h.height_m},
                            {"heading_deg", headingDeg(h.entry.state.heading)},

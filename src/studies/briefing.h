@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "pilot/wind_envelope.h"
 #include "planner/holding_area.h"
 #include "planner/plan_request.h"
 #include "render/briefing_sheet.h"
@@ -37,6 +38,7 @@ struct Briefing {
   std::vector<PlanRequest> requests;  ///< one per condition
   std::vector<CheckedPlan> plans;     ///< one per condition
   std::vector<HoldingArea> holding;   ///< one per condition (found: false without a plan)
+  std::vector<WindEnvelope> envelope; ///< one per condition (computed: false without a plan)
   double wall_s = 0.0;
 
   size_t verifiedCount() const;

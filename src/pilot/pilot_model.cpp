@@ -1,0 +1,109 @@
+#include "pilot/pilot_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/units.h"
+
+namespace dzbrief {
+
+namespace {
+
+struct NorthEast {
+  double north, east;
+};
+
+/// The plan where it passes height h: position, air heading, ground course
+/// and bank (linear between samples; the first or last sample beyond them).
+struct PlanPoint {
+  double north, east, heading, course, bank;
+};
+
+PlanPoint planAtHeight(const std::vector<FlightSample>& plan, double h) {
+  // The first sample at or below h (the plan descends monotonically).
+  auto it = std::lower_bound(plan.begin(), plan.end(), h, [](const FlightSample& s, double v) { return s.state.h > v; });
+  const size_t j = std::clamp<size_t>(static_cast<size_t>(it - plan.begin()), 1, plan.size() - 1);
+  const FlightSample& a = plan[j - 1];
+  const FlightSample& b = plan[j];
+  const double u = std::clamp(a.state.h > b.state.h ? (a.state.h - h) / (a.state.h - b.state.h) : 1.0, 0.0, 1.0);
+  return {a.state.north + u * (b.state.north - a.state.north), a.state.east + u * (b.state.east - a.state.east),
+          a.state.heading + u * wrapPi(b.state.heading - a.state.heading),
+          std::atan2(b.state.east - a.state.east, b.state.north - a.state.north), a.bank + u * (b.bank - a.bank)};
+}
+
+/// One RK4 step with the bank ramping linearly from b0 to b1.
+FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double b0, double b1, double dt) {
+  auto add = [](const FlightState& x, const FlightRates& k, double h) {
+    return FlightState{x.north + k.north * h, x.east + k.east * h, x.h + k.h * h, x.heading + k.heading * h, x.cost + k.cost * h};
+  };
+  const double mid = (b0 + b1) / 2;
+  const FlightRates k1 = canopy.rates(s, b0, wind);
+  const FlightRates k2 = canopy.rates(add(s, k1, dt / 2), mid, wind);
+  const FlightRates k3 = canopy.rates(add(s, k2, dt / 2), mid, wind);
+  const FlightRates k4 = canopy.rates(add(s, k3, dt), b1, wind);
+  FlightState out = s;
+  out.north += dt / 6 * (k1.north + 2 * k2.north + 2 * k3.north + k4.north);
+  out.east += dt / 6 * (k1.east + 2 * k2.east + 2 * k3.east + k4.east);
+  out.h += dt / 6 * (k1.h + 2 * k2.h + 2 * k3.h + k4.h);
+  out.heading = wrapPi(out.heading + dt / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading));
+  out.cost += dt / 6 * (k1.cost + 2 * k2.cost + 2 * k3.cost + k4.cost);
+  return out;
+}
+
+}  // namespace
+
+std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, const CanopyModel& canopy,
+                                        const WindProfile& wind, const FinalApproachRules& rules,
+                                        double final_heading_rad, const PilotParams& p) {
+  std::vector<FlightSample> out;
+  if (plan.empty()) return out;
+  FlightSample cur = plan.front();
+  cur.state.cost = 0;
+  const double max_bank = canopy.maxBank();
+  const double lookahead_m = p.lookahead_s * canopy.sinkRate(0.0);
+  const double t_end = plan.front().t + 3600.0;
+  // Each step the bank ramps from the sample's bank towards the command, so
+  // that the track's rows (bank at each instant, linear between) say exactly
+  // what was flown.
+  while (cur.state.h > 0.0 && cur.t < t_end) {
+    double command;
+    cur.final_approach = cur.state.h <= rules.handover_m;
+    if (cur.final_approach) {
+      command = rules.gain * wrapPi(final_heading_rad - cur.state.heading);
+    } else {
+      // Fly the plan's turns (its bank a reaction time ahead), and steer back
+      // onto its track: aim at the point lookahead_s ahead on the track,
+      // crabbing for the wind felt now.
+      const PlanPoint here = planAtHeight(plan, cur.state.h);
+      const PlanPoint ahead = planAtHeight(plan, cur.state.h - p.reaction_s * canopy.sinkRate(cur.bank));
+      const double off_right = -(cur.state.north - here.north) * std::sin(here.course) +
+                               (cur.state.east - here.east) * std::cos(here.course);
+      const WindVector w = wind.at(cur.state.h);
+      const double v = canopy.horizontalAirspeed(cur.bank);
+      const double course = here.course - std::atan2(off_right, std::max(1.0, lookahead_m * 3.0));
+      const double cross = -w.north * std::sin(course) + w.east * std::cos(course);  // across the course, to its right
+      const double crab = std::asin(std::clamp(-cross / v, -1.0, 1.0));
+      command = ahead.bank + p.heading_gain * wrapPi(course + crab - cur.state.heading);
+    }
+    command = std::clamp(command, -max_bank, max_bank);
+    out.push_back(cur);
+    double dt = p.step_s;
+    const double next_bank = std::clamp(cur.bank + (command - cur.bank) * std::min(1.0, dt / p.reaction_s), -max_bank, max_bank);
+    FlightState next = rk4(canopy, wind, cur.state, cur.bank, next_bank, dt);
+    double bank_after = next_bank;
+    if (next.h < 0.0) {  // stop at the ground
+      dt *= cur.state.h / (cur.state.h - next.h);
+      bank_after = cur.bank + (next_bank - cur.bank) * dt / p.step_s;
+      next = rk4(canopy, wind, cur.state, cur.bank, bank_after, dt);
+      next.h = 0.0;
+    }
+    cur.t += dt;
+    cur.state = next;
+    cur.bank = bank_after;
+  }
+  cur.final_approach = cur.state.h <= rules.handover_m;
+  out.push_back(cur);
+  return out;
+}
+
+}  // namespace dzbrief

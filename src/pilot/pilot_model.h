@@ -1,0 +1,41 @@
+#pragma once
+// A pilot who flies a plan's ground track, not its bank schedule: what a
+// canopy pilot does with a briefed pattern when the wind is not the
+// forecast. It lets dzbrief ask how much wind error a plan tolerates.
+//
+// The model (parameters in PilotParams):
+// - Above the hand-over the pilot flies the plan's turns as they see them on
+//   the briefed track: the plan's bank where it passes the height they will
+//   reach one reaction time from now, plus a correction that steers back
+//   onto the track (towards the track point `lookahead_s` of glide ahead,
+//   crabbing for the wind felt now) with `heading_gain` rad of bank per rad
+//   of heading error, within the canopy's limit. Everything is indexed by
+//   height, as pilots fly a pattern: "at 1000 ft I should be there".
+// - Below the hand-over the pilot flies the site's final-approach law on the
+//   briefed final heading, as the plan did.
+// - The bank follows the command with a first-order lag of `reaction_s`.
+// The canopy is the paper's model (canopy/CanopyModel), integrated by RK4.
+
+#include <vector>
+
+#include "canopy/canopy_model.h"
+#include "canopy/flight.h"
+#include "canopy/wind.h"
+
+namespace dzbrief {
+
+struct PilotParams {
+  double lookahead_s = 6.0;   ///< how far ahead along the track the pilot steers to, in seconds of glide
+  double heading_gain = 1.2;  ///< rad of bank commanded per rad of heading error
+  double reaction_s = 1.0;    ///< time constant of the bank's lag behind the command
+  double step_s = 0.1;        ///< integration step, and the spacing of the samples
+};
+
+/// Flies `plan` (a verified plan's samples) from its first sample under
+/// `wind` (the true wind), to the ground. `final_heading_rad` is the
+/// briefed final. A sample every step_s, the bank linear between samples.
+std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, const CanopyModel& canopy,
+                                        const WindProfile& wind, const FinalApproachRules& rules,
+                                        double final_heading_rad, const PilotParams& params = {});
+
+}  // namespace dzbrief

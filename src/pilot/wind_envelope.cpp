@@ -1,0 +1,105 @@
+#include "pilot/wind_envelope.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/units.h"
+#include "pilot/pilot_model.h"
+
+namespace dzbrief {
+
+WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms) {
+  auto perturb = [&](const WindVector& w) {
+    const double speed = std::max(0.0, w.speed() + offset_ms);
+    if (speed <= kCalmWindMs) return WindVector{};
+    return WindVector::fromDirection(w.fromRad() + turn_rad, speed);
+  };
+  if (wind.isConstant()) return WindProfile(perturb(wind.surface()));
+  std::vector<WindLevel> levels = wind.levels();
+  for (WindLevel& l : levels) l.wind = perturb(l.wind);
+  return WindProfile(levels);
+}
+
+double WindEnvelope::fromLo() const { return std::fmod(from_deg - std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
+double WindEnvelope::fromHi() const { return std::fmod(from_deg + std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
+double WindEnvelope::speedLo() const { return std::max(0.0, speed_kt - std::max(level, 0) * speed_step_kt); }
+double WindEnvelope::speedHi() const { return speed_kt + std::max(level, 0) * speed_step_kt; }
+
+namespace {
+std::string ruleWords(const SafetyViolation& v) {
+  switch (v.rule) {
+    case SafetyRule::kTouchdown: return "it touches down outside the landing area's margin";
+    case SafetyRule::kNoTouchdown: return "it does not reach the ground";
+    case SafetyRule::kVolume: return "it enters no-fly volume " + v.detail;
+    case SafetyRule::kWorkspace: return "it leaves the site's airspace";
+    case SafetyRule::kFinalHeading: return "it is off the final heading below the final height";
+    case SafetyRule::kFinalBank: return "it banks too much on final";
+    case SafetyRule::kLowBank: return "it banks more than the site allows low down";
+    case SafetyRule::kHandoverHeading: return "it reaches the hand-over too far off the final heading";
+    case SafetyRule::kBankLimit: return "it needs more bank than the canopy has";
+    case SafetyRule::kCrosswind: return "the crosswind on the final is over the site's limit";
+    case SafetyRule::kModel:
+    case SafetyRule::kMalformed: return "the flight model does not follow it";
+  }
+  return safetyRuleName(v.rule);
+}
+}  // namespace
+
+std::string WindEnvelope::words() const {
+  if (!computed) return "";
+  std::string beyond;
+  if (failed)
+    beyond = fmt::format("; at {:03.0f}\u00b0 {:.0f} kt {}", failure_from_deg, failure_speed_kt, ruleWords(failure));
+  if (level < 0)
+    return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.", beyond);
+  if (level == 0)
+    return fmt::format("Safe only for the planned wind (pilot model following the track): {:.0f} kt or {:.0f}\u00b0 off "
+                       "it already fails{}.",
+                       speed_step_kt, direction_step_deg, beyond);
+  return fmt::format("Safe for winds from {:03.0f}\u2013{:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt (pilot model following the "
+                     "track, {} flights){}.",
+                     fromLo(), fromHi(), speedLo(), speedHi(), flights, failed ? beyond : "; the whole grid is safe");
+}
+
+WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const EnvelopeGrid& grid) {
+  const auto t0 = std::chrono::steady_clock::now();
+  WindEnvelope env;
+  if (!o.verified()) return env;
+  env.computed = true;
+  const WindVector surface = in.wind.surface();
+  env.from_deg = surface.isCalm() ? 0.0 : headingDeg(surface.fromRad());
+  env.speed_kt = msToKnots(surface.speed());
+  env.speed_step_kt = grid.speed_step_kt;
+  env.direction_step_deg = grid.direction_step_deg;
+  const CanopyModel canopy(in.canopy);
+  const FinalApproachRules& rules = in.site->final_approach;
+  // Each flight's result, by level (the larger of its two offsets, in steps).
+  env.level = grid.levels;
+  for (int k = 0; k <= grid.levels && env.level >= k; ++k)
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j) {
+        if (std::max(std::abs(i), std::abs(j)) != k) continue;  // the ring of level k
+        const WindProfile wind =
+            perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
+        std::vector<TrackRow> rows;
+        // The pilot lands into the wind they find, on the site's allowed direction nearest it.
+        for (const FlightSample& s : flyLikeAPilot(o.plan.samples, canopy, wind, rules, rules.finalHeading(wind.surface())))
+          rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+        ++env.flights;
+        const IndependentVerdict v = checkTrackIndependently(*in.site, in.canopy, wind, rows);
+        if (!v.verified && v.failure && !env.failed) {
+          env.failed = true;
+          env.failure = *v.failure;
+          const WindVector w = wind.surface();
+          env.failure_from_deg = w.isCalm() ? 0.0 : headingDeg(w.fromRad());
+          env.failure_speed_kt = msToKnots(w.speed());
+          env.level = k - 1;
+        }
+      }
+  env.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return env;
+}
+
+}  // namespace dzbrief

@@ -1,0 +1,54 @@
+#pragma once
+// The wind envelope of a plan: the pilot model (pilot/pilot_model.h) flies
+// the plan's track under a grid of winds off the forecast, and the
+// independent check (verify/) judges every flight by the site's rules. The
+// envelope is the largest box of that grid, centred on the forecast, inside
+// which every flight is safe.
+
+#include <string>
+
+#include "planner/landing_planner.h"
+#include "verify/independent_check.h"
+
+namespace dzbrief {
+
+/// The grid: level k (1..levels) adds the winds `speed_step_kt * k` stronger
+/// or weaker (every level, up to that offset) and `direction_step_deg * k`
+/// either side; the forecast's profile is turned and offset as a whole.
+struct EnvelopeGrid {
+  double speed_step_kt = 2.0;
+  double direction_step_deg = 10.0;
+  int levels = 3;
+};
+
+struct WindEnvelope {
+  bool computed = false;  ///< false without a verified plan
+  /// The largest level whose whole box is safe: -1 when even the forecast
+  /// wind, flown by the pilot model, breaks a rule; 0 for the forecast alone.
+  int level = -1;
+  double from_deg = 0, speed_kt = 0;  ///< the forecast's surface wind
+  double speed_step_kt = 0, direction_step_deg = 0;
+  size_t flights = 0;
+  double time_s = 0;
+  /// The first unsafe flight outside the envelope (nearest the forecast),
+  /// if any: its wind and what it broke.
+  bool failed = false;
+  double failure_from_deg = 0, failure_speed_kt = 0;
+  SafetyViolation failure{SafetyRule::kModel};
+  /// [lo, hi] of the safe box.
+  double fromLo() const;
+  double fromHi() const;
+  double speedLo() const;
+  double speedHi() const;
+  /// "Safe for winds 250-290° at 6-14 kt (pilot model, 49 flights); beyond: ..."
+  std::string words() const;
+};
+
+/// Flies the grid for a verified plan (an envelope with computed false otherwise).
+WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& outcome, const EnvelopeGrid& grid = {});
+
+/// A profile turned by `turn_rad` (the direction winds come from grows) and
+/// with `offset_ms` added to every level's speed (never below calm).
+WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms);
+
+}  // namespace dzbrief

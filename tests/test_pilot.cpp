@@ -1,0 +1,134 @@
+// The pilot model (a pilot who follows the plan's track) and the wind
+// envelope it flies (src/pilot).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/units.h"
+#include "pilot/pilot_model.h"
+#include "pilot/wind_envelope.h"
+#include "planner/landing_planner.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::sourcePath;
+
+namespace {
+
+// Horizontal distance from each flown sample to the plan at the same height.
+double maxOffTrack(const std::vector<FlightSample>& plan, const std::vector<FlightSample>& flown, double below_h = 1e9) {
+  double worst = 0;
+  for (const FlightSample& f : flown) {
+    if (f.state.h > below_h) continue;
+    size_t i = 0;
+    while (i + 1 < plan.size() && plan[i + 1].state.h > f.state.h) ++i;
+    if (i + 1 >= plan.size()) continue;
+    const FlightSample &a = plan[i], &b = plan[i + 1];
+    const double u = (a.state.h - f.state.h) / std::max(1e-9, a.state.h - b.state.h);
+    const double n = a.state.north + u * (b.state.north - a.state.north), e = a.state.east + u * (b.state.east - a.state.east);
+    worst = std::max(worst, std::hypot(f.state.north - n, f.state.east - e));
+  }
+  return worst;
+}
+
+class PaperSample : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+    in_ = PlanRequest::forSite(*site_);
+    in_.settings.iterations = 3000;
+    outcome_ = planLanding(in_);
+    ASSERT_TRUE(outcome_.verified()) << outcome_.reason;
+  }
+  std::unique_ptr<Site> site_;
+  PlanRequest in_;
+  PlanOutcome outcome_;
+};
+
+// Largest distance from a flown sample above `above_h` to the plan's path.
+double maxCrossTrack(const std::vector<FlightSample>& plan, const std::vector<FlightSample>& flown, double above_h,
+                     double below_h = 1e9) {
+  double worst = 0;
+  for (const FlightSample& f : flown) {
+    if (f.state.h <= above_h || f.state.h > below_h) continue;
+    double best = 1e18;
+    for (size_t i = 1; i < plan.size(); ++i) {
+      const double ax = plan[i - 1].state.east, ay = plan[i - 1].state.north;
+      const double dx = plan[i].state.east - ax, dy = plan[i].state.north - ay;
+      const double len2 = dx * dx + dy * dy;
+      const double u = len2 > 0 ? std::clamp(((f.state.east - ax) * dx + (f.state.north - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(f.state.east - ax - u * dx, f.state.north - ay - u * dy));
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_F(PaperSample, InThePlannedWindThePilotFliesThePlan) {
+  const CanopyModel canopy(in_.canopy);
+  const FinalApproachRules& r = site_->final_approach;
+  const auto flown = flyLikeAPilot(outcome_.plan.samples, canopy, in_.wind, r, r.finalHeading(in_.wind.surface()));
+  ASSERT_GT(flown.size(), 100u);
+  EXPECT_NEAR(flown.back().state.h, 0.0, 1e-9);
+  // Within 15 m of the track all the way, and touching down within 15 m of the plan's touchdown.
+  EXPECT_LT(maxOffTrack(outcome_.plan.samples, flown), 15.0);
+  const auto& td = outcome_.plan.samples.back().state;
+  EXPECT_LT(std::hypot(flown.back().state.north - td.north, flown.back().state.east - td.east), 15.0);
+  for (const FlightSample& s : flown) EXPECT_LE(std::abs(s.bank), canopy.maxBank() + 1e-12);
+}
+
+TEST(Pilot, ACrosswindStepIsCorrectedBackOntoTheTrack) {
+  CanopyParams params;
+  const CanopyModel canopy(params);
+  FinalApproachRules rules;
+  rules.handover_m = 20;
+  rules.final_m = 10;
+  // The plan: a straight glide north in calm air from 900 m.
+  const WindProfile calm(WindVector{});
+  FlightSimulator calm_sim(canopy, calm, rules);
+  const auto plan = calm_sim.trajectory({0, 0, 900, 0, 0}, {{0, 0, 600}}, 0.1);
+  // The day: calm above 600 m, 5 m/s from the west below it.
+  const WindProfile step({{599.0, WindVector::fromDirection(degToRad(270), 5.0)}, {601.0, WindVector{}}});
+  const auto flown = flyLikeAPilot(plan, canopy, step, rules, 0.0);
+  const double worst = maxCrossTrack(plan, flown, rules.handover_m);
+  EXPECT_GT(worst, 0.5) << "the step pushes the canopy off the track";
+  EXPECT_LT(worst, 10.0);
+  // 30 s of descent after the step it is back within 0.2 m, and stays there to the hand-over.
+  EXPECT_LT(maxCrossTrack(plan, flown, rules.handover_m, 600.0 - 30 * canopy.sinkRate(0.0)), 0.2);
+}
+
+TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {
+  const WindProfile p({{0.0, WindVector::fromDirection(degToRad(270), 5.0)}, {500.0, WindVector::fromDirection(degToRad(300), 10.0)}});
+  const WindProfile q = perturbedWind(p, degToRad(20), knotsToMs(-2));
+  EXPECT_NEAR(headingDeg(q.at(0).fromRad()), 290, 1e-9);
+  EXPECT_NEAR(q.at(0).speed(), 5.0 - knotsToMs(2), 1e-9);
+  EXPECT_NEAR(headingDeg(q.at(500).fromRad()), 320, 1e-9);
+  EXPECT_TRUE(perturbedWind(p, 0.0, -20.0).at(0).isCalm());  // never below calm
+}
+
+TEST_F(PaperSample, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
+  const WindEnvelope env = windEnvelope(in_, outcome_);
+  ASSERT_TRUE(env.computed);
+  EXPECT_GE(env.level, 0) << env.words();  // the pilot model flies the plan safely in the planned wind
+  EXPECT_NEAR(env.from_deg, headingDeg(in_.wind.surface().fromRad()), 1e-9);
+  if (env.failed) {
+    EXPECT_LT(env.level, 3);
+    EXPECT_FALSE(env.words().empty());
+  } else {
+    EXPECT_EQ(env.level, 3);
+    EXPECT_EQ(env.flights, 49u);
+  }
+  EXPECT_NE(env.words().find("pilot model"), std::string::npos) << env.words();
+  // A plan is re-judged in each wind: the same plan in a much stronger wind fails.
+  PlanRequest strong = in_;
+  EnvelopeGrid wide;
+  wide.speed_step_kt = 15;
+  wide.levels = 1;
+  const WindEnvelope far = windEnvelope(strong, outcome_, wide);
+  EXPECT_TRUE(far.failed) << far.words();
+  EXPECT_EQ(far.level, 0);
+}
