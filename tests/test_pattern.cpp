@@ -11,9 +11,11 @@
 #include "planner/landing_planner.h"
 #include "planner/verifier.h"
 #include "site/constraints.h"
+#include "paper_sample.h"
 #include "test_util.h"
 
 using namespace dzbrief;
+using dzbrief::testing::PaperSample;
 using dzbrief::testing::sourcePath;
 
 namespace {
@@ -112,21 +114,6 @@ TEST(Pattern, OffsetsInWords) {
   EXPECT_EQ(offsetInWords(-0.2, 0.4), "at the origin");
   EXPECT_EQ(offsetInWords(-80, 0), "80 m S");
 }
-
-namespace {
-
-class PaperSample : public ::testing::Test {
- protected:
-  void SetUp() override {
-    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_ = PlanRequest::forSite(*site_);
-    in_.settings.iterations = 3000;
-  }
-  std::unique_ptr<Site> site_;
-  PlanRequest in_;
-};
-
-}  // namespace
 
 TEST_F(PaperSample, TheHoldingAreaHoldsThePlansOwnPointAndNotTheWholeGrid) {
   const PlanOutcome o = planLanding(in_);

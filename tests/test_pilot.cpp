@@ -10,6 +10,7 @@
 #include "pilot/pilot_model.h"
 #include "pilot/wind_envelope.h"
 #include "planner/landing_planner.h"
+#include "paper_sample.h"
 #include "test_util.h"
 
 using namespace dzbrief;
@@ -33,17 +34,14 @@ double maxOffTrack(const std::vector<FlightSample>& plan, const std::vector<Flig
   return worst;
 }
 
-class PaperSample : public ::testing::Test {
+// The sample problem with its plan.
+class PaperSamplePlan : public dzbrief::testing::PaperSample {
  protected:
   void SetUp() override {
-    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_ = PlanRequest::forSite(*site_);
-    in_.settings.iterations = 3000;
+    PaperSample::SetUp();
     outcome_ = planLanding(in_);
     ASSERT_TRUE(outcome_.verified()) << outcome_.reason;
   }
-  std::unique_ptr<Site> site_;
-  PlanRequest in_;
   PlanOutcome outcome_;
 };
 
@@ -68,7 +66,7 @@ double maxCrossTrack(const std::vector<FlightSample>& plan, const std::vector<Fl
 
 }  // namespace
 
-TEST_F(PaperSample, InThePlannedWindThePilotFliesThePlan) {
+TEST_F(PaperSamplePlan, InThePlannedWindThePilotFliesThePlan) {
   const CanopyModel canopy(in_.canopy);
   const FinalApproachRules& r = site_->final_approach;
   const auto flown = flyLikeAPilot(outcome_.plan.samples, canopy, in_.wind, r, r.finalHeading(in_.wind.surface()));
@@ -110,7 +108,7 @@ TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {
   EXPECT_TRUE(perturbedWind(p, 0.0, -20.0).at(0).isCalm());  // never below calm
 }
 
-TEST_F(PaperSample, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
+TEST_F(PaperSamplePlan, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
   const WindEnvelope env = windEnvelope(in_, outcome_);
   ASSERT_TRUE(env.computed);
   EXPECT_GE(env.level, 0) << env.words();  // the pilot model flies the plan safely in the planned wind

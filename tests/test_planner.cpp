@@ -9,23 +9,14 @@
 #include "planner/smoother.h"
 #include "planner/verifier.h"
 #include "site/constraints.h"
+#include "paper_sample.h"
 #include "test_util.h"
 
 using namespace dzbrief;
+using dzbrief::testing::PaperSample;
 using dzbrief::testing::sourcePath;
 
 namespace {
-
-class PaperSample : public ::testing::Test {
- protected:
-  void SetUp() override {
-    site_ = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
-    in_ = PlanRequest::forSite(*site_);
-    in_.settings.iterations = 3000;
-  }
-  std::unique_ptr<Site> site_;
-  PlanRequest in_;
-};
 
 // Flies a schedule through the verifier with the sample's rules.
 VerifiedPlan fly(const PlanRequest& in, const BankSchedule& schedule) {

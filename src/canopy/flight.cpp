@@ -28,9 +28,9 @@ double FlightSimulator::lawBank(const FlightState& s) const {
   return std::clamp(bank, -canopy_.maxBank(), canopy_.maxBank());
 }
 
-FlightState FlightSimulator::rk4(const FlightState& s, double dt,
-                                 const std::function<double(const FlightState&, double)>& bank) const {
-  auto f = [&](const FlightState& x, double tau) { return canopy_.rates(x, bank(x, tau), wind_); };
+FlightState rk4Step(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double dt,
+                    const std::function<double(const FlightState&, double)>& bank) {
+  auto f = [&](const FlightState& x, double tau) { return canopy.rates(x, bank(x, tau), wind); };
   auto add = [](const FlightState& x, const FlightRates& k, double h) {
     FlightState y = x;
     y.north += h * k.north;
@@ -89,10 +89,10 @@ FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& sch
       if (!to_touchdown && elapsed >= total - 1e-9) return FlightEnd::kScheduleEnd;
       dt = to_touchdown ? law_step : std::min(law_step, total - elapsed);
       auto law = [this](const FlightState& x, double) { return lawBank(x); };
-      next.state = rk4(cur.state, dt, law);
+      next.state = rk4Step(canopy_, wind_, cur.state, dt, law);
       if (next.state.h < 0.0) {  // land exactly on the ground
         dt *= cur.state.h / (cur.state.h - next.state.h);
-        next.state = rk4(cur.state, dt, law);
+        next.state = rk4Step(canopy_, wind_, cur.state, dt, law);
         next.state.h = 0.0;
       }
       next.final_approach = true;
@@ -115,10 +115,10 @@ FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& sch
         size_t i = seg_index;
         auto ramp = [&, tau0, i](const FlightState&, double tau) { return segBank(i, tau0 + tau); };
         dt = std::min(dt, law_step);
-        next.state = rk4(cur.state, dt, ramp);
+        next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp);
         if (next.state.h < rules_.handover_m) {
           dt *= (cur.state.h - rules_.handover_m) / (cur.state.h - next.state.h);
-          next.state = rk4(cur.state, dt, ramp);
+          next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp);
           next.state.h = rules_.handover_m;
         }
       }

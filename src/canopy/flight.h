@@ -61,6 +61,11 @@ struct FlightSample {
 
 enum class FlightEnd { kTouchdown, kScheduleEnd, kAborted };
 
+/// One RK4 step of the canopy model from `s`, with the bank a function of
+/// the state and the time into the step (e.g. a law, or a ramp).
+FlightState rk4Step(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double dt,
+                    const std::function<double(const FlightState&, double)>& bank);
+
 /// Integrates the canopy model over schedules. Constant-bank pieces are exact
 /// (closed form); the law and bank ramps use RK4 with steps of at most law_dt.
 class FlightSimulator {
@@ -92,8 +97,6 @@ class FlightSimulator {
                                        double max_dt, bool to_touchdown = true) const;
 
  private:
-  FlightState rk4(const FlightState& s, double dt, const std::function<double(const FlightState&, double)>& bank) const;
-
   const CanopyModel& canopy_;
   const WindProfile& wind_;
   FinalApproachRules rules_;

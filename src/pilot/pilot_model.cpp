@@ -33,21 +33,7 @@ PlanPoint planAtHeight(const std::vector<FlightSample>& plan, double h) {
 
 /// One RK4 step with the bank ramping linearly from b0 to b1.
 FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double b0, double b1, double dt) {
-  auto add = [](const FlightState& x, const FlightRates& k, double h) {
-    return FlightState{x.north + k.north * h, x.east + k.east * h, x.h + k.h * h, x.heading + k.heading * h, x.cost + k.cost * h};
-  };
-  const double mid = (b0 + b1) / 2;
-  const FlightRates k1 = canopy.rates(s, b0, wind);
-  const FlightRates k2 = canopy.rates(add(s, k1, dt / 2), mid, wind);
-  const FlightRates k3 = canopy.rates(add(s, k2, dt / 2), mid, wind);
-  const FlightRates k4 = canopy.rates(add(s, k3, dt), b1, wind);
-  FlightState out = s;
-  out.north += dt / 6 * (k1.north + 2 * k2.north + 2 * k3.north + k4.north);
-  out.east += dt / 6 * (k1.east + 2 * k2.east + 2 * k3.east + k4.east);
-  out.h += dt / 6 * (k1.h + 2 * k2.h + 2 * k3.h + k4.h);
-  out.heading = wrapPi(out.heading + dt / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading));
-  out.cost += dt / 6 * (k1.cost + 2 * k2.cost + 2 * k3.cost + k4.cost);
-  return out;
+  return rk4Step(canopy, wind, s, dt, [&](const FlightState&, double tau) { return b0 + (b1 - b0) * tau / dt; });
 }
 
 }  // namespace
