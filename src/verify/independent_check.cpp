@@ -44,7 +44,6 @@ State axpy(const State& s, const State& k, double dt) {
   return {s.n + k.n * dt, s.e + k.e * dt, s.h + k.h * dt, s.psi + k.psi * dt};
 }
 
-// The track's rows re-flown from the first, with the track's own bank.
 // Whether the bank steps at row i + 1 (rather than ramping from row i): a
 // change faster than kStepRateDegS, or one whose rate neither neighbouring
 // interval shares. A ramp spans many rows at one rate (a smooth schedule's
@@ -69,6 +68,7 @@ std::vector<bool> bankSteps(const std::vector<TrackRow>& track) {
   return step;
 }
 
+// The track's rows re-flown from the first, with the track's own bank.
 std::vector<TrackRow> reFly(const std::vector<TrackRow>& track, const CanopyParams& c, const WindProfile& wind) {
   std::vector<TrackRow> out{track.front()};
   State s{track[0].north, track[0].east, track[0].h, track[0].heading};
