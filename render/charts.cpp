@@ -80,28 +80,47 @@ std::string costBoxPlotPng(const std::vector<CostBox>& boxes, const std::vector<
   });
 }
 
-std::string successBarChartPng(const std::string& title, const std::vector<std::string>& labels,
-                               const std::vector<std::vector<double>>& rates, const std::vector<std::string>& methods) {
+std::string barChartPng(const std::string& title, const std::vector<std::string>& labels,
+                        const std::vector<std::vector<double>>& values, const std::vector<std::string>& series,
+                        double y_max, const std::function<std::string(double)>& tick, double reference) {
   const int W = std::max<int>(1200, 90 * static_cast<int>(labels.size()) + 110), H = 520;
   return renderPng(W, H, [&](cairo_t* cr) {
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, 20, 10, title, 22, true);
-    const PlotPanel panel(80, 60, W - 110, H - 170, {0.0, 1.0}, {0.0, 1.0});
-    panel.drawYGrid(cr, axisTicks(0.0, 1.0, 0.25), [](double r) { return fmt::format("{:.0f}%", 100 * r); });
-    const double group = panel.width() / labels.size(), bar = group / (methods.size() + 1);
+    const PlotPanel panel(80, 60, W - 110, H - 170, {0.0, 1.0}, {0.0, y_max});
+    panel.drawYGrid(cr, axisTicks(0.0, y_max, y_max / 4), tick);
+    const double group = panel.width() / labels.size(), bar = group / (series.size() + 1);
     for (size_t i = 0; i < labels.size(); ++i) {
       setColour(cr, {0.1, 0.1, 0.1});
       drawText(cr, panel.left() + group * i, panel.top() + panel.height() + 8, labels[i], 13, false, Align::kCentre,
                group);
-      for (size_t m = 0; m < methods.size(); ++m) {
+      for (size_t m = 0; m < series.size(); ++m) {
+        const double v = values[m][i];
+        if (std::isnan(v)) continue;
         setColour(cr, seriesColour(m));
         const double x = panel.left() + group * i + bar * (m + 0.5);
-        cairo_rectangle(cr, x, panel.py(rates[m][i]), bar * 0.8, panel.py(0.0) - panel.py(rates[m][i]));
+        const double top = panel.py(std::min(v, y_max));
+        cairo_rectangle(cr, x, top, bar * 0.8, panel.py(0.0) - top);
         cairo_fill(cr);
       }
     }
-    drawLegendRow(cr, methodLegend(methods), panel.left(), H - 40);
+    if (reference > 0.0) {
+      setColour(cr, {0.7, 0.1, 0.1});
+      const double dashes[] = {6.0, 4.0};
+      cairo_set_dash(cr, dashes, 2, 0.0);
+      cairo_set_line_width(cr, 1.5);
+      cairo_move_to(cr, panel.left(), panel.py(reference));
+      cairo_line_to(cr, panel.left() + panel.width(), panel.py(reference));
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0.0);
+    }
+    drawLegendRow(cr, methodLegend(series), panel.left(), H - 40);
   });
+}
+
+std::string successBarChartPng(const std::string& title, const std::vector<std::string>& labels,
+                               const std::vector<std::vector<double>>& rates, const std::vector<std::string>& methods) {
+  return barChartPng(title, labels, rates, methods, 1.0, [](double r) { return fmt::format("{:.0f}%", 100 * r); });
 }
 
 namespace {

@@ -4,6 +4,7 @@
 // rendering never depends on how a study computed them.
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,13 @@ struct CostBox {
 /// Verified cost against planning budget, a box per method and budget (PNG).
 std::string costBoxPlotPng(const std::vector<CostBox>& boxes, const std::vector<std::string>& methods,
                            const std::vector<double>& budgets);
+
+/// values[series][label] as grouped bars (PNG) on an axis from 0 to y_max,
+/// its ticks labelled by `tick`; a NaN value draws no bar. A dashed line
+/// marks `reference` when it is above 0.
+std::string barChartPng(const std::string& title, const std::vector<std::string>& labels,
+                        const std::vector<std::vector<double>>& values, const std::vector<std::string>& series,
+                        double y_max, const std::function<std::string(double)>& tick, double reference = 0.0);
 
 /// Success rates (0-1), rates[method][label], as grouped bars (PNG).
 std::string successBarChartPng(const std::string& title, const std::vector<std::string>& labels,

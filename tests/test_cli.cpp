@@ -184,6 +184,41 @@ TEST(Cli, HelpDocumentsTheExitCodes) {
   EXPECT_NE(r.err.find("--wind-speed"), std::string::npos);
 }
 
+// Issue #16: bench --quality compares each grid condition's plan with the
+// best known, here a file whose one entry no plan can beat.
+TEST(CliBench, QualityComparesEveryConditionWithTheBestKnown) {
+  ScratchDir out;
+  const std::string known = out.write("known.csv", "condition,best_cost\nwind-270-10kt,0.01\n");
+  CommandResult r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " +
+                               out.file("q") + " --budgets 0.1,0.4 --best-runs 0 --best-known " + known + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("median ratio"), std::string::npos) << r.out;
+  std::istringstream csv(readAll(out.file("q/quality.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "condition,budget_s,cost,best_cost,ratio,seconds_to_5pct");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    if (line.rfind("wind-270-10kt,", 0) == 0 && line.find(",,") == std::string::npos) {
+      // cost, best 0.01 (kept: no plan is that cheap), ratio = cost / 0.01, never within 5%
+      EXPECT_NE(line.find(",0.010000,"), std::string::npos) << line;
+      EXPECT_EQ(line.back(), ',') << "no time to within 5%: " << line;
+    }
+  }
+  EXPECT_EQ(rows, 32);  // 16 conditions x 2 budgets
+  const std::string best = readAll(out.file("q/best-known.csv"));
+  EXPECT_NE(best.find("wind-270-10kt,0.010000"), std::string::npos) << best;
+  EXPECT_TRUE(fs::exists(out.file("q/quality.png")));
+
+  const std::string bad = out.write("bad.csv", "condition,best_cost\nwind-270-10kt;0.4\n");
+  r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " + out.file("q2") +
+                 " --budgets 0.1 --best-runs 0 --best-known " + bad);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.csv: line 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out.file("q2")));
+}
+
 TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
   ScratchDir out;
   CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() +

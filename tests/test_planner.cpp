@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/units.h"
 #include "planner/landing_planner.h"
@@ -191,14 +192,44 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
     in.canopy.airspeed_ms = 15.0;
     in.canopy.glide_ratio = 3.0;
     in.setWind(WindProfile(WindVector::fromDirection(degToRad(from), knotsToMs(10))));
-    in.settings.iterations = 15000;
-    in.settings.polish_evaluations = 1000;
+    in.settings.iterations = 6000;
+    in.settings.polish_evaluations = 600;
     PlanOutcome o = planLandingWithRetries(in, 2);
     ASSERT_TRUE(o.verified()) << "wind from " << from << ": " << o.reason;
     EXPECT_EQ(o.volumes_checked, 5u);  // two runways, two raceways, the power line
     const FlightSample& td = o.plan.samples.back();
     EXPECT_TRUE(ConstraintSet(*site).landingAreaAt(td.state.north, td.state.east));
   }
+}
+
+// Issue #16: a larger budget runs the same rounds and more, so its plan is
+// never costlier. At Elsinore, where the first structured starts end in
+// costlier basins than the later ones.
+TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(5))));
+  in.settings.threads = 1;
+  in.settings.polish_evaluations = 400;
+  double previous = std::numeric_limits<double>::infinity();
+  std::vector<PlanOutcome::Improvement> shorter;
+  for (unsigned iterations : {1000u, 2000u, 6000u}) {
+    in.settings.iterations = iterations;
+    const PlanOutcome o = planLanding(in);
+    ASSERT_TRUE(o.verified()) << iterations << " iterations: " << o.reason;
+    EXPECT_LE(o.plan.cost, previous) << iterations << " iterations";
+    previous = o.plan.cost;
+    // Each improvement is cheaper than the one before, the last is the plan,
+    // and a shorter run's improvements are the first of a longer run's.
+    ASSERT_FALSE(o.improvements.empty());
+    for (size_t i = 1; i < o.improvements.size(); ++i)
+      EXPECT_LT(o.improvements[i].cost, o.improvements[i - 1].cost);
+    EXPECT_EQ(o.improvements.back().cost, o.plan.cost);
+    ASSERT_GE(o.improvements.size(), shorter.size());
+    for (size_t i = 0; i < shorter.size(); ++i) EXPECT_EQ(o.improvements[i].cost, shorter[i].cost) << i;
+    shorter = o.improvements;
+  }
+  EXPECT_GT(shorter.size(), 1u) << "the longest run should improve on its first plan";
 }
 
 TEST(PrairieStrip, TheExampleSitePlans) {
@@ -212,13 +243,16 @@ TEST(PrairieStrip, TheExampleSitePlans) {
 
 // The smoother's parts, each alone (planner/smoother.h).
 
-TEST(SmootherParts, CoarsePatternsAreAGlideAndBothSTurns) {
+TEST(SmootherParts, CoarsePatternsAreAGlideBothSTurnsAndBothLoops) {
   const auto patterns = coarsePatterns(5, 0.1);
-  ASSERT_EQ(patterns.size(), 3u);
+  ASSERT_EQ(patterns.size(), 5u);
   for (double v : patterns[0]) EXPECT_EQ(v, 0.0);
   // Left-right: the first half banks one way, the second the other, the last knot level.
   EXPECT_EQ(patterns[1], (std::vector<double>{0.1, 0.1, 0.1, -0.1, 0.0}));
   EXPECT_EQ(patterns[2], (std::vector<double>{-0.1, -0.1, -0.1, 0.1, 0.0}));
+  // A slow loop each way, at half the bank.
+  EXPECT_EQ(patterns[3], (std::vector<double>{0.05, 0.05, 0.05, 0.05, 0.0}));
+  EXPECT_EQ(patterns[4], (std::vector<double>{-0.05, -0.05, -0.05, -0.05, 0.0}));
 }
 
 TEST(SmootherParts, LeastEffortStepMeetsTheAimWithTheLeastCost) {

@@ -169,7 +169,7 @@ TEST(RealDay, AFailedPlanLeavesNoVerifiedResultBehind) {
 // #20: two runs into one folder at once: the second fails clearly (exit 4).
 TEST(RealDay, ALockedFolderIsRefused) {
   ScratchDir out;
-  const std::string cmd = std::string(DZBRIEF_EXE) + " brief --site " + kSample + " --wind-grid 0:315:45@5kt --iterations 3000 --jobs 1 --out " +
+  const std::string cmd = std::string(DZBRIEF_EXE) + " brief --site " + kSample + " --wind-grid 0:315:45@5kt --iterations 1000 --jobs 1 --out " +
                           out.path() + " >/dev/null 2>&1 &";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   for (int i = 0; i < 3000 && !fs::exists(out.file(".dzbrief.lock")); ++i) usleep(20000);

@@ -1,6 +1,7 @@
 // dzbrief bench: the paper's analyses (Sec. V) for each method side by side,
 // and how the work grows with the map.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -14,7 +15,9 @@
 #include "core/output_folder.h"
 #include "core/progress.h"
 #include "render/charts.h"
+#include "core/units.h"
 #include "studies/map_scaling.h"
+#include "studies/plan_quality.h"
 #include "studies/runtime_study.h"
 
 namespace dzbrief {
@@ -30,7 +33,8 @@ const char* kDescription =
     "               -> DIR/sensitivity.csv, DIR/sensitivity.png\n"
     "and prints solved counts and median costs per method and budget, with the\n"
     "ratio of each method to the first. With --maps, instead: how the work grows\n"
-    "with the map.";
+    "with the map. With --quality, instead: how close the plans of the site's\n"
+    "brief grid come to the best known, at each budget.";
 
 const char* kFooter =
     "Micro-benchmarks (propagation, collision checks, nearest neighbours) are the\n"
@@ -104,10 +108,78 @@ void printSensitivityTable(const std::vector<std::string>& names, const Sensitiv
   }
 }
 
+int runQualityBench(const std::string& site_path, const Args& args) {
+  auto site = loadSiteForCommand(site_path);
+  QualityStudy study;
+  study.budgets_s = budgetsFlag(args);
+  study.best_runs = args.count("best-runs").value_or(study.best_runs);
+  if (study.best_runs > 100) throw InputError("--best-runs: must be from 0 to 100");
+  study.best_time_s = args.number("best-time").value_or(study.best_time_s);
+  if (!(study.best_time_s > 0 && study.best_time_s <= 600)) throw InputError("--best-time: must be in (0, 600] seconds");
+  const BestKnown known = args.has("best-known") ? readBestKnown(*args.get("best-known")) : BestKnown{};
+  if (study.best_runs == 0 && known.empty())
+    throw InputError("--best-runs 0 needs --best-known FILE: there is nothing else to compare with");
+  auto folder = outputFolderFlag(args, "bench-quality");
+  const PlanRequest base = PlanRequest::forSite(*site);
+  const std::vector<BriefingCondition> grid = windGridConditions({0, 45, 90, 135, 180, 225, 270, 315},
+                                                                 {knotsToMs(5), knotsToMs(10)});
+  progress(fmt::format("bench: plan quality on {}, {} conditions, one search thread per plan; best known from {} "
+                       "runs of {:g} s{}",
+                       site->name, grid.size(), study.best_runs, study.best_time_s,
+                       known.empty() ? "" : " and " + *args.get("best-known")));
+  const QualityResult r = runQualityStudy(base, grid, study, known);
+
+  std::printf("plan quality on %s: verified cost by budget (seed %u, 1 thread) against the best known\n",
+              site->name.c_str(), study.seed);
+  std::printf("%-16s", "condition");
+  for (double b : study.budgets_s) std::printf(" %8s %7s", fmt::format("{:g} s", b).c_str(), "ratio");
+  std::printf(" %9s %9s\n", "best", "to 5% s");
+  std::vector<std::vector<double>> ratios(study.budgets_s.size());
+  std::vector<std::string> labels;
+  for (const QualityRow& row : r.rows) {
+    std::printf("%-16s", row.condition.c_str());
+    for (size_t b = 0; b < study.budgets_s.size(); ++b) {
+      const auto& c = row.cost_at[b];
+      const double ratio = c && row.best ? *c / *row.best : NAN;
+      ratios[b].push_back(ratio);
+      if (c)
+        std::printf(" %8.3f %6.2fx", *c, ratio);
+      else
+        std::printf(" %8s %7s", "none", "");
+    }
+    std::printf(" %9s %9s\n", row.best ? fmt::format("{:.3f}", *row.best).c_str() : "none",
+                row.seconds_to_5pct ? fmt::format("{:.2f}", *row.seconds_to_5pct).c_str() : "never");
+    labels.push_back(row.condition.substr(row.condition.find('-') + 1));
+  }
+  std::vector<std::string> series;
+  for (size_t b = 0; b < study.budgets_s.size(); ++b) {
+    std::vector<double> known_ratios;
+    for (double x : ratios[b])
+      if (!std::isnan(x)) known_ratios.push_back(x);
+    const size_t within = std::count_if(known_ratios.begin(), known_ratios.end(), [](double x) { return x <= 1.05; });
+    std::printf("%g s: median ratio %.3f, %zu of %zu conditions within 5%% of the best known, %zu without a plan\n",
+                study.budgets_s[b], quantile(known_ratios, 0.5), within, r.rows.size(),
+                r.rows.size() - known_ratios.size());
+    series.push_back(fmt::format("{:g} s", study.budgets_s[b]));
+  }
+  double top = 2.0;
+  for (const auto& v : ratios)
+    for (double x : v)
+      if (!std::isnan(x)) top = std::max(top, std::ceil(x));
+  folder->commit({{"quality.csv", r.csv},
+                  {"best-known.csv", r.best_csv},
+                  {"quality.png", barChartPng("Verified cost / best known, by wind (from-speed) and budget; dashed: 5% above",
+                                              labels, ratios, series, std::min(top, 10.0),
+                                              [](double x) { return fmt::format("{:.1f}x", x); }, 1.05)}});
+  progress("bench: results in " + args.required("out"));
+  return kExitOk;
+}
+
 int runBench(const Args& args) {
   const std::string out = args.required("out");
   const std::string site_path = args.get("site").value_or("sites/paper-sample.json");
   if (args.has("maps")) return runMapScalingBench(site_path, args);
+  if (args.has("quality")) return runQualityBench(site_path, args);
   auto site = loadSiteForCommand(site_path);
   RuntimeStudy study;
   study.methods = methodsFlag(args);
@@ -159,6 +231,17 @@ Subcommand declareBenchCommand(CLI::App& root) {
                 "(seed 1, 2000 iterations) on the sample's map, on a 100,000-vertex\n"
                 "outline and on 22,500 small volumes, with ratios to the sample -> DIR/maps.csv")
       ->group("Bench");
+  app->add_flag("--quality",
+                "Instead: plan quality on the site's brief grid (0-315 deg by 45, 5 and 10 kt).\n"
+                "Per condition, the verified cost at each --budgets (one thread, seed 1)\n"
+                "against the best known, with the ratio and the time to come within 5%\n"
+                "-> DIR/quality.csv, DIR/quality.png, DIR/best-known.csv")
+      ->group("Quality");
+  addValueFlag(*app, "best-runs", "N", "With --quality: long runs per condition for the best known (default 2)",
+               "Quality");
+  addValueFlag(*app, "best-time", "SECONDS", "With --quality: budget of each long run (default 30)", "Quality");
+  addValueFlag(*app, "best-known", "FILE.csv",
+               "With --quality: earlier bests (a best-known.csv this wrote) to compare with and improve on", "Quality");
   return {app, runBench};
 }
 

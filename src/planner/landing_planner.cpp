@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <limits>
 
 #include <fmt/format.h>
 #include <thread>
@@ -110,6 +111,88 @@ void checkOpening(const Site& site, const ConstraintSet& constraints, const Flig
                                            s.h, site.final_approach.handover_m));
 }
 
+// sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
+// plan the dense verifier passes (the incumbent). First one round from each
+// structured start; then, in turn, SST grows its tree by
+// settings.sst_round_iterations and the smoother runs one round, from SST's
+// plan when it improved, else around the best so far. No round's work
+// depends on the budget left, so a larger budget (iterations or time) runs
+// the same rounds and more, and its plan is never costlier.
+void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
+                     const SstOptions& options, std::chrono::steady_clock::time_point t_start, PlanOutcome& out) {
+  const PlannerSettings& cfg = in.settings;
+  const bool by_iterations = cfg.iterations > 0;
+  auto timeLeft = [&] { return std::max(0.0, cfg.time_s - secondsSince(t_start)); };
+  auto outOfTime = [&] { return !by_iterations && timeLeft() <= 0.0; };
+
+  SmoothOptions so;
+  so.seed = cfg.seed;
+  so.gates = options.gates;
+  so.round_evaluations = cfg.polish_evaluations;
+  so.evaluations = std::numeric_limits<unsigned>::max();
+  so.time_s = by_iterations ? 0.0 : timeLeft();
+  if (!by_iterations && so.time_s <= 0.0) so.time_s = 1e-9;  // the gates took the whole budget
+  Polisher polisher(sim, check, in.start, so);
+
+  auto consider = [&](const BankSchedule& s) {
+    VerifiedPlan p = verifyPlan(sim, check, in.start, s);
+    if (!p.verified) return false;
+    if (!out.verified() || p.cost < out.plan.cost) {
+      out.plan = std::move(p);
+      out.search.schedule = s;
+      out.status = PlanStatus::kVerified;
+      out.improvements.push_back({secondsSince(t_start), out.plan.cost});
+    }
+    return true;
+  };
+  auto keepRound = [&] { newestVerified(polisher.roundCandidates(), consider); };
+
+  for (size_t k = 0; k < polisher.structuredStarts() && !polisher.outOfBudget(); ++k) {
+    polisher.fromStructuredStart(k);
+    keepRound();
+  }
+  // Every solution SST finds is verified as it is found, so that a longer
+  // search has met every plan a shorter one met. The smoother runs one round
+  // after each whole SST round: from SST's newest plan, else a restart.
+  SstSearch sst(in, sim, check, options);
+  const BankSchedule* newest_sst = nullptr;
+  BankSchedule sst_plan;
+  auto onSstSolution = [&](const BankSchedule& s, double) {
+    VerifiedPlan p = verifyPlan(sim, check, in.start, s);
+    if (p.verified && (out.sst_cost == 0.0 || p.cost < out.sst_cost)) out.sst_cost = p.cost;
+    if (!p.verified && !out.verified()) {
+      out.status = PlanStatus::kRejected;
+      out.plan = p;
+    }
+    if (p.verified) consider(s);
+    sst_plan = s;
+    newest_sst = &sst_plan;
+  };
+  double searched_best = std::numeric_limits<double>::infinity();
+  unsigned sst_left = cfg.iterations;
+  while (by_iterations ? sst_left > 0 : !outOfTime()) {
+    const unsigned chunk = by_iterations ? std::min(sst_left, cfg.sst_round_iterations) : cfg.sst_round_iterations;
+    const SearchResult& r = sst.run(chunk, by_iterations ? 0.0 : timeLeft(), onSstSolution);
+    if (!options.prune && r.found && r.cost < searched_best) onSstSolution(r.schedule, r.cost);  // no hook
+    if (r.found) searched_best = std::min(searched_best, r.cost);
+    const BankSchedule kept = out.search.schedule;
+    out.search = r;
+    out.search.schedule = kept;
+    if (by_iterations) sst_left -= chunk;
+    if (chunk < cfg.sst_round_iterations || polisher.outOfBudget()) break;  // a partial round gets no polish
+    if (newest_sst) {
+      polisher.from(*newest_sst);
+      newest_sst = nullptr;
+    } else {
+      polisher.restart();
+    }
+    keepRound();
+  }
+  out.polish_evaluations = polisher.evaluations();
+  out.search.found = out.verified();
+  if (!out.verified() && out.status != PlanStatus::kRejected) out.status = PlanStatus::kNotFound;
+}
+
 PlanOutcome planOnce(const PlanRequest& in) {
   const auto t_start = std::chrono::steady_clock::now();
   const Site& site = *in.site;
@@ -127,7 +210,6 @@ PlanOutcome planOnce(const PlanRequest& in) {
     return out;
   }
 
-  const bool smooth = in.settings.method == Method::kSstSmooth;
   SstOptions options;
   options.gate = in.settings.method != Method::kSst;
   const std::vector<Gate> gates = options.gate ? findGates(sim, check) : std::vector<Gate>{};
@@ -137,40 +219,19 @@ PlanOutcome planOnce(const PlanRequest& in) {
   options.max_witnesses = in.settings.max_witnesses;
   // The budget covers finding the gates too.
   const double gates_s = secondsSince(t_start);
-  PlanRequest sst_in = in;
-  if (in.settings.iterations == 0) {
-    sst_in.settings.time_s = std::max(0.0, in.settings.time_s - gates_s);
-    if (smooth) sst_in.settings.time_s *= 1.0 - in.settings.polish_share;
-  }
-  out.search = runSst(sst_in, sim, check, options);
-  if (out.search.found) {
-    out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
-    out.status = out.plan.verified ? PlanStatus::kVerified : PlanStatus::kRejected;
-    out.sst_cost = out.plan.cost;
+  if (in.settings.method == Method::kSstSmooth) {
+    searchAndPolish(in, sim, check, options, t_start, out);
   } else {
-    out.status = PlanStatus::kNotFound;
-  }
-  if (smooth) {
-    // Polish the SST plan, or search from a straight glide when SST found none.
-    SmoothOptions so;
-    so.seed = in.settings.seed;
-    so.gates = &gates;
-    if (in.settings.iterations > 0) {
-      so.evaluations = in.settings.polish_evaluations;
+    PlanRequest sst_in = in;
+    if (in.settings.iterations == 0) sst_in.settings.time_s = std::max(0.0, in.settings.time_s - gates_s);
+    out.search = runSst(sst_in, sim, check, options);
+    if (out.search.found) {
+      out.plan = verifyPlan(sim, check, in.start, out.search.schedule);
+      out.status = out.plan.verified ? PlanStatus::kVerified : PlanStatus::kRejected;
+      out.sst_cost = out.plan.cost;
+      if (out.plan.verified) out.improvements.push_back({secondsSince(t_start), out.plan.cost});
     } else {
-      so.evaluations = 100000000;
-      so.time_s = std::max(0.05, in.settings.time_s - secondsSince(t_start));
-    }
-    SmoothResult polished = smoothSchedule(sim, check, in.start, out.verified() ? out.search.schedule : BankSchedule{}, so);
-    out.polish_evaluations = polished.evaluations;
-    if (polished.found && (!out.verified() || polished.cost < out.plan.cost)) {
-      VerifiedPlan p = verifyPlan(sim, check, in.start, polished.schedule);
-      if (p.verified) {  // the verifier, not the smoother, decides
-        out.plan = std::move(p);
-        out.search.schedule = polished.schedule;
-        out.search.found = true;
-        out.status = PlanStatus::kVerified;
-      }
+      out.status = PlanStatus::kNotFound;
     }
   }
   out.search.planning_time_s = secondsSince(t_start);

@@ -44,6 +44,12 @@ struct PlanOutcome {
   size_t volumes_checked = 0;
   unsigned search_seed = 0;  ///< seed of the search whose plan this is (see settings.threads)
   LandingChoice landing;
+  /// Each time the incumbent improved: seconds from the start, and its cost.
+  struct Improvement {
+    double time_s;
+    double cost;
+  };
+  std::vector<Improvement> improvements;
 };
 
 /// The search's clearance (see ConstraintSet), kept beyond every no-fly

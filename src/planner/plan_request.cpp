@@ -44,7 +44,7 @@ PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticLis
   if (auto v = p.length("selection_radius")) s.selection_radius_m = *v;
   if (auto v = p.length("pruning_radius")) s.pruning_radius_m = *v;
   if (auto v = p.count("polish_evaluations")) s.polish_evaluations = *v;
-  if (auto v = p.number("polish_share")) s.polish_share = *v;
+  if (auto v = p.count("sst_round_iterations")) s.sst_round_iterations = *v;
   if (auto v = p.number("goal_bias")) s.goal_bias = *v;
   if (auto v = p.boolean("prune")) s.prune = *v;
   if (auto v = p.count("max_witnesses")) s.max_witnesses = *v;
@@ -52,7 +52,8 @@ PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticLis
   if (!(s.time_s > 0.0 && s.time_s <= 3600.0)) diags.error("\"planner.time_s\" must be more than 0 and at most 3600");
   if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");
   if (!(s.goal_bias >= 0.0 && s.goal_bias < 1.0)) diags.error("\"planner.goal_bias\" must be in [0, 1)");
-  if (!(s.polish_share >= 0.0 && s.polish_share < 1.0)) diags.error("\"planner.polish_share\" must be in [0, 1)");
+  if (s.polish_evaluations == 0) diags.error("\"planner.polish_evaluations\" must be at least 1");
+  if (s.sst_round_iterations == 0) diags.error("\"planner.sst_round_iterations\" must be at least 1");
   if (!(s.min_steps >= 1 && s.min_steps <= s.max_steps)) diags.error("\"planner\": need 1 <= min_steps <= max_steps");
   return s;
 }

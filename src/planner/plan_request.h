@@ -49,8 +49,10 @@ struct PlannerSettings {
   /// Once reached, new samples compete with the nearest witness's node, so
   /// the tree and the memory stop growing.
   unsigned max_witnesses = 20000;
-  unsigned polish_evaluations = 3000;  ///< sst-smooth with an iteration budget
-  double polish_share = 0.6;           ///< sst-smooth: part of a time budget spent polishing
+  /// sst-smooth: flights the smoother tries in each of its rounds.
+  unsigned polish_evaluations = 800;
+  /// sst-smooth: SST iterations between two of the smoother's rounds.
+  unsigned sst_round_iterations = 2000;
   /// Independent searches run in parallel, search i with seed + i * kSeedStride;
   /// the cheapest verified plan wins.
   unsigned threads = 1;

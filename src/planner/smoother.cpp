@@ -57,6 +57,11 @@ std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad) {
     for (size_t i = 0; i + 1 < n; ++i) x[i] = first_turn * bank_rad * (2 * i < n ? 1.0 : -1.0);
     out.push_back(x);
   }
+  for (double side : {1.0, -1.0}) {
+    std::vector<double> x(n, 0.0);
+    for (size_t i = 0; i + 1 < n; ++i) x[i] = side * bank_rad / 2;
+    out.push_back(x);
+  }
   return out;
 }
 
@@ -85,6 +90,13 @@ const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
 }
 
 namespace {
+
+// Whether the bank is continuous from piece to piece.
+bool isSmooth(const BankSchedule& s) {
+  for (size_t i = 0; i + 1 < s.size(); ++i)
+    if (s[i].bank_end != s[i + 1].bank_start) return false;
+  return true;
+}
 
 // The bank a schedule commands at time t (holding the last value).
 double bankAt(const BankSchedule& s, double t) {
@@ -132,19 +144,19 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   return out;
 }
 
-/// One run of the smoother: the budget, the random stream, the best smooth
-/// and piecewise-constant schedules met and their kept candidates. Lives for
-/// one smoothSchedule call; holds references to its arguments.
-class Smoother {
+}  // namespace
+
+/// The smoother's state between rounds: the budget, the random stream, the
+/// best schedule met and the round's improvements.
+class Polisher::Impl {
  public:
   using Clock = std::chrono::steady_clock;
   /// A descent stops at this many evaluations or at this time.
   struct Stop {
     unsigned evals;
-    Clock::time_point time;
   };
 
-  Smoother(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start, const SmoothOptions& options)
+  Impl(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start, const SmoothOptions& options)
       : sim_(sim),
         search_sim_(sim.canopy(), sim.wind(), sim.rules(), options.params.search_step_s),
         check_(check),
@@ -154,13 +166,31 @@ class Smoother {
         max_bank_(sim.canopy().maxBank() * 0.999),
         rng_(0x5EEDull * 1000003ull + options.seed),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_s))),
-        target_(check.constraints().landingTargetNear(0.0, 0.0)) {}
+        target_(check.constraints().landingTargetNear(0.0, 0.0)) {
+    horizon_ = horizonOf({});
+    // Knots up to the hand-over and a little beyond.
+    n_ = static_cast<size_t>(std::ceil((horizon_ + 4 * p_.knot_spacing_s) / p_.knot_spacing_s)) + 1;
+    knots_ = knotsEvery(p_.knot_spacing_s, n_);
+    const double coarse_spacing = p_.coarse_spacing_factor * p_.knot_spacing_s;
+    coarse_ = knotsEvery(coarse_spacing, static_cast<size_t>(std::ceil((horizon_ + coarse_spacing) / coarse_spacing)) + 1);
+    patterns_ = coarsePatterns(static_cast<size_t>(coarse_.Q.rows()), degToRad(p_.coarse_turn_deg));
+  }
 
-  SmoothResult run(const BankSchedule& initial);
+  size_t structuredStarts() const { return patterns_.size(); }
+  void fromStructuredStart(size_t k);
+  void from(const BankSchedule& initial);
+  void restart();
+  const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
+  unsigned evaluations() const { return evaluations_; }
+  bool outOfBudget() const {
+    return evaluations_ >= options_.evaluations || (options_.time_s > 0 && Clock::now() >= deadline_);
+  }
 
  private:
-  bool outOfBudget() const {
-    return result_.evaluations >= options_.evaluations || (options_.time_s > 0 && Clock::now() >= deadline_);
+  /// Starts a round: its stop, and no improvements yet.
+  void beginRound() {
+    round_candidates_.clear();
+    round_end_ = evaluations_ + options_.round_evaluations;
   }
   double value(const Score& s) const { return s.cost + p_.penalty_weight * s.penalty; }
   Score evaluate(const Parametrization& param, const std::vector<double>& x);
@@ -180,7 +210,7 @@ class Smoother {
       x[i] = std::clamp(x[i], -limit, limit);
     }
   }
-  /// A stop after a fraction f of what remains of the budget.
+  /// A stop after a fraction f of the round's flights, counted from now.
   Stop share(double f) const;
   /// One local descent from x, until the budget, `stop`, or too many rounds
   /// without progress. Without a gate the step aims the hand-over heading at
@@ -205,11 +235,7 @@ class Smoother {
   /// The fine knots' values for a schedule, each with `noise` rad of noise.
   std::vector<double> knotsOf(const BankSchedule& s, double noise);
   double horizonOf(const BankSchedule& initial) const;
-  void coarseStarts(bool have_initial);
-  void fromInitialPlan(const BankSchedule& initial);
-  void gateRounds();
   const Gate* gateNearestHandover(const BankSchedule& s) const;
-  SmoothResult finish();
 
   const FlightSimulator& sim_;
   const FlightSimulator search_sim_;  ///< coarser: the search only ranks candidates; the verifier decides
@@ -222,39 +248,39 @@ class Smoother {
   std::normal_distribution<double> normal_{0.0, 1.0};
   const Clock::time_point deadline_;
   const Point2 target_;
-  SmoothResult result_;   ///< the best smooth schedule; its evaluations count every flight
-  SmoothResult stepped_;  ///< the best piecewise-constant one, used only if no smooth one is safe
-  /// Each one's successive improvements, for the final dense verification.
-  std::vector<BankSchedule> smooth_candidates_, stepped_candidates_;
-  double horizon_ = 0.0;  ///< seconds of flight the knots must cover
+  SmoothResult best_;  ///< the cheapest safe schedule met (scored coarsely; the verifier decides)
+  unsigned evaluations_ = 0;
+  unsigned round_end_ = 0;  ///< the round stops at this many evaluations
+  unsigned restarts_ = 0;
+  std::vector<BankSchedule> round_candidates_;  ///< the round's improvements on best_, oldest first
+  double horizon_ = 0.0;  ///< seconds of a straight glide to the hand-over, which the knots cover
   size_t n_ = 0;          ///< fine knots
-  Parametrization knots_;
+  Parametrization knots_, coarse_;
+  std::vector<std::vector<double>> patterns_;  ///< the structured starts, on coarse_
 };
 
-Score Smoother::evaluate(const Parametrization& param, const std::vector<double>& x) {
-  ++result_.evaluations;
+
+Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<double>& x) {
+  ++evaluations_;
   BankSchedule s = param.schedule(x);
   Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
-  SmoothResult& best = param.smooth ? result_ : stepped_;
-  if (sc.safe && (!best.found || sc.cost < best.cost)) {
-    best.found = true;
-    best.cost = sc.cost;
-    auto& kept = param.smooth ? smooth_candidates_ : stepped_candidates_;
-    if (kept.size() == p_.candidates_kept) kept.erase(kept.begin());
-    kept.push_back(s);
-    best.schedule = std::move(s);
+  if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
+    best_.found = true;
+    best_.cost = sc.cost;
+    best_.smooth = param.smooth;
+    if (round_candidates_.size() == p_.candidates_kept) round_candidates_.erase(round_candidates_.begin());
+    round_candidates_.push_back(s);
+    best_.schedule = std::move(s);
   }
   return sc;
 }
 
-Smoother::Stop Smoother::share(double f) const {
-  const unsigned evals = result_.evaluations;
-  const Clock::time_point now = Clock::now();
-  return Stop{evals + static_cast<unsigned>(f * (options_.evaluations > evals ? options_.evaluations - evals : 0)),
-              now + std::chrono::duration_cast<Clock::duration>(f * (deadline_ > now ? deadline_ - now : Clock::duration(0)))};
+Polisher::Impl::Stop Polisher::Impl::share(double f) const {
+  const unsigned left = round_end_ > evaluations_ ? round_end_ - evaluations_ : 0;
+  return Stop{evaluations_ + static_cast<unsigned>(f * left)};
 }
 
-Eigen::MatrixXd Smoother::sensitivities(const Parametrization& param, const std::vector<double>& x,
+Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, const std::vector<double>& x,
                                         const Score& current, const Gate* gate) {
   const size_t n = x.size();
   Eigen::MatrixXd G(3, n);
@@ -272,7 +298,7 @@ Eigen::MatrixXd Smoother::sensitivities(const Parametrization& param, const std:
   return G;
 }
 
-Eigen::VectorXd Smoother::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
+Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
                                           const std::vector<double>& x, const Score& current, const Gate* gate) const {
   const Eigen::VectorXd xc = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
   if (gate)
@@ -294,7 +320,7 @@ Eigen::VectorXd Smoother::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_
   return leastEffortStep(q_inverse, G, xc, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
 }
 
-bool Smoother::lineSearch(const Parametrization& param, std::vector<double>& x, Score& current,
+bool Polisher::Impl::lineSearch(const Parametrization& param, std::vector<double>& x, Score& current,
                           const Eigen::VectorXd& goal) {
   std::vector<double> trial(x.size());
   for (double alpha = 1.0; alpha > p_.min_backtrack && !outOfBudget(); alpha *= 0.5) {
@@ -310,7 +336,7 @@ bool Smoother::lineSearch(const Parametrization& param, std::vector<double>& x, 
   return false;
 }
 
-void Smoother::randomMoves(const Parametrization& param, std::vector<double>& x, Score& current, int moves,
+void Polisher::Impl::randomMoves(const Parametrization& param, std::vector<double>& x, Score& current, int moves,
                            StepSize& step) {
   const size_t n = x.size();
   std::vector<double> trial;
@@ -335,15 +361,14 @@ void Smoother::randomMoves(const Parametrization& param, std::vector<double>& x,
   }
 }
 
-std::pair<std::vector<double>, Score> Smoother::descend(const Parametrization& param, std::vector<double> x, Stop stop,
+std::pair<std::vector<double>, Score> Polisher::Impl::descend(const Parametrization& param, std::vector<double> x, Stop stop,
                                                         const Gate* gate) {
   const size_t n = x.size();
   const Eigen::LDLT<Eigen::MatrixXd> q_inverse(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
   clampAll(param, x);  // a start (a coarse pattern, a plan) may bank more than a low-turn limit allows
   Score current = evaluate(param, x);
   StepSize step(p_);
-  for (int stalls = 0; stalls < p_.stalls_allowed && !outOfBudget() && result_.evaluations < stop.evals &&
-                       (options_.time_s <= 0 || Clock::now() < stop.time);) {
+  for (int stalls = 0; stalls < p_.stalls_allowed && !outOfBudget() && evaluations_ < stop.evals;) {
     const double before = value(current);
     const Eigen::MatrixXd G = sensitivities(param, x, current, gate);
     if (outOfBudget()) break;
@@ -354,7 +379,7 @@ std::pair<std::vector<double>, Score> Smoother::descend(const Parametrization& p
   return {x, current};
 }
 
-std::vector<double> Smoother::knotsOf(const BankSchedule& s, double noise) {
+std::vector<double> Polisher::Impl::knotsOf(const BankSchedule& s, double noise) {
   std::vector<double> k(n_);
   for (size_t i = 0; i < n_; ++i) {  // a draw for every knot, noise or not: the stream stays the same
     const double limit = limitAt(knots_, i);
@@ -363,7 +388,7 @@ std::vector<double> Smoother::knotsOf(const BankSchedule& s, double noise) {
   return k;
 }
 
-double Smoother::horizonOf(const BankSchedule& initial) const {
+double Polisher::Impl::horizonOf(const BankSchedule& initial) const {
   // Up to the hand-over, of the initial plan or of a straight glide.
   double horizon = (start_.h - sim_.rules().handover_m) / sim_.canopy().sinkRate(0.0);
   if (!initial.empty())
@@ -374,32 +399,24 @@ double Smoother::horizonOf(const BankSchedule& initial) const {
   return std::max(horizon, 0.0);
 }
 
-void Smoother::coarseStarts(bool have_initial) {
-  const double coarse_spacing = p_.coarse_spacing_factor * p_.knot_spacing_s;
-  const size_t nc = static_cast<size_t>(std::ceil((horizon_ + coarse_spacing) / coarse_spacing)) + 1;
-  const Parametrization coarse = knotsEvery(coarse_spacing, nc);
-  std::vector<double> best_x;
-  double best_value = std::numeric_limits<double>::infinity();
-  for (const std::vector<double>& x : coarsePatterns(nc, degToRad(p_.coarse_turn_deg))) {
-    auto [xe, sc] = descend(coarse, x, share(have_initial ? 0.08 : 0.15));
-    if (value(sc) < best_value) {
-      best_value = value(sc);
-      best_x = xe;
-    }
-  }
-  descend(knots_, knotsOf(coarse.schedule(best_x), 0.0), share(have_initial ? 0.25 : 0.4));
+void Polisher::Impl::fromStructuredStart(size_t k) {
+  beginRound();
+  auto [x, sc] = descend(coarse_, patterns_.at(k), share(0.4));
+  descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
 }
 
-void Smoother::fromInitialPlan(const BankSchedule& initial) {
+void Polisher::Impl::from(const BankSchedule& initial) {
   // The given plan's own pieces: it starts safe, and shrinking its turns keeps
-  // it safe while the cost falls; then that result (or the plan) on knots.
+  // it safe while the cost falls; then that result on knots.
+  beginRound();
   std::vector<double> banks;
   for (const auto& seg : initial) banks.push_back(seg.bank_start);
-  descend(piecesOf(initial), banks, share(0.4));
-  descend(knots_, knotsOf(stepped_.found ? stepped_.schedule : initial, 0.0), share(0.5));
+  const Parametrization pieces = piecesOf(initial);
+  auto [x, sc] = descend(pieces, banks, share(0.4));
+  descend(knots_, knotsOf(pieces.schedule(x), 0.0), share(1.0));
 }
 
-const Gate* Smoother::gateNearestHandover(const BankSchedule& s) const {
+const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
   const Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
   const Gate* aim = nullptr;
   double best_d = 1e300;
@@ -414,61 +431,67 @@ const Gate* Smoother::gateNearestHandover(const BankSchedule& s) const {
   return aim;
 }
 
-void Smoother::gateRounds() {
-  // Random gates while nothing is safe, then restarts around the best
-  // schedule so far, alternately aimed at the gate nearest its hand-over.
+void Polisher::Impl::restart() {
+  // A random gate while nothing is safe; then noise around the best
+  // schedule so far, every other round aimed at the gate nearest its hand-over.
+  beginRound();
   const std::vector<Gate> none;
   const std::vector<Gate>& gates = options_.gates ? *options_.gates : none;
-  for (int round = 0; !outOfBudget() && (result_.found || !gates.empty()); ++round) {
-    if (!result_.found) {
-      const Gate& g = gates[rng_() % gates.size()];
-      descend(knots_, std::vector<double>(n_, 0.0), share(0.25), &g);
-      continue;
-    }
-    const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(result_.schedule) : nullptr;
-    descend(knots_, knotsOf(result_.schedule, degToRad(p_.restart_noise_deg)), share(0.5), aim);
+  const unsigned round = restarts_++;
+  if (!best_.found) {
+    if (gates.empty()) return;
+    const Gate& g = gates[rng_() % gates.size()];
+    descend(knots_, std::vector<double>(n_, 0.0), share(1.0), &g);
+    return;
   }
+  const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(best_.schedule) : nullptr;
+  descend(knots_, knotsOf(best_.schedule, degToRad(p_.restart_noise_deg)), share(1.0), aim);
 }
-
-SmoothResult Smoother::finish() {
-  // The cheapest candidate that passes the dense check, smooth ones first.
-  auto passes = [&](SmoothResult& r, const std::vector<BankSchedule>& kept) {
-    double cost = 0.0;
-    const BankSchedule* s = newestVerified(kept, [&](const BankSchedule& c) {
-      const VerifiedPlan p = verifyPlan(sim_, check_, start_, c);
-      cost = p.cost;
-      return p.verified;
-    });
-    r.found = s != nullptr;
-    if (s) {
-      r.cost = cost;
-      r.schedule = *s;
-    }
-    return r.found;
-  };
-  if (passes(result_, smooth_candidates_)) return result_;
-  stepped_.evaluations = result_.evaluations;
-  stepped_.smooth = false;
-  passes(stepped_, stepped_candidates_);
-  return stepped_;
-}
-
-SmoothResult Smoother::run(const BankSchedule& initial) {
-  horizon_ = horizonOf(initial);
-  // Knots up to the hand-over and a little beyond.
-  n_ = static_cast<size_t>(std::ceil((horizon_ + 4 * p_.knot_spacing_s) / p_.knot_spacing_s)) + 1;
-  knots_ = knotsEvery(p_.knot_spacing_s, n_);
-  coarseStarts(!initial.empty());
-  if (!initial.empty()) fromInitialPlan(initial);
-  gateRounds();
-  return finish();
-}
-
-}  // namespace
+Polisher::Polisher(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
+                   const SmoothOptions& options)
+    : impl_(std::make_unique<Impl>(sim, check, start, options)) {}
+Polisher::~Polisher() = default;
+size_t Polisher::structuredStarts() const { return impl_->structuredStarts(); }
+void Polisher::fromStructuredStart(size_t k) { impl_->fromStructuredStart(k); }
+void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
+void Polisher::restart() { impl_->restart(); }
+const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }
+bool Polisher::outOfBudget() const { return impl_->outOfBudget(); }
+unsigned Polisher::evaluations() const { return impl_->evaluations(); }
 
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options) {
-  return Smoother(sim, check, start, options).run(initial);
+  Polisher polisher(sim, check, start, options);
+  SmoothResult best;
+  auto keepCheapestVerified = [&] {
+    VerifiedPlan plan;
+    const BankSchedule* s = newestVerified(polisher.roundCandidates(), [&](const BankSchedule& c) {
+      plan = verifyPlan(sim, check, start, c);
+      return plan.verified;
+    });
+    if (s && (!best.found || plan.cost < best.cost)) {
+      best.found = true;
+      best.cost = plan.cost;
+      best.schedule = *s;
+    }
+  };
+  for (size_t k = 0; k < polisher.structuredStarts() && !polisher.outOfBudget(); ++k) {
+    polisher.fromStructuredStart(k);
+    keepCheapestVerified();
+  }
+  if (!initial.empty() && !polisher.outOfBudget()) {
+    polisher.from(initial);
+    keepCheapestVerified();
+  }
+  while (!polisher.outOfBudget()) {
+    const unsigned before = polisher.evaluations();
+    polisher.restart();
+    keepCheapestVerified();
+    if (polisher.evaluations() == before) break;  // nothing to restart from
+  }
+  best.evaluations = polisher.evaluations();
+  best.smooth = isSmooth(best.schedule);
+  return best;
 }
 
 }  // namespace dzbrief

@@ -7,18 +7,19 @@
 // verification.
 //
 // The descent has four parts, each testable alone:
-//   coarse starts      a straight glide and both S-turns on widely spaced knots
-//                      (coarsePatterns), the best refined on the fine knots;
+//   coarse starts      a straight glide, both S-turns and both loops on widely
+//                      spaced knots (coarsePatterns), each refined on the fine knots;
 //   Gauss-Newton step  the least-effort change that, to first order, puts the
 //                      hand-over on the final heading and the touchdown in the
 //                      area, or the hand-over on a gate (leastEffortStep);
 //   evolution strategy random local moves with the 1/5 success rule
 //                      (StepSize), which get past what the linear model misses;
-//   verification       the newest kept candidate that the dense verifier
-//                      passes wins (newestVerified).
+//   verification       after each round, the newest of its improvements
+//                      that the dense verifier passes (newestVerified).
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -53,9 +54,12 @@ struct SmoothParams {
 };
 
 struct SmoothOptions {
-  unsigned evaluations = 3000;  ///< flights to try
+  unsigned evaluations = 3000;  ///< flights to try in all
   double time_s = 0.0;          ///< wall-clock limit as well, when > 0
   unsigned seed = 1;
+  /// Flights per round (see Polisher): a round's work does not depend on
+  /// the whole budget, so a longer budget runs the same rounds and more.
+  unsigned round_evaluations = 800;
   /// Safe final-approach gates to aim the hand-over at (may be empty; not owned).
   const std::vector<Gate>* gates = nullptr;
   SmoothParams params;
@@ -69,8 +73,53 @@ struct SmoothResult {
   unsigned evaluations = 0;
 };
 
-/// Starts from `initial` (any schedule; it need not be safe once resampled)
-/// and returns the cheapest safe smooth schedule met.
+/// The smoother, run in rounds. Each round is one local descent of at most
+/// options.round_evaluations flights from one start:
+///   structured starts  a straight glide, both S-turns and both slow loops
+///                      on widely spaced knots (coarsePatterns), each refined
+///                      on the fine knots;
+///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
+///                      own pieces first, then on the fine knots;
+///   restart            noise around the best schedule so far, alternately
+///                      aimed at the gate nearest its hand-over, or at a
+///                      random gate while nothing is safe.
+/// The random stream and each round's work depend only on the seed and the
+/// rounds before, never on the budget left, so a run with a larger budget
+/// repeats a smaller one and goes on. After each round, roundCandidates()
+/// holds the round's successive improvements for the dense verifier; the
+/// caller keeps the cheapest verified one (the incumbent).
+///
+/// Holds references to `sim`, `check`, `start` and `options`, which must
+/// outlive it.
+class Polisher {
+ public:
+  Polisher(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start, const SmoothOptions& options);
+  ~Polisher();
+  Polisher(const Polisher&) = delete;
+  Polisher& operator=(const Polisher&) = delete;
+
+  /// The number of structured starts.
+  size_t structuredStarts() const;
+  /// A round from structured start k (k < structuredStarts()).
+  void fromStructuredStart(size_t k);
+  /// A round from `schedule`.
+  void from(const BankSchedule& schedule);
+  /// A round of restarts around the best schedule so far.
+  void restart();
+  /// The round's improvements on the best so far, oldest first: the newest
+  /// is the cheapest (see newestVerified).
+  const std::vector<BankSchedule>& roundCandidates() const;
+  bool outOfBudget() const;
+  unsigned evaluations() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Every structured start, then `initial` (if not empty), then restarts
+/// until the budget ends; returns the cheapest schedule the dense verifier
+/// passes.
 SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                             const BankSchedule& initial, const SmoothOptions& options);
 
@@ -91,8 +140,9 @@ Parametrization knotsEvery(double spacing, size_t n);
 /// The given schedule's pieces, each held at its own constant bank.
 Parametrization piecesOf(const BankSchedule& initial);
 
-/// The three coarse starting patterns on n knots: a straight glide, a left
-/// then right S-turn and a right then left one, each half at `bank_rad`.
+/// The coarse starting patterns on n knots: a straight glide, a left then
+/// right S-turn and a right then left one, each half at `bank_rad`, and a
+/// slow loop each way at half that bank.
 std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad);
 
 /// The least-effort parameters p (least p' Q p) with rows * p = rows * x + miss:

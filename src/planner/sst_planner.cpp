@@ -324,6 +324,17 @@ class SeededSst : public oc::SST {
   size_t treeSize() const { return nn_->size(); }
   size_t pruned() const { return pruned_; }
   size_t witnessCount() const { return witnesses_->size(); }
+  /// Called with each better solution as it is found (the pruning loop only).
+  void onSolution(std::function<void(const BankSchedule&, double)> f) { on_solution_ = std::move(f); }
+  /// The kept solution's bank schedule, first motion first.
+  BankSchedule solutionSchedule() const {
+    BankSchedule out;
+    for (size_t i = prevSolutionControls_.size(); i-- > 0;) {
+      const double bank = prevSolutionControls_[i]->as<oc::RealVectorControlSpace::ControlType>()->values[0];
+      out.push_back({bank, bank, prevSolutionSteps_[i] * siC_->getPropagationStepSize()});
+    }
+    return out;
+  }
 
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     if (!prune_) return SST::solve(ptc);
@@ -371,6 +382,7 @@ class SeededSst : public oc::SST {
       if (goal->isSatisfied(m->state_, &distance) && opt_->isCostBetterThan(cost, prevSolutionCost_)) {
         keepSolution(m);
         best = m;
+        if (on_solution_) on_solution_(solutionSchedule(), cost.value());
       }
       // The dominated node leaves the search; it and its ancestors are freed
       // as soon as nothing hangs from them (the best goal motion is kept).
@@ -429,16 +441,27 @@ class SeededSst : public oc::SST {
   bool prune_;
   size_t max_witnesses_;
   size_t pruned_ = 0;
+  std::function<void(const BankSchedule&, double)> on_solution_;
 };
 
 }  // namespace
 
-SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
-                    const SstOptions& options) {
+struct SstSearch::Impl {
+  std::shared_ptr<oc::SpaceInformation> si;
+  std::shared_ptr<FlightStateSpace> space;
+  std::shared_ptr<ob::ProblemDefinition> pdef;
+  std::shared_ptr<SeededSst> planner;
+  SearchResult best;  ///< the best solution so far, with the totals so far
+  double seconds = 0.0;
+};
+
+SstSearch::SstSearch(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
+                     const SstOptions& options)
+    : impl_(std::make_unique<Impl>()) {
   const PlannerSettings& cfg = in.settings;
   const Workspace& ws = check.constraints().workspace();
-  auto space = std::make_shared<FlightStateSpace>(ws, in.start.h, cfg.seed);
-  auto controls = std::make_shared<oc::RealVectorControlSpace>(space, 1);
+  impl_->space = std::make_shared<FlightStateSpace>(ws, in.start.h, cfg.seed);
+  auto controls = std::make_shared<oc::RealVectorControlSpace>(impl_->space, 1);
   ob::RealVectorBounds cb(1);
   cb.setLow(-in.canopy.max_bank_rad);
   cb.setHigh(in.canopy.max_bank_rad);
@@ -451,15 +474,15 @@ SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const Fli
     return std::make_shared<BankSampler>(cs, max_bank, rules, lookahead_m, seed);
   });
 
-  auto si = std::make_shared<oc::SpaceInformation>(space, controls);
+  auto& si = impl_->si = std::make_shared<oc::SpaceInformation>(impl_->space, controls);
   si->setStateValidityChecker(std::make_shared<NoViolation>(si));
   si->setStatePropagator(std::make_shared<FlightPropagator>(si, sim, check, options));
   si->setPropagationStepSize(cfg.step_s);
   si->setMinMaxControlDuration(cfg.min_steps, cfg.max_steps);
   si->setup();
 
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space);
+  auto& pdef = impl_->pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(impl_->space);
   FlightState s0 = in.start;
   s0.heading = wrapPi(s0.heading);  // the state space's heading bounds are (-pi, pi]
   fromFlight(s0, false, start.get());
@@ -468,41 +491,57 @@ SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const Fli
       std::make_shared<LandingGoal>(si, check.constraints(), sim, options.goal_bias > 0, options.gates, cfg.seed));
   pdef->setOptimizationObjective(std::make_shared<BankEffortObjective>(si));
 
-  auto planner = std::make_shared<SeededSst>(si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune,
-                                               options.max_witnesses);
+  auto& planner = impl_->planner = std::make_shared<SeededSst>(
+      si, cfg.seed, std::max(10.0, cfg.selection_radius_m), options.prune, options.max_witnesses);
   planner->setSelectionRadius(cfg.selection_radius_m);
   planner->setPruningRadius(cfg.pruning_radius_m);
   planner->setGoalBias(options.goal_bias);
   planner->setProblemDefinition(pdef);
   planner->setup();
+}
 
-  SearchResult out;
+SstSearch::~SstSearch() = default;
+
+const SearchResult& SstSearch::run(unsigned iterations, double time_s,
+                                   const std::function<void(const BankSchedule&, double)>& on_solution) {
+  SearchResult& out = impl_->best;
+  impl_->planner->onSolution(on_solution);
   // SST polls the condition once per iteration, so counting polls counts iterations.
   unsigned polls = 0;
-  const unsigned limit = cfg.iterations;
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(cfg.time_s));
-  ob::PlannerTerminationCondition ptc([&polls, limit, deadline] {
+                                 std::chrono::duration<double>(time_s));
+  ob::PlannerTerminationCondition ptc([&polls, iterations, deadline] {
     ++polls;
-    return limit > 0 ? polls > limit : std::chrono::steady_clock::now() >= deadline;
+    return iterations > 0 ? polls > iterations : std::chrono::steady_clock::now() >= deadline;
   });
-  ob::PlannerStatus status = planner->solve(ptc);
-  out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.iterations = polls > 0 ? polls - 1 : 0;
-  out.tree_states = planner->treeSize();
-  out.pruned_states = planner->pruned();
-  out.witnesses = planner->witnessCount();
+  impl_->pdef->clearSolutionPaths();  // each solve adds the best path again
+  ob::PlannerStatus status = impl_->planner->solve(ptc);
+  impl_->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.planning_time_s = impl_->seconds;
+  out.iterations += polls > 0 ? polls - 1 : 0;
+  out.tree_states = impl_->planner->treeSize();
+  out.pruned_states = impl_->planner->pruned();
+  out.witnesses = impl_->planner->witnessCount();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return out;
 
-  auto& path = static_cast<oc::PathControl&>(*pdef->getSolutionPath());
+  auto& path = static_cast<oc::PathControl&>(*impl_->pdef->getSolutionPath());
+  const double cost = values(path.getState(path.getStateCount() - 1))[kCost];
+  if (out.found && cost >= out.cost) return out;
+  out.schedule.clear();
   for (size_t i = 0; i < path.getControlCount(); ++i) {
     double bank = path.getControl(i)->as<oc::RealVectorControlSpace::ControlType>()->values[0];
     out.schedule.push_back({bank, bank, path.getControlDuration(i)});
   }
-  out.cost = values(path.getState(path.getStateCount() - 1))[kCost];
+  out.cost = cost;
   out.found = true;
   return out;
+}
+
+SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
+                    const SstOptions& options) {
+  SstSearch search(in, sim, check, options);
+  return search.run(in.settings.iterations, in.settings.time_s);
 }
 
 }  // namespace dzbrief

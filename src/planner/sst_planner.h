@@ -5,6 +5,9 @@
 // law replacing the sampled bank below the hand-over height, and every motion
 // checked along its sweep.
 
+#include <functional>
+#include <memory>
+
 #include "planner/flight_check.h"
 #include "planner/gates.h"
 #include "planner/plan_types.h"
@@ -29,7 +32,30 @@ struct SstOptions {
   const std::vector<Gate>* gates = nullptr;
 };
 
-/// Runs SST on the inputs. Deterministic for a seed and an iteration limit.
+/// One SST search that can be continued: its tree lives between calls to
+/// run(), so that running it for N iterations and then M more gives the
+/// search of N + M iterations. Holds references to `sim`, `check` and
+/// `options.gates`, which must outlive it.
+class SstSearch {
+ public:
+  SstSearch(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check, const SstOptions& options);
+  ~SstSearch();
+  SstSearch(const SstSearch&) = delete;
+  SstSearch& operator=(const SstSearch&) = delete;
+  /// Grows the tree for `iterations` more iterations (0: no limit) or
+  /// `time_s` seconds, whichever comes first, and returns the best solution
+  /// so far with the totals so far. With pruning (SstOptions::prune),
+  /// `on_solution` (if set) is called with each better solution, its
+  /// schedule and cost, the moment the tree finds it.
+  const SearchResult& run(unsigned iterations, double time_s,
+                          const std::function<void(const BankSchedule&, double)>& on_solution = {});
+
+ private:
+  struct Impl;  // OMPL's types stay out of this header
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs SST on the inputs for their budget. Deterministic for a seed and an iteration limit.
 SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
                     const SstOptions& options);
 

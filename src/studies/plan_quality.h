@@ -1,0 +1,50 @@
+#pragma once
+// Plan quality on a site's brief grid: for each wind condition, the verified
+// cost a plan has reached by each planning budget, against the best cost
+// known for that condition (long runs, and a file of earlier bests).
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/plan_request.h"
+#include "studies/briefing.h"
+
+namespace dzbrief {
+
+struct QualityStudy {
+  std::vector<double> budgets_s = {1, 5};
+  unsigned seed = 1;
+  /// Long runs per condition for the best known, with seeds after `seed`.
+  unsigned best_runs = 2;
+  double best_time_s = 30.0;
+};
+
+/// Best known cost per condition name (rad^2 s).
+using BestKnown = std::map<std::string, double>;
+/// Reads a best-known CSV (condition,best_cost,...); throws InputError naming the file and line.
+BestKnown readBestKnown(const std::string& path);
+
+struct QualityRow {
+  std::string condition;
+  std::vector<std::optional<double>> cost_at;  ///< per budget: the verified cost by then, if any
+  std::optional<double> best;                  ///< the best known, if any plan was ever verified
+  std::optional<double> seconds_to_5pct;       ///< when the measured run came within 5% of `best`
+};
+
+struct QualityResult {
+  std::vector<QualityRow> rows;
+  BestKnown best;   ///< the known bests after this run (the file's, improved)
+  std::string csv;  ///< condition,budget_s,cost,best_cost,ratio,seconds_to_5pct
+  std::string best_csv;
+};
+
+/// One single-thread run per condition with the largest budget: because the
+/// planner's rounds do not depend on the budget left (see searchAndPolish),
+/// its cost at each smaller budget is the incumbent it held by that time.
+/// Then `best_runs` runs of `best_time_s` per condition, and `known`.
+QualityResult runQualityStudy(const PlanRequest& base, const std::vector<BriefingCondition>& conditions,
+                              const QualityStudy& study, const BestKnown& known);
+
+}  // namespace dzbrief
