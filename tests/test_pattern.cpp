@@ -121,12 +121,18 @@ TEST_F(PaperSample, TheHoldingAreaHoldsThePlansOwnPointAndNotTheWholeGrid) {
   const HoldingArea area = holdingArea(in_, o, 50.0, 600.0);
   ASSERT_TRUE(area.found);
   EXPECT_NEAR(area.entry.state.h, site_->decision_height_m, 5.0);
-  EXPECT_EQ(area.tried, 25u * 25u);
+  EXPECT_LE(area.tried, 25u * 25u);
   bool own = false;
   for (const auto& [n, e] : area.cells) own |= std::hypot(n - area.entry.state.north, e - area.entry.state.east) < 1e-6;
   EXPECT_TRUE(own) << "the plan's own decision point is in its holding area";
   EXPECT_GT(area.cells.size(), 1u);
   EXPECT_LT(area.cells.size(), area.tried) << "600 m off, the rest of the plan misses the landing area";
+  // Connected: every cell but the plan's own has a neighbour in the area.
+  for (const auto& [n, e] : area.cells) {
+    bool neighbour = false;
+    for (const auto& [m, f] : area.cells) neighbour |= std::max(std::abs(n - m), std::abs(e - f)) < 50.0 + 1e-6 && (n != m || e != f);
+    EXPECT_TRUE(neighbour || area.cells.size() == 1) << n << ", " << e;
+  }
   // Every cell is one the planner's verifier passes (spot-check the first).
   CanopyModel canopy(in_.canopy);
   FlightSimulator sim(canopy, in_.wind, site_->final_approach);

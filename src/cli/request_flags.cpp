@@ -37,7 +37,7 @@ void declareSiteFlag(CLI::App& app) {
 
 void declarePlannerFlags(CLI::App& app) {
   addValueFlag(app, "seed", "N", "Random seed (default: the site's, else 1)", kPlanning);
-  addValueFlag(app, "time", "SECONDS", "Planning budget in wall-clock seconds (default 5)", kPlanning);
+  addValueFlag(app, "time", "SECONDS", "Planning budget in wall-clock seconds (default: the site's, else 5)", kPlanning);
   addValueFlag(app, "iterations", "N", "Planning budget in SST iterations: the same plan on every machine", kPlanning);
   addValueFlag(app, "method", "NAME",
            "sst-smooth (default): sst-gate, then its plan polished into a smooth\n"

@@ -7,7 +7,8 @@
 // by (dn, de) is the same flight moved by (dn, de). Each cell of a grid around
 // the plan's own decision point is tried by flying that remainder from the
 // cell's centre through the planner's verifier (the same rules and clearance
-// as the plan). The area found is an under-estimate: a pilot who arrives
+// as the plan), outwards from the plan's own cell: the area is the connected
+// region of safe cells that holds the plan's decision point. The area found is an under-estimate: a pilot who arrives
 // elsewhere may still have a safe pattern, just not this one.
 
 #include <vector>
@@ -23,11 +24,12 @@ struct HoldingArea {
   double cell_m = 0;
   /// Centres (north, east) of the cells from which the remainder verifies.
   std::vector<std::pair<double, double>> cells;
-  size_t tried = 0;
+  size_t tried = 0;  ///< cells flown: the area and the unsafe ring around it
   double time_s = 0;
 };
 
-/// Cells of cell_m on a square of +-radius_m about the plan's decision point.
+/// Cells of cell_m, within a square of +-radius_m about the plan's decision
+/// point, connected (side by side or corner to corner) to the plan's own cell.
 /// Empty (found false) without a verified plan, or when the plan opens below
 /// the decision height or reaches it below the hand-over.
 HoldingArea holdingArea(const PlanRequest& in, const PlanOutcome& outcome, double cell_m = 25.0,

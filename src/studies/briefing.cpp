@@ -208,6 +208,18 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
   auto drawSheet = [&](cairo_t* cr, size_t i) {
     drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
   };
+  // The sheets' PNGs, `jobs` at a time (Pango gives each thread its own font
+  // map); the PDF's pages must be drawn in order, one after another.
+  std::vector<std::string> pngs(n);
+  std::atomic<size_t> next{0};
+  auto renderSheets = [&] {
+    for (size_t i; (i = next++) < n;) pngs[i] = renderPng(kSheetWidth, kSheetHeight, [&](cairo_t* cr) { drawSheet(cr, i); });
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 1; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(renderSheets);
+  renderSheets();
+  for (auto& t : pool) t.join();
+
   std::vector<std::pair<std::string, std::string>> files;
   PdfDocument pdf(842, 595, kSheetWidth, site.name + " landing patterns", contexts.front().date);
   nlohmann::json results = nlohmann::json::array();
@@ -215,7 +227,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     const std::string& name = b.conditions[i].name;
     const PlanOutcome& o = b.plans[i].outcome;
     auto draw = [&](cairo_t* cr) { drawSheet(cr, i); };
-    files.emplace_back(name + ".png", renderPng(kSheetWidth, kSheetHeight, draw));
+    files.emplace_back(name + ".png", std::move(pngs[i]));
     if (o.verified()) {
       const UtcTime opening = openingTime(b.conditions[i].wind, site, contexts[i].date);
       files.emplace_back(name + ".kml", planKml(b.requests[i], o.plan, site.name + " " + name, opening));
