@@ -91,13 +91,6 @@ const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
 
 namespace {
 
-// Whether the bank is continuous from piece to piece.
-bool isSmooth(const BankSchedule& s) {
-  for (size_t i = 0; i + 1 < s.size(); ++i)
-    if (s[i].bank_end != s[i + 1].bank_start) return false;
-  return true;
-}
-
 // The bank a schedule commands at time t (holding the last value).
 double bankAt(const BankSchedule& s, double t) {
   for (const auto& seg : s) {
@@ -167,7 +160,7 @@ class Polisher::Impl {
         rng_(0x5EEDull * 1000003ull + options.seed),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_s))),
         target_(check.constraints().landingTargetNear(0.0, 0.0)) {
-    horizon_ = horizonOf({});
+    horizon_ = straightGlideHorizon();
     // Knots up to the hand-over and a little beyond.
     n_ = static_cast<size_t>(std::ceil((horizon_ + 4 * p_.knot_spacing_s) / p_.knot_spacing_s)) + 1;
     knots_ = knotsEvery(p_.knot_spacing_s, n_);
@@ -234,7 +227,8 @@ class Polisher::Impl {
 
   /// The fine knots' values for a schedule, each with `noise` rad of noise.
   std::vector<double> knotsOf(const BankSchedule& s, double noise);
-  double horizonOf(const BankSchedule& initial) const;
+  /// Seconds of a straight glide from the start to the hand-over.
+  double straightGlideHorizon() const;
   const Gate* gateNearestHandover(const BankSchedule& s) const;
 
   const FlightSimulator& sim_;
@@ -248,7 +242,12 @@ class Polisher::Impl {
   std::normal_distribution<double> normal_{0.0, 1.0};
   const Clock::time_point deadline_;
   const Point2 target_;
-  SmoothResult best_;  ///< the cheapest safe schedule met (scored coarsely; the verifier decides)
+  /// The cheapest safe schedule met (scored coarsely; the verifier decides).
+  struct {
+    bool found = false;
+    BankSchedule schedule;
+    double cost = 0.0;
+  } best_;
   unsigned evaluations_ = 0;
   unsigned round_end_ = 0;  ///< the round stops at this many evaluations
   unsigned restarts_ = 0;
@@ -267,7 +266,6 @@ Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<d
   if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
     best_.found = true;
     best_.cost = sc.cost;
-    best_.smooth = param.smooth;
     if (round_candidates_.size() == p_.candidates_kept) round_candidates_.erase(round_candidates_.begin());
     round_candidates_.push_back(s);
     best_.schedule = std::move(s);
@@ -388,15 +386,9 @@ std::vector<double> Polisher::Impl::knotsOf(const BankSchedule& s, double noise)
   return k;
 }
 
-double Polisher::Impl::horizonOf(const BankSchedule& initial) const {
-  // Up to the hand-over, of the initial plan or of a straight glide.
-  double horizon = (start_.h - sim_.rules().handover_m) / sim_.canopy().sinkRate(0.0);
-  if (!initial.empty())
-    sim_.fly(start_, initial, 1.0, false, [&](const FlightSample&, const FlightSample& b) {
-      if (!b.final_approach) horizon = b.t;
-      return !b.final_approach;
-    });
-  return std::max(horizon, 0.0);
+double Polisher::Impl::straightGlideHorizon() const {
+  // A straight glide is the slowest descent: banked flight sinks faster.
+  return std::max((start_.h - sim_.rules().handover_m) / sim_.canopy().sinkRate(0.0), 0.0);
 }
 
 void Polisher::Impl::fromStructuredStart(size_t k) {
@@ -458,40 +450,5 @@ void Polisher::restart() { impl_->restart(); }
 const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }
 bool Polisher::outOfBudget() const { return impl_->outOfBudget(); }
 unsigned Polisher::evaluations() const { return impl_->evaluations(); }
-
-SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
-                            const BankSchedule& initial, const SmoothOptions& options) {
-  Polisher polisher(sim, check, start, options);
-  SmoothResult best;
-  auto keepCheapestVerified = [&] {
-    VerifiedPlan plan;
-    const BankSchedule* s = newestVerified(polisher.roundCandidates(), [&](const BankSchedule& c) {
-      plan = verifyPlan(sim, check, start, c);
-      return plan.verified;
-    });
-    if (s && (!best.found || plan.cost < best.cost)) {
-      best.found = true;
-      best.cost = plan.cost;
-      best.schedule = *s;
-    }
-  };
-  for (size_t k = 0; k < polisher.structuredStarts() && !polisher.outOfBudget(); ++k) {
-    polisher.fromStructuredStart(k);
-    keepCheapestVerified();
-  }
-  if (!initial.empty() && !polisher.outOfBudget()) {
-    polisher.from(initial);
-    keepCheapestVerified();
-  }
-  while (!polisher.outOfBudget()) {
-    const unsigned before = polisher.evaluations();
-    polisher.restart();
-    keepCheapestVerified();
-    if (polisher.evaluations() == before) break;  // nothing to restart from
-  }
-  best.evaluations = polisher.evaluations();
-  best.smooth = isSmooth(best.schedule);
-  return best;
-}
 
 }  // namespace dzbrief

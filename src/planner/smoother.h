@@ -2,9 +2,9 @@
 // Polishes a plan into a smooth one of lower cost: the pilot's bank becomes
 // piecewise linear between knots a few seconds apart, and a local descent
 // moves the knots to lower the integral of bank^2 while every candidate is
-// flown to touchdown (in coarse steps) and checked against every rule. The
-// result is the cheapest safe candidate that also passes the dense 0.1 s
-// verification.
+// flown to touchdown (in coarse steps) and checked against every rule. It
+// runs in rounds (Polisher); the caller keeps the cheapest candidate that
+// also passes the dense 0.1 s verification.
 //
 // The descent has four parts, each testable alone:
 //   coarse starts      a straight glide, both S-turns and both loops on widely
@@ -65,14 +65,6 @@ struct SmoothOptions {
   SmoothParams params;
 };
 
-struct SmoothResult {
-  bool found = false;  ///< a safe schedule was found
-  bool smooth = true;  ///< bank piecewise linear (false: the input's pieces, re-banked)
-  BankSchedule schedule;
-  double cost = 0.0;
-  unsigned evaluations = 0;
-};
-
 /// The smoother, run in rounds. Each round is one local descent of at most
 /// options.round_evaluations flights from one start:
 ///   structured starts  a straight glide, both S-turns and both slow loops
@@ -116,12 +108,6 @@ class Polisher {
   class Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// Every structured start, then `initial` (if not empty), then restarts
-/// until the budget ends; returns the cheapest schedule the dense verifier
-/// passes.
-SmoothResult smoothSchedule(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
-                            const BankSchedule& initial, const SmoothOptions& options);
 
 // The parts, for the smoother and its tests.
 
