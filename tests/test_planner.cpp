@@ -232,6 +232,36 @@ TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
   EXPECT_GT(shorter.size(), 1u) << "the longest run should improve on its first plan";
 }
 
+// Issue #16: nearby winds give nearby plans. At 180 deg 5 kt Elsinore's
+// search ends in a costly basin within this budget; a round from the plan
+// for 180 deg 10 kt finds a cheaper verified one, and a start that cannot
+// help leaves the plan as it was.
+TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  auto request = [&](double from_deg, double kt) {
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(from_deg), knotsToMs(kt))));
+    in.settings.threads = 1;
+    in.settings.iterations = 2000;
+    in.settings.polish_evaluations = 800;
+    return in;
+  };
+  const PlanRequest here = request(180, 5);
+  const PlanOutcome own = planLanding(here);
+  const PlanOutcome neighbour = planLanding(request(180, 10));
+  ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
+  const PlanOutcome warm = polishFrom(here, own, {neighbour.search.schedule});
+  ASSERT_TRUE(warm.verified());
+  EXPECT_LT(warm.plan.cost, 0.9 * own.plan.cost) << "own " << own.plan.cost;
+  EXPECT_EQ(warm.improvements.back().cost, warm.plan.cost);
+  // The winner is a plan for this wind: the verifier passes its schedule here.
+  EXPECT_TRUE(fly(here, warm.search.schedule).verified);
+  // A start that only loses keeps the plan as it was.
+  const PlanOutcome same = polishFrom(here, warm, {{{degToRad(25), degToRad(25), 300.0}}});
+  EXPECT_EQ(same.plan.cost, warm.plan.cost);
+  EXPECT_EQ(same.search.schedule.size(), warm.search.schedule.size());
+}
+
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
   PlanRequest in = PlanRequest::forSite(*site);

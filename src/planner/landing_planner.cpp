@@ -248,6 +248,39 @@ PlanOutcome planOnce(const PlanRequest& in) {
 
 }  // namespace
 
+PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<BankSchedule>& starts) {
+  if (starts.empty() || (!current.verified() && current.status != PlanStatus::kNotFound)) return current;
+  const auto t_start = std::chrono::steady_clock::now();
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, in.site->final_approach);
+  const ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
+  FlightCheck check(constraints, sim);
+  SmoothOptions so;
+  so.seed = in.settings.seed;
+  so.round_evaluations = in.settings.polish_evaluations;
+  so.evaluations = std::numeric_limits<unsigned>::max();
+  Polisher polisher(sim, check, in.start, so);
+  for (const BankSchedule& start : starts) {
+    polisher.from(start);
+    newestVerified(polisher.roundCandidates(), [&](const BankSchedule& s) {
+      VerifiedPlan p = verifyPlan(sim, check, in.start, s);
+      if (!p.verified) return false;
+      if (!current.verified() || p.cost < current.plan.cost) {
+        current.plan = std::move(p);
+        current.search.schedule = s;
+        current.search.found = true;
+        current.status = PlanStatus::kVerified;
+        current.reason.clear();
+        current.improvements.push_back({current.search.planning_time_s + secondsSince(t_start), current.plan.cost});
+      }
+      return true;
+    });
+  }
+  current.polish_evaluations += polisher.evaluations();
+  current.search.planning_time_s += secondsSince(t_start);
+  return current;
+}
+
 PlanOutcome planLanding(const PlanRequest& in) {
   const unsigned threads = std::clamp(in.settings.threads, 1u, 64u);
   if (threads == 1) return planOnce(in);

@@ -74,6 +74,13 @@ constexpr unsigned kSeedStride = 100000;
 /// and an iteration limit all the same.
 PlanOutcome planLanding(const PlanRequest& in);
 
+/// One smoother round (settings.polish_evaluations flights) from each of
+/// `starts` (e.g. the plans of neighbouring wind conditions in a brief; they
+/// need not be safe here), each result verified densely for `in`. Returns
+/// `current` unless a start gives a cheaper verified plan (or `current` has
+/// none). The rounds are of fixed size, so this is deterministic.
+PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<BankSchedule>& starts);
+
 /// planLanding with seeds seed, seed + 1, ... until a search finds a solution,
 /// at most `attempts` times; `in.settings.seed` is left at the seed used.
 PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts);

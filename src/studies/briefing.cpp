@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "output/plan_files.h"
 #include "render/briefing_sheet.h"
 #include "render/canvas.h"
+#include "site/site_map.h"
 
 namespace dzbrief {
 
@@ -72,6 +74,69 @@ bool Briefing::checksDisagree() const {
   return std::any_of(plans.begin(), plans.end(), [](const CheckedPlan& p) { return p.checks_disagree; });
 }
 
+namespace {
+
+// Nearby winds give nearby plans: a condition whose plan costs clearly more
+// than a nearby condition's (or that found none) gets one smoother round
+// from each of its nearest conditions' plans, and keeps a cheaper verified
+// plan (checked independently again). The rounds are of fixed size and see
+// only the first pass's plans, so a brief stays deterministic.
+void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
+  constexpr size_t kNeighbours = 3;
+  constexpr double kClearlyCheaper = 0.9;
+  const size_t n = b.conditions.size();
+  auto usable = [&](size_t k) {
+    const PlanOutcome& o = b.plans[k].outcome;
+    return o.verified() && !o.landing.alternate();
+  };
+  std::vector<std::vector<BankSchedule>> starts(n);
+  for (size_t i = 0; i < n; ++i) {
+    const PlanOutcome& own = b.plans[i].outcome;
+    if (!(usable(i) || own.status == PlanStatus::kNotFound)) continue;
+    const WindVector wi = b.conditions[i].wind.wind.surface();
+    std::vector<std::pair<double, size_t>> near;
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i || !usable(j)) continue;
+      const WindVector wj = b.conditions[j].wind.wind.surface();
+      near.emplace_back(std::hypot(wi.north - wj.north, wi.east - wj.east), j);
+    }
+    std::sort(near.begin(), near.end());
+    for (size_t k = 0; k < std::min(kNeighbours, near.size()); ++k) {
+      const PlanOutcome& other = b.plans[near[k].second].outcome;
+      if (!own.verified() || other.plan.cost < kClearlyCheaper * own.plan.cost)
+        starts[i].push_back(other.search.schedule);
+    }
+  }
+  const std::vector<std::vector<int>> ranks = landingAreaGroups(b.requests.front().site->map.features);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next++) < n;) {
+      if (starts[i].empty()) continue;
+      try {
+        PlanRequest in = b.requests[i];
+        if (ranks.size() > 1) in.landing_areas = ranks.front();  // the main rank, as planAndCheck tried first
+        const PlanOutcome& before = b.plans[i].outcome;
+        PlanOutcome after = polishFrom(in, before, starts[i]);
+        if (!after.verified() || (before.verified() && after.plan.cost >= before.plan.cost)) continue;
+        CheckedPlan checked = checkOutcome(in, std::move(after));
+        if (!checked.outcome.verified()) continue;  // kept only when both checks pass
+        checked.outcome.landing = before.landing;
+        b.plans[i] = std::move(checked);
+        b.holding[i] = holdingArea(in, b.plans[i].outcome);
+        b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
+      } catch (const InputError&) {
+        // The first pass already reported this condition's bad input.
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 1; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
 Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> conditions, unsigned jobs,
                       const BriefingProgress& progress) {
   Briefing b;
@@ -103,6 +168,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   std::vector<std::thread> pool;
   for (unsigned j = 0; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  warmStartFromNeighbours(b, jobs);
   b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
 }
