@@ -190,17 +190,17 @@ TEST(CliBench, QualityComparesEveryConditionWithTheBestKnown) {
   ScratchDir out;
   const std::string known = out.write("known.csv", "condition,best_cost\nwind-270-10kt,0.01\n");
   CommandResult r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " +
-                               out.file("q") + " --budgets 0.1,0.4 --best-runs 0 --best-known " + known + " -q");
+                               out.file("q") + " --budgets 0.1,0.4 --best-runs 0 --skip-brief --best-known " + known + " -q");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("median ratio"), std::string::npos) << r.out;
   std::istringstream csv(readAll(out.file("q/quality.csv")));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "condition,budget_s,cost,best_cost,ratio,seconds_to_5pct");
+  EXPECT_EQ(line, "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    if (line.rfind("wind-270-10kt,", 0) == 0 && line.find(",,") == std::string::npos) {
+    if (line.rfind("wind-270-10kt,single,", 0) == 0 && line.find(",,") == std::string::npos) {
       // cost, best 0.01 (kept: no plan is that cheap), ratio = cost / 0.01, never within 5%
       EXPECT_NE(line.find(",0.010000,"), std::string::npos) << line;
       EXPECT_EQ(line.back(), ',') << "no time to within 5%: " << line;

@@ -117,6 +117,7 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   study.best_time_s = args.number("best-time").value_or(study.best_time_s);
   if (!(study.best_time_s > 0 && study.best_time_s <= 600)) throw InputError("--best-time: must be in (0, 600] seconds");
   const BestKnown known = args.has("best-known") ? readBestKnown(*args.get("best-known")) : BestKnown{};
+  study.brief_jobs = args.has("skip-brief") ? 0 : std::max(1u, std::thread::hardware_concurrency());
   if (study.best_runs == 0 && known.empty())
     throw InputError("--best-runs 0 needs --best-known FILE: there is nothing else to compare with");
   auto folder = outputFolderFlag(args, "bench-quality");
@@ -133,8 +134,10 @@ int runQualityBench(const std::string& site_path, const Args& args) {
               site->name.c_str(), study.seed);
   std::printf("%-16s", "condition");
   for (double b : study.budgets_s) std::printf(" %8s %7s", fmt::format("{:g} s", b).c_str(), "ratio");
+  if (study.brief_jobs) std::printf(" %8s %7s", "brief", "ratio");
   std::printf(" %9s %9s\n", "best", "to 5% s");
   std::vector<std::vector<double>> ratios(study.budgets_s.size());
+  std::vector<double> brief_ratios;
   std::vector<std::string> labels;
   for (const QualityRow& row : r.rows) {
     std::printf("%-16s", row.condition.c_str());
@@ -147,20 +150,33 @@ int runQualityBench(const std::string& site_path, const Args& args) {
       else
         std::printf(" %8s %7s", "none", "");
     }
+    if (study.brief_jobs) {
+      const double ratio = row.brief_cost && row.best ? *row.brief_cost / *row.best : NAN;
+      brief_ratios.push_back(ratio);
+      if (row.brief_cost)
+        std::printf(" %8.3f %6.2fx", *row.brief_cost, ratio);
+      else
+        std::printf(" %8s %7s", "none", "");
+    }
     std::printf(" %9s %9s\n", row.best ? fmt::format("{:.3f}", *row.best).c_str() : "none",
                 row.seconds_to_5pct ? fmt::format("{:.2f}", *row.seconds_to_5pct).c_str() : "never");
     labels.push_back(row.condition.substr(row.condition.find('-') + 1));
   }
   std::vector<std::string> series;
-  for (size_t b = 0; b < study.budgets_s.size(); ++b) {
+  auto summarise = [&](const std::string& what, const std::vector<double>& column) {
     std::vector<double> known_ratios;
-    for (double x : ratios[b])
+    for (double x : column)
       if (!std::isnan(x)) known_ratios.push_back(x);
     const size_t within = std::count_if(known_ratios.begin(), known_ratios.end(), [](double x) { return x <= 1.05; });
-    std::printf("%g s: median ratio %.3f, %zu of %zu conditions within 5%% of the best known, %zu without a plan\n",
-                study.budgets_s[b], quantile(known_ratios, 0.5), within, r.rows.size(),
-                r.rows.size() - known_ratios.size());
-    series.push_back(fmt::format("{:g} s", study.budgets_s[b]));
+    std::printf("%s: median ratio %.3f, %zu of %zu conditions within 5%% of the best known, %zu without a plan\n",
+                what.c_str(), quantile(known_ratios, 0.5), within, r.rows.size(), r.rows.size() - known_ratios.size());
+    series.push_back(what);
+  };
+  for (size_t b = 0; b < study.budgets_s.size(); ++b) summarise(fmt::format("{:g} s", study.budgets_s[b]), ratios[b]);
+  if (study.brief_jobs) {
+    summarise(fmt::format("brief ({:g} s, warm starts)", base.settings.time_s), brief_ratios);
+    ratios.push_back(brief_ratios);
+    std::printf("the brief: %.1f s for %zu conditions, %u at a time\n", r.brief_wall_s, r.rows.size(), study.brief_jobs);
   }
   double top = 2.0;
   for (const auto& v : ratios)
@@ -234,8 +250,11 @@ Subcommand declareBenchCommand(CLI::App& root) {
   app->add_flag("--quality",
                 "Instead: plan quality on the site's brief grid (0-315 deg by 45, 5 and 10 kt).\n"
                 "Per condition, the verified cost at each --budgets (one thread, seed 1)\n"
-                "against the best known, with the ratio and the time to come within 5%\n"
+                "and the brief's own plan (its budget and warm starts, all cores) against\n"
+                "the best known, with the ratio and the time to come within 5%\n"
                 "-> DIR/quality.csv, DIR/quality.png, DIR/best-known.csv")
+      ->group("Quality");
+  app->add_flag("--skip-brief", "With --quality: no brief run (by default the site's own brief is run too and compared)")
       ->group("Quality");
   addValueFlag(*app, "best-runs", "N", "With --quality: long runs per condition for the best known (default 2)",
                "Quality");

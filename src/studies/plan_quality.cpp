@@ -56,8 +56,26 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
   QualityResult r;
   r.best = known;
   const double longest = *std::max_element(study.budgets_s.begin(), study.budgets_s.end());
-  r.csv = "condition,budget_s,cost,best_cost,ratio,seconds_to_5pct\n";
-  for (const BriefingCondition& c : conditions) {
+  std::vector<std::optional<double>> brief_costs(conditions.size());
+  if (study.brief_jobs > 0) {
+    const Briefing brief = planBriefing(base, conditions, study.brief_jobs, nullptr);
+    r.brief_wall_s = brief.wall_s;
+    for (size_t i = 0; i < conditions.size(); ++i) {
+      const PlanOutcome& o = brief.plans[i].outcome;
+      if (!o.verified()) continue;
+      brief_costs[i] = o.plan.cost;
+      auto it = r.best.find(conditions[i].name);
+      if (it == r.best.end() || o.plan.cost < it->second) r.best[conditions[i].name] = o.plan.cost;
+    }
+    progress(fmt::format("bench: the brief took {:.1f} s", brief.wall_s));
+  }
+  auto ratioText = [](const std::optional<double>& cost, const std::optional<double>& best) {
+    return cost && best ? fmt::format("{:.4f}", *cost / *best) : std::string();
+  };
+  auto costText = [](const std::optional<double>& cost) { return cost ? fmt::format("{:.6f}", *cost) : std::string(); };
+  r.csv = "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct\n";
+  for (size_t ci = 0; ci < conditions.size(); ++ci) {
+    const BriefingCondition& c = conditions[ci];
     const PlanOutcome measured = runFor(base, c, study.seed, longest);
     auto improve = [&](const PlanOutcome& o) {
       if (!o.verified()) return;
@@ -82,12 +100,14 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
           row.seconds_to_5pct = imp.time_s;
           break;
         }
-    for (size_t b = 0; b < study.budgets_s.size(); ++b) {
-      const auto& cost = row.cost_at[b];
-      r.csv += fmt::format("{},{:g},{},{},{},{}\n", c.name, study.budgets_s[b], cost ? fmt::format("{:.6f}", *cost) : "",
-                           row.best ? fmt::format("{:.6f}", *row.best) : "",
-                           cost && row.best ? fmt::format("{:.4f}", *cost / *row.best) : "",
+    for (size_t b = 0; b < study.budgets_s.size(); ++b)
+      r.csv += fmt::format("{},single,{:g},{},{},{},{}\n", c.name, study.budgets_s[b], costText(row.cost_at[b]),
+                           costText(row.best), ratioText(row.cost_at[b], row.best),
                            row.seconds_to_5pct ? fmt::format("{:.3f}", *row.seconds_to_5pct) : "");
+    if (study.brief_jobs > 0) {
+      row.brief_cost = brief_costs[ci];
+      r.csv += fmt::format("{},brief,{:g},{},{},{},\n", c.name, base.settings.time_s, costText(row.brief_cost),
+                           costText(row.best), ratioText(row.brief_cost, row.best));
     }
     progress(fmt::format("bench: {}: best known {}", c.name, row.best ? fmt::format("{:.3f}", *row.best) : "none"));
     r.rows.push_back(std::move(row));

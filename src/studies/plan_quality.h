@@ -19,6 +19,9 @@ struct QualityStudy {
   /// Long runs per condition for the best known, with seeds after `seed`.
   unsigned best_runs = 2;
   double best_time_s = 30.0;
+  /// Also run the brief itself (the site's budget, its warm starts) with
+  /// this many conditions at a time; 0: no brief.
+  unsigned brief_jobs = 0;
 };
 
 /// Best known cost per condition name (rad^2 s).
@@ -31,19 +34,24 @@ struct QualityRow {
   std::vector<std::optional<double>> cost_at;  ///< per budget: the verified cost by then, if any
   std::optional<double> best;                  ///< the best known, if any plan was ever verified
   std::optional<double> seconds_to_5pct;       ///< when the measured run came within 5% of `best`
+  std::optional<double> brief_cost;            ///< the brief's plan (with QualityStudy::brief_jobs)
 };
 
 struct QualityResult {
   std::vector<QualityRow> rows;
   BestKnown best;   ///< the known bests after this run (the file's, improved)
-  std::string csv;  ///< condition,budget_s,cost,best_cost,ratio,seconds_to_5pct
+  double brief_wall_s = 0.0;
+  /// condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct; run is
+  /// "single" (one search thread, one condition) or "brief".
+  std::string csv;
   std::string best_csv;
 };
 
 /// One single-thread run per condition with the largest budget: because the
 /// planner's rounds do not depend on the budget left (see searchAndPolish),
 /// its cost at each smaller budget is the incumbent it held by that time.
-/// Then `best_runs` runs of `best_time_s` per condition, and `known`.
+/// Then `best_runs` runs of `best_time_s` per condition, and `known`; then
+/// the brief, if asked for (its plans count towards the best known too).
 QualityResult runQualityStudy(const PlanRequest& base, const std::vector<BriefingCondition>& conditions,
                               const QualityStudy& study, const BestKnown& known);
 
