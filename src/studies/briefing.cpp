@@ -120,7 +120,9 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
         if (!after.verified() || (before.verified() && after.plan.cost >= before.plan.cost)) continue;
         CheckedPlan checked = checkOutcome(in, std::move(after));
         if (!checked.outcome.verified()) continue;  // kept only when both checks pass
+        // The main rank: `before` either landed there or found nothing anywhere.
         checked.outcome.landing = before.landing;
+        checked.outcome.landing.passed_over.clear();
         b.plans[i] = std::move(checked);
         b.holding[i] = holdingArea(in, b.plans[i].outcome);
         b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
