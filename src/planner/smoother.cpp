@@ -144,7 +144,7 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
 class Polisher::Impl {
  public:
   using Clock = std::chrono::steady_clock;
-  /// A descent stops at this many evaluations or at this time.
+  /// A descent stops at this many evaluations (or when the budget ends).
   struct Stop {
     unsigned evals;
   };
@@ -258,7 +258,6 @@ class Polisher::Impl {
   std::vector<std::vector<double>> patterns_;  ///< the structured starts, on coarse_
 };
 
-
 Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<double>& x) {
   ++evaluations_;
   BankSchedule s = param.schedule(x);
@@ -279,7 +278,7 @@ Polisher::Impl::Stop Polisher::Impl::share(double f) const {
 }
 
 Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, const std::vector<double>& x,
-                                        const Score& current, const Gate* gate) {
+                                              const Score& current, const Gate* gate) {
   const size_t n = x.size();
   Eigen::MatrixXd G(3, n);
   const double h = degToRad(p_.gradient_step_deg);
@@ -297,7 +296,7 @@ Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, cons
 }
 
 Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
-                                          const std::vector<double>& x, const Score& current, const Gate* gate) const {
+                                                const std::vector<double>& x, const Score& current, const Gate* gate) const {
   const Eigen::VectorXd xc = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
   if (gate)
     return leastEffortStep(q_inverse, G, xc,
@@ -319,7 +318,7 @@ Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixX
 }
 
 bool Polisher::Impl::lineSearch(const Parametrization& param, std::vector<double>& x, Score& current,
-                          const Eigen::VectorXd& goal) {
+                                const Eigen::VectorXd& goal) {
   std::vector<double> trial(x.size());
   for (double alpha = 1.0; alpha > p_.min_backtrack && !outOfBudget(); alpha *= 0.5) {
     for (size_t i = 0; i < x.size(); ++i) trial[i] = x[i] + alpha * (goal[i] - x[i]);
@@ -335,7 +334,7 @@ bool Polisher::Impl::lineSearch(const Parametrization& param, std::vector<double
 }
 
 void Polisher::Impl::randomMoves(const Parametrization& param, std::vector<double>& x, Score& current, int moves,
-                           StepSize& step) {
+                                 StepSize& step) {
   const size_t n = x.size();
   std::vector<double> trial;
   for (int m = 0; m < moves && !outOfBudget(); ++m) {
@@ -359,8 +358,8 @@ void Polisher::Impl::randomMoves(const Parametrization& param, std::vector<doubl
   }
 }
 
-std::pair<std::vector<double>, Score> Polisher::Impl::descend(const Parametrization& param, std::vector<double> x, Stop stop,
-                                                        const Gate* gate) {
+std::pair<std::vector<double>, Score> Polisher::Impl::descend(const Parametrization& param, std::vector<double> x,
+                                                              Stop stop, const Gate* gate) {
   const size_t n = x.size();
   const Eigen::LDLT<Eigen::MatrixXd> q_inverse(param.Q + Eigen::MatrixXd::Identity(n, n) * 1e-6);
   clampAll(param, x);  // a start (a coarse pattern, a plan) may bank more than a low-turn limit allows
