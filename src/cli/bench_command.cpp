@@ -186,7 +186,7 @@ int runQualityBench(const std::string& site_path, const Args& args) {
                   {"best-known.csv", r.best_csv},
                   {"quality.png", barChartPng("Verified cost / best known, by wind (from-speed) and budget; dashed: 5% above",
                                               labels, ratios, series, std::min(top, 10.0),
-                                              [](double x) { return fmt::format("{:.1f}x", x); }, 1.05)}});
+                                              [](double x) { return fmt::format("{:g}x", x); }, 1.05)}});
   progress("bench: results in " + args.required("out"));
   return kExitOk;
 }
