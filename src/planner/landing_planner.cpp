@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <thread>
@@ -111,6 +113,42 @@ void checkOpening(const Site& site, const ConstraintSet& constraints, const Flig
                                            s.h, site.final_approach.handover_m));
 }
 
+// The cheapest plan the dense verifier has passed, kept in `out`: every
+// candidate of the search and the smoother is offered here. Holds
+// references to its arguments.
+class Incumbent {
+ public:
+  Incumbent(PlanOutcome& out, const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
+            std::function<double()> clock_s)
+      : out_(out), sim_(sim), check_(check), start_(start), clock_s_(std::move(clock_s)) {}
+  /// Verifies `s` densely; keeps it when it passes and is cheaper. Whether it passed.
+  bool offer(const BankSchedule& s) { return offer(s, verifyPlan(sim_, check_, start_, s)); }
+  /// The same for a plan already verified.
+  bool offer(const BankSchedule& s, VerifiedPlan p) {
+    if (!p.verified) return false;
+    if (!out_.verified() || p.cost < out_.plan.cost) {
+      out_.plan = std::move(p);
+      out_.search.schedule = s;
+      out_.search.found = true;
+      out_.status = PlanStatus::kVerified;
+      out_.reason.clear();
+      out_.improvements.push_back({clock_s_(), out_.plan.cost});
+    }
+    return true;
+  }
+  /// Offers the newest of a round's candidates that passes.
+  void offerRound(const Polisher& polisher) {
+    newestVerified(polisher.roundCandidates(), [this](const BankSchedule& c) { return offer(c); });
+  }
+
+ private:
+  PlanOutcome& out_;
+  const FlightSimulator& sim_;
+  const FlightCheck& check_;
+  const FlightState& start_;
+  std::function<double()> clock_s_;
+};
+
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
 // structured start; then, in turn, SST grows its tree by
@@ -134,29 +172,16 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   if (!by_iterations && so.time_s <= 0.0) so.time_s = 1e-9;  // the gates took the whole budget
   Polisher polisher(sim, check, in.start, so);
 
-  auto consider = [&](const BankSchedule& s) {
-    VerifiedPlan p = verifyPlan(sim, check, in.start, s);
-    if (!p.verified) return false;
-    if (!out.verified() || p.cost < out.plan.cost) {
-      out.plan = std::move(p);
-      out.search.schedule = s;
-      out.status = PlanStatus::kVerified;
-      out.improvements.push_back({secondsSince(t_start), out.plan.cost});
-    }
-    return true;
-  };
-  auto keepRound = [&] { newestVerified(polisher.roundCandidates(), consider); };
-
+  Incumbent incumbent(out, sim, check, in.start, [&] { return secondsSince(t_start); });
   for (size_t k = 0; k < polisher.structuredStarts() && !polisher.outOfBudget(); ++k) {
     polisher.fromStructuredStart(k);
-    keepRound();
+    incumbent.offerRound(polisher);
   }
   // Every solution SST finds is verified as it is found, so that a longer
   // search has met every plan a shorter one met. The smoother runs one round
   // after each whole SST round: from SST's newest plan, else a restart.
   SstSearch sst(in, sim, check, options);
-  const BankSchedule* newest_sst = nullptr;
-  BankSchedule sst_plan;
+  std::optional<BankSchedule> newest_sst;  // since the smoother's last round
   auto onSstSolution = [&](const BankSchedule& s, double) {
     VerifiedPlan p = verifyPlan(sim, check, in.start, s);
     if (p.verified && (out.sst_cost == 0.0 || p.cost < out.sst_cost)) out.sst_cost = p.cost;
@@ -164,9 +189,8 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
       out.status = PlanStatus::kRejected;
       out.plan = p;
     }
-    if (p.verified) consider(s);
-    sst_plan = s;
-    newest_sst = &sst_plan;
+    incumbent.offer(s, std::move(p));
+    newest_sst = s;
   };
   double searched_best = std::numeric_limits<double>::infinity();
   unsigned sst_left = cfg.iterations;
@@ -175,18 +199,18 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
     const SearchResult& r = sst.run(chunk, by_iterations ? 0.0 : timeLeft(), onSstSolution);
     if (!options.prune && r.found && r.cost < searched_best) onSstSolution(r.schedule, r.cost);  // no hook
     if (r.found) searched_best = std::min(searched_best, r.cost);
-    const BankSchedule kept = out.search.schedule;
+    BankSchedule kept = std::move(out.search.schedule);  // SST's totals, the incumbent's schedule
     out.search = r;
-    out.search.schedule = kept;
+    out.search.schedule = std::move(kept);
     if (by_iterations) sst_left -= chunk;
     if (chunk < cfg.sst_round_iterations || polisher.outOfBudget()) break;  // a partial round gets no polish
     if (newest_sst) {
       polisher.from(*newest_sst);
-      newest_sst = nullptr;
+      newest_sst.reset();
     } else {
       polisher.restart();
     }
-    keepRound();
+    incumbent.offerRound(polisher);
   }
   out.polish_evaluations = polisher.evaluations();
   out.search.found = out.verified();
@@ -260,21 +284,11 @@ PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::ve
   so.round_evaluations = in.settings.polish_evaluations;
   so.evaluations = std::numeric_limits<unsigned>::max();
   Polisher polisher(sim, check, in.start, so);
+  const double earlier_s = current.search.planning_time_s;
+  Incumbent incumbent(current, sim, check, in.start, [&] { return earlier_s + secondsSince(t_start); });
   for (const BankSchedule& start : starts) {
     polisher.from(start);
-    newestVerified(polisher.roundCandidates(), [&](const BankSchedule& s) {
-      VerifiedPlan p = verifyPlan(sim, check, in.start, s);
-      if (!p.verified) return false;
-      if (!current.verified() || p.cost < current.plan.cost) {
-        current.plan = std::move(p);
-        current.search.schedule = s;
-        current.search.found = true;
-        current.status = PlanStatus::kVerified;
-        current.reason.clear();
-        current.improvements.push_back({current.search.planning_time_s + secondsSince(t_start), current.plan.cost});
-      }
-      return true;
-    });
+    incumbent.offerRound(polisher);
   }
   current.polish_evaluations += polisher.evaluations();
   current.search.planning_time_s += secondsSince(t_start);

@@ -13,6 +13,9 @@
 namespace dzbrief {
 
 BestKnown readBestKnown(const std::string& path) {
+  // Two columns of names and numbers, the file this bench writes: read by
+  // hand, since GDAL's CSV driver would add a dependency to the studies and
+  // could not name the bad line the way this does.
   BestKnown out;
   std::string text, error;
   if (!readTextFile(path, text, error)) throw InputError(error);
