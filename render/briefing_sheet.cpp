@@ -656,6 +656,12 @@ void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
     else  // no margin for a wind off the forecast: in red
       warnings += std::string(warnings.empty() ? "" : "\n") + "Wind envelope: " + ctx.envelope->words();
   }
+  if (ctx.robust && ctx.robust->requested) {
+    if (ctx.robust->robust)
+      text += "\n<b>Robust</b>  " + escapeMarkup(ctx.robust->words());
+    else  // asked for and not found: in red
+      warnings += std::string(warnings.empty() ? "" : "\n") + ctx.robust->words();
+  }
   const double room = 1140 - y;
   double size = 15;
   auto height = [&](double px) {

@@ -11,6 +11,7 @@
 
 #include "pilot/wind_envelope.h"
 #include "planner/holding_area.h"
+#include "robust/robust_planner.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
 #include "weather/wind_sources.h"
@@ -36,6 +37,9 @@ struct SheetContext {
   std::string bracket;
   /// The plan's wind envelope (pilot model); not owned. Null: not computed.
   const WindEnvelope* envelope = nullptr;
+  /// What planning for a box of winds found (--robust); not owned. Null or
+  /// not requested: nothing is said.
+  const RobustReport* robust = nullptr;
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

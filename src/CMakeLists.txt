@@ -3,7 +3,7 @@
 # does not compile):
 #
 #   core -> canopy -> pattern, site, weather -> planner, verify, flysight
-#        -> pilot -> output, render -> studies -> cli
+#        -> pilot -> robust, output, render -> studies -> cli
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
@@ -48,6 +48,11 @@ dzbrief_module(pilot DIR ${CMAKE_CURRENT_SOURCE_DIR}/pilot
   SOURCES pilot/pilot_model.cpp pilot/wind_envelope.cpp
   DEPENDS planner verify site canopy core)
 
+# Plans that stay safe in a box of winds around the forecast, flown by the pilot model.
+dzbrief_module(robust DIR ${CMAKE_CURRENT_SOURCE_DIR}/robust
+  SOURCES robust/robust_planner.cpp
+  DEPENDS pilot planner verify site canopy core)
+
 dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
   SOURCES flysight/track.cpp
   DEPENDS site canopy core
@@ -55,25 +60,25 @@ dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
 
 dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
   SOURCES output/plan_files.cpp
-  DEPENDS pilot pattern planner verify weather core
+  DEPENDS robust pilot pattern planner verify weather core
   LIBS PkgConfig::GLIB)
 
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
           ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
           ${PROJECT_SOURCE_DIR}/render/charts.cpp
-  DEPENDS pilot pattern planner verify weather site core
+  DEPENDS robust pilot pattern planner verify weather site core
   LIBS PkgConfig::PANGOCAIRO ZLIB::ZLIB)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
-          studies/map_scaling.cpp studies/plan_quality.cpp
-  DEPENDS render output flysight pilot pattern planner verify weather site core)
+          studies/map_scaling.cpp studies/plan_quality.cpp studies/robust_study.cpp
+  DEPENDS render output robust flysight pilot pattern planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
   SOURCES cli/args.cpp cli/command_line.cpp cli/request_flags.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
           cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
-  DEPENDS studies render output flysight pilot pattern planner verify weather site core
+  DEPENDS studies render output robust flysight pilot pattern planner verify weather site core
   LIBS CLI11::CLI11)
 
 add_executable(dzbrief cli/main.cpp)

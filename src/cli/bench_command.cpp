@@ -18,6 +18,7 @@
 #include "core/units.h"
 #include "studies/map_scaling.h"
 #include "studies/plan_quality.h"
+#include "studies/robust_study.h"
 #include "studies/runtime_study.h"
 
 namespace dzbrief {
@@ -34,7 +35,8 @@ const char* kDescription =
     "and prints solved counts and median costs per method and budget, with the\n"
     "ratio of each method to the first. With --maps, instead: how the work grows\n"
     "with the map. With --quality, instead: how close the plans of the site's\n"
-    "brief grid come to the best known, at each budget.";
+    "brief grid come to the best known, at each budget. With --robust, instead:\n"
+    "how much wind error the site's plans survive, and what planning for it costs.";
 
 const char* kFooter =
     "Micro-benchmarks (propagation, collision checks, nearest neighbours) are the\n"
@@ -191,11 +193,92 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   return kExitOk;
 }
 
+std::vector<double> numberListFlag(const Args& args, const std::string& name, std::vector<double> fallback) {
+  const auto text = args.get(name);
+  if (!text) return fallback;
+  std::vector<double> out;
+  for (const std::string& part : splitList("--" + name, *text)) out.push_back(parseNumber("--" + name, part));
+  return out;
+}
+
+int runRobustBench(const std::string& site_path, const Args& args) {
+  auto site = loadSiteForCommand(site_path);
+  RobustStudy study;
+  if (auto v = args.get("spec")) study.spec = namingFlag("--spec", [&] { return parseRobustSpec(*v); });
+  if (study.spec.empty()) throw InputError("--spec: give a box to plan for, e.g. 4kt,20deg");
+  study.jobs = std::max(1u, std::thread::hardware_concurrency());
+  PlanRequest base = PlanRequest::forSite(*site);
+  if (auto v = args.count("iterations")) {
+    if (*v == 0) throw InputError("--iterations: must be at least 1");
+    base.settings.iterations = *v;
+  }
+  std::vector<double> speeds_ms;
+  for (double kt : numberListFlag(args, "speeds", {5, 10})) {
+    if (!(kt >= 0 && kt < 40)) throw InputError(fmt::format("--speeds: {:g} kt is not a wind speed from 0 to 40 kt", kt));
+    speeds_ms.push_back(knotsToMs(kt));
+  }
+  const std::vector<double> directions = numberListFlag(args, "directions", {0, 45, 90, 135, 180, 225, 270, 315});
+  for (double d : directions)
+    if (!(d >= 0 && d <= 360)) throw InputError(fmt::format("--directions: {:g} is not a compass direction", d));
+  auto folder = outputFolderFlag(args, "bench-robust");
+  const std::vector<BriefingCondition> grid = windGridConditions(directions, speeds_ms);
+  progress(fmt::format("bench: robustness on {}, {} conditions, {} at a time; robust plans for {}", site->name,
+                       grid.size(), study.jobs, study.spec.words()));
+  const RobustStudyResult r = runRobustStudy(base, grid, study);
+
+  std::printf("robustness on %s (pilot model following the track; every flight judged by the independent check)\n",
+              site->name.c_str());
+  std::printf("nominal plans surviving each box of wind error (25 winds each, nearest first):\n%-16s %8s", "condition",
+              "nominal");
+  for (const RobustSpec& b : study.boxes) std::printf(" %10s", b.text().c_str());
+  std::printf(" | robust %-10s %6s %7s %7s %s\n", study.spec.text().c_str(), "ratio", "plan s", "robust s",
+              fmt::format("denser grid ({} steps a side)", study.dense_steps).c_str());
+  std::vector<size_t> survived(study.boxes.size(), 0);
+  size_t planned = 0, robust = 0, dense = 0;
+  std::vector<double> ratios, nominal_s, robust_s;
+  for (const RobustRow& row : r.rows) {
+    std::printf("%-16s %8s", row.condition.c_str(),
+                row.nominal_cost ? fmt::format("{:.3f}", *row.nominal_cost).c_str() : "none");
+    for (size_t b = 0; b < row.survives.size(); ++b) {
+      std::printf(" %10s", !row.nominal_cost ? "" : row.survives[b] ? "yes" : "no");
+      survived[b] += row.survives[b];
+    }
+    nominal_s.push_back(row.nominal_s);
+    if (!row.nominal_cost) {
+      std::printf(" |\n");
+      continue;
+    }
+    ++planned;
+    robust_s.push_back(row.robust_s);
+    if (row.robust) {
+      ++robust;
+      dense += row.dense_pass;
+      ratios.push_back(row.robust_cost / *row.nominal_cost);
+      std::printf(" | %-17.3f %5.2fx %7.2f %7.2f %s\n", row.robust_cost, ratios.back(), row.nominal_s, row.robust_s,
+                  row.dense_pass ? fmt::format("pass ({} winds, {} left out)", row.dense_flights, row.dense_left_out).c_str()
+                                 : ("FAIL " + row.dense_failure).c_str());
+    } else {
+      std::printf(" | %-17s %6s %7.2f %7.2f\n", "NOT ROBUST", "", row.nominal_s, row.robust_s);
+    }
+  }
+  std::printf("%-16s %8s", "survived", fmt::format("{}/{}", planned, r.rows.size()).c_str());
+  for (size_t b = 0; b < study.boxes.size(); ++b)
+    std::printf(" %10s", fmt::format("{:.0f}%", planned ? 100.0 * survived[b] / planned : 0.0).c_str());
+  std::printf("\nrobust for %s: %zu of %zu plans; %zu of those pass the denser grid; median cost ratio %.2f; median "
+              "time %.2f s planning for the forecast, %.2f s more for the box\n",
+              study.spec.text().c_str(), robust, planned, dense, quantile(ratios, 0.5), quantile(nominal_s, 0.5),
+              quantile(robust_s, 0.5));
+  folder->commit({{"robust.csv", r.csv}});
+  progress("bench: results in " + args.required("out"));
+  return kExitOk;
+}
+
 int runBench(const Args& args) {
   const std::string out = args.required("out");
   const std::string site_path = args.get("site").value_or("sites/paper-sample.json");
   if (args.has("maps")) return runMapScalingBench(site_path, args);
   if (args.has("quality")) return runQualityBench(site_path, args);
+  if (args.has("robust")) return runRobustBench(site_path, args);
   auto site = loadSiteForCommand(site_path);
   RuntimeStudy study;
   study.methods = methodsFlag(args);
@@ -261,6 +344,17 @@ Subcommand declareBenchCommand(CLI::App& root) {
   addValueFlag(*app, "best-time", "SECONDS", "With --quality: budget of each long run (default 30)", "Quality");
   addValueFlag(*app, "best-known", "FILE.csv",
                "With --quality: earlier bests (a best-known.csv this wrote) to compare with and improve on", "Quality");
+  app->add_flag("--robust",
+                "Instead: robustness on the site's brief grid. Per condition, whether the plan for\n"
+                "the forecast survives boxes of wind error (2, 4, 6 kt and 10, 20 deg), flown by\n"
+                "the pilot model; the cost and time of a plan robust for --spec, and whether\n"
+                "it passes a denser grid of winds than it was planned with -> DIR/robust.csv")
+      ->group("Robust");
+  addValueFlag(*app, "spec", "SPEC", "With --robust: the box to plan for (default 4kt,20deg)", "Robust");
+  addValueFlag(*app, "iterations", "N", "With --robust: planning budget in SST iterations (default: the site's time)",
+               "Robust");
+  addValueFlag(*app, "directions", "D1,D2,...", "With --robust: wind directions (default 0,45,...,315)", "Robust");
+  addValueFlag(*app, "speeds", "KT1,KT2,...", "With --robust: wind speeds in knots (default 5,10)", "Robust");
   return {app, runBench};
 }
 

@@ -71,6 +71,11 @@ void printProgress(size_t done, size_t total, const BriefingCondition& c, const 
                        o.verified() ? fmt::format("verified, cost {:.3f}, flight {:.0f} s", o.plan.cost, o.plan.flight_time_s)
                                   : "NO SAFE PLAN: " + o.reason));
   if (const std::string note = landingNote(o); !note.empty()) progress(fmt::format("  {}: {}", c.name, note));
+  if (p.robust.requested)
+    progress(fmt::format("  {}: {}", c.name,
+                         p.robust.robust ? fmt::format("robust for {} (cost {:.3f} for the forecast alone)",
+                                                       p.robust.spec.words(), p.robust.nominal_cost)
+                                         : "NOT ROBUST for " + p.robust.spec.words()));
   if (p.checks_disagree)
     std::fprintf(stderr, "dzbrief: internal error: %s: the two safety checks disagree. %s\n", c.name.c_str(),
                  o.reason.c_str());

@@ -73,6 +73,7 @@ int runPlan(const Args& args) {
   }
   writePlanFiles(*folder, request, plan.outcome, wind, plan.independent);
   printOutcome(request, plan.outcome);
+  if (plan.robust.requested) std::fprintf(stderr, "dzbrief: %s\n", plan.robust.words().c_str());
   return plan.outcome.verified() ? kExitOk : kExitNoSafePlan;
 }
 

@@ -51,6 +51,13 @@ void declarePlannerFlags(CLI::App& app) {
            "plan, 1 per condition for brief (never the core count, so that every\n"
            "machine gives the same plan)",
            kPlanning);
+  addValueFlag(app, "robust", "SPEC",
+           "Plan for a box of winds around the forecast, e.g. 4kt,20deg for\n"
+           "\u00b14 kt and \u00b120\u00b0: the cheapest plan that the pilot model, following\n"
+           "the track, flies safely in every wind of it; when none is found, the\n"
+           "forecast's plan marked NOT ROBUST. none: the forecast alone (default:\n"
+           "the site's planner.robust, else none)",
+           kPlanning);
 }
 
 void declareCanopyFlags(CLI::App& app) {
@@ -214,6 +221,7 @@ void applyPlannerFlags(const Args& args, PlannerSettings& s) {
     if (*v < 1 || *v > 64) throw InputError("--threads: must be from 1 to 64");
     s.threads = *v;
   }
+  if (auto v = args.get("robust")) s.robust = namingFlag("--robust", [&] { return parseRobustSpec(*v); });
   if (auto v = args.get("method")) {
     auto m = methodNamed(*v);
     if (!m) throw InputError("--method: unknown method \"" + *v + "\" (use " + methodNames() + ")");

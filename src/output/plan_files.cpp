@@ -284,6 +284,27 @@ json windEnvelopeSummary(const WindEnvelope& e) {
           {"words", e.words()}};
 }
 
+json robustSummary(const RobustReport& r) {
+  json failure = nullptr;
+  if (r.verdict.failed)
+    failure = {{"rule", safetyRuleName(r.verdict.failure.rule)},
+               {"detail", r.verdict.failure.describe()},
+               {"wind", {{"from_deg", r.verdict.failure_from_deg}, {"speed_kt", r.verdict.failure_speed_kt}}}};
+  return {{"spec", r.spec.text()},
+          {"speed_kt", r.spec.speed_kt},
+          {"direction_deg", r.spec.direction_deg},
+          {"robust", r.robust},
+          {"nominal_was_robust", r.nominal_was_robust},
+          {"flights", r.verdict.flights},
+          {"winds_left_out", r.verdict.left_out},
+          {"nominal_cost", r.nominal_cost},
+          {"cost", r.cost},
+          {"evaluations", r.evaluations},
+          {"time_s", r.time_s},
+          {"first_failure", failure},
+          {"words", r.words()}};
+}
+
 json independentSummary(const IndependentVerdict& v) {
   json failure = nullptr;
   if (v.failure)

@@ -8,6 +8,7 @@
 #include "core/output_folder.h"
 #include "core/time.h"
 #include "pilot/wind_envelope.h"
+#include "robust/robust_planner.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
 #include "weather/wind_sources.h"
@@ -45,6 +46,8 @@ nlohmann::json windSourceSummary(const WindCondition& wind, const std::string& t
 /// summary.json's "wind_envelope": {"from_deg": [lo, hi], "speed_kt": [lo, hi],
 /// "flights", "level", "first_failure": {"rule", "wind": {"from_deg", "speed_kt"}, ...} | null}.
 nlohmann::json windEnvelopeSummary(const WindEnvelope& envelope);
+/// summary.json's "robust": the box asked for and what the robust stage found.
+nlohmann::json robustSummary(const RobustReport& report);
 /// The independent check's verdict, step, first failure and clearances.
 nlohmann::json independentSummary(const IndependentVerdict& verdict);
 /// The version of summary.json's layout (README, "Output files"): raised

@@ -55,7 +55,16 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
     double command;
     cur.final_approach = cur.state.h <= rules.handover_m;
     if (cur.final_approach) {
-      command = rules.gain * wrapPi(final_heading_rad - cur.state.heading);
+      // The law, on the final heading turned by up to final_correction_deg
+      // towards the planned final line through the planned touchdown: a
+      // pilot keeps the target ahead, and the site's heading tolerance
+      // allows that much.
+      const FlightSample& touchdown = plan.back();
+      const double off_right = -(cur.state.north - touchdown.state.north) * std::sin(final_heading_rad) +
+                               (cur.state.east - touchdown.state.east) * std::cos(final_heading_rad);
+      const double correction = std::clamp(off_right / p.final_correction_distance_m, -1.0, 1.0) *
+                                degToRad(std::min(p.final_correction_deg, 0.8 * radToDeg(rules.heading_tolerance_rad)));
+      command = rules.gain * wrapPi(final_heading_rad - correction - cur.state.heading);
     } else {
       // Fly the plan's turns (its bank a reaction time ahead), and steer back
       // onto its track: aim at the point lookahead_s ahead on the track,

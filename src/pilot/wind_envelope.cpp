@@ -27,7 +27,6 @@ double WindEnvelope::fromHi() const { return std::fmod(from_deg + std::max(level
 double WindEnvelope::speedLo() const { return std::max(0.0, speed_kt - std::max(level, 0) * speed_step_kt); }
 double WindEnvelope::speedHi() const { return speed_kt + std::max(level, 0) * speed_step_kt; }
 
-namespace {
 std::string ruleWords(const SafetyViolation& v) {
   switch (v.rule) {
     case SafetyRule::kTouchdown: return "it touches down outside the landing area's margin";
@@ -45,7 +44,6 @@ std::string ruleWords(const SafetyViolation& v) {
   }
   return safetyRuleName(v.rule);
 }
-}  // namespace
 
 std::string WindEnvelope::words() const {
   if (!computed) return "";
@@ -63,6 +61,16 @@ std::string WindEnvelope::words() const {
                      fromLo(), fromHi(), speedLo(), speedHi(), flights, failed ? beyond : "; the whole grid is safe");
 }
 
+IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind) {
+  const CanopyModel canopy(in.canopy);
+  const FinalApproachRules& rules = in.site->final_approach;
+  std::vector<TrackRow> rows;
+  // The pilot lands into the wind they find, on the site's allowed direction nearest it.
+  for (const FlightSample& s : flyLikeAPilot(plan, canopy, wind, rules, rules.finalHeading(wind.surface())))
+    rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+  return checkTrackIndependently(*in.site, in.canopy, wind, rows);
+}
+
 WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const EnvelopeGrid& grid) {
   const auto t0 = std::chrono::steady_clock::now();
   WindEnvelope env;
@@ -73,8 +81,6 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   env.speed_kt = msToKnots(surface.speed());
   env.speed_step_kt = grid.speed_step_kt;
   env.direction_step_deg = grid.direction_step_deg;
-  const CanopyModel canopy(in.canopy);
-  const FinalApproachRules& rules = in.site->final_approach;
   // Each flight's result, by level (the larger of its two offsets, in steps).
   env.level = grid.levels;
   for (int k = 0; k <= grid.levels && env.level >= k; ++k)
@@ -83,12 +89,8 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
         if (std::max(std::abs(i), std::abs(j)) != k) continue;  // the ring of level k
         const WindProfile wind =
             perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
-        std::vector<TrackRow> rows;
-        // The pilot lands into the wind they find, on the site's allowed direction nearest it.
-        for (const FlightSample& s : flyLikeAPilot(o.plan.samples, canopy, wind, rules, rules.finalHeading(wind.surface())))
-          rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
         ++env.flights;
-        const IndependentVerdict v = checkTrackIndependently(*in.site, in.canopy, wind, rows);
+        const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
         if (!v.verified && v.failure && !env.failed) {
           env.failed = true;
           env.failure = *v.failure;

@@ -34,7 +34,7 @@ struct WindEnvelope {
   /// if any: its wind and what it broke.
   bool failed = false;
   double failure_from_deg = 0, failure_speed_kt = 0;
-  SafetyViolation failure{SafetyRule::kModel};
+  SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
   /// [lo, hi] of the safe box.
   double fromLo() const;
   double fromHi() const;
@@ -46,6 +46,14 @@ struct WindEnvelope {
 
 /// Flies the grid for a verified plan (an envelope with computed false otherwise).
 WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& outcome, const EnvelopeGrid& grid = {});
+
+/// What breaking a rule means for the pilot: "it touches down outside the landing area's margin".
+std::string ruleWords(const SafetyViolation& v);
+
+/// The pilot model flies `plan` (a verified plan's samples) under `wind`,
+/// landing on the site's allowed direction nearest into that wind, and the
+/// independent check judges the flight by the site's rules.
+IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind);
 
 /// A profile turned by `turn_rad` (the direction winds come from grows) and
 /// with `offset_ms` added to every level's speed (never below calm).

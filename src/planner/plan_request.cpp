@@ -1,6 +1,12 @@
 #include "planner/plan_request.h"
 
+#include <cmath>
+#include <regex>
+
+#include <fmt/format.h>
+
 #include "core/json_reader.h"
+#include "core/units.h"
 
 namespace dzbrief {
 
@@ -23,6 +29,46 @@ std::optional<Method> methodNamed(const std::string& name) {
 }
 
 std::string methodNames() { return "sst-smooth, sst-gate or sst"; }
+
+std::string RobustSpec::text() const {
+  if (empty()) return "";
+  return fmt::format("{:g}kt,{:g}deg", speed_kt, direction_deg);
+}
+
+std::string RobustSpec::words() const {
+  return fmt::format("\u00b1{:g} kt ({:.1f} m/s) and \u00b1{:g}\u00b0", speed_kt, knotsToMs(speed_kt), direction_deg);
+}
+
+RobustSpec parseRobustSpec(const std::string& text) {
+  RobustSpec spec;
+  if (text == "none" || text == "0") return spec;
+  // Two short tokens with units: a regular expression says it more plainly than a hand-written scanner.
+  static const std::regex part(R"(\s*([0-9]+(?:\.[0-9]+)?)\s*(kt|deg)\s*)");
+  bool speed = false, direction = false;
+  size_t from = 0;
+  while (from <= text.size()) {
+    const size_t comma = text.find(',', from);
+    const std::string piece = text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+    std::smatch m;
+    if (!std::regex_match(piece, m, part))
+      throw InputError(fmt::format("\"{}\": expected a speed and a direction spread such as \"4kt,20deg\" "
+                                   "(±4 kt, ±20°), either alone, or \"none\"",
+                                   text));
+    const double v = std::stod(m[1]);
+    bool& seen = m[2] == "kt" ? speed : direction;
+    if (seen) throw InputError(fmt::format("\"{}\": {} is given twice", text, m[2] == "kt" ? "the speed" : "the direction"));
+    seen = true;
+    (m[2] == "kt" ? spec.speed_kt : spec.direction_deg) = v;
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (spec.speed_kt > 20.0)
+    throw InputError(fmt::format("\"{}\": a speed spread of {:g} kt is more than 20 kt; no pattern is flown that way", text,
+                                 spec.speed_kt));
+  if (spec.direction_deg > 90.0)
+    throw InputError(fmt::format("\"{}\": a direction spread of {:g} deg is more than 90 deg", text, spec.direction_deg));
+  return spec;
+}
 
 PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticList& diags) {
   PlannerSettings s;
@@ -48,6 +94,14 @@ PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticLis
   if (auto v = p.number("goal_bias")) s.goal_bias = *v;
   if (auto v = p.boolean("prune")) s.prune = *v;
   if (auto v = p.count("max_witnesses")) s.max_witnesses = *v;
+  if (auto v = p.string("robust")) {
+    try {
+      s.robust = parseRobustSpec(*v);
+    } catch (const InputError& e) {
+      diags.error(std::string("\"planner.robust\": ") + e.what());
+    }
+  }
+  if (auto v = p.count("robust_evaluations")) s.robust_evaluations = *v;
   p.rejectUnknownKeys();
   if (!(s.time_s > 0.0 && s.time_s <= 3600.0)) diags.error("\"planner.time_s\" must be more than 0 and at most 3600");
   if (!(s.step_s > 0.0 && s.step_s <= 10.0)) diags.error("\"planner.step_s\" must be in (0, 10]");

@@ -31,6 +31,23 @@ std::optional<Method> methodNamed(const std::string& name);
 /// The names, for messages: "sst-smooth, sst-gate or sst".
 std::string methodNames();
 
+/// A box of winds around the forecast that a plan must stay safe in, flown
+/// by the pilot model (robust/robust_planner.h): every surface speed within
+/// speed_kt of the forecast's and every direction within direction_deg,
+/// the profile turned and offset as a whole. Empty: plan for the forecast alone.
+struct RobustSpec {
+  double speed_kt = 0.0;
+  double direction_deg = 0.0;
+  bool empty() const { return speed_kt <= 0.0 && direction_deg <= 0.0; }
+  /// "4kt,20deg"; "" when empty.
+  std::string text() const;
+  /// "±4 kt (2.1 m/s) and ±20°".
+  std::string words() const;
+};
+/// Parses "4kt,20deg" (either order; either part alone; "none" or "0" for
+/// empty). Throws InputError that says what is wrong and shows the form.
+RobustSpec parseRobustSpec(const std::string& text);
+
 /// The planner's configuration. A site file's "planner" section sets the
 /// defaults, and the command line overrides them.
 struct PlannerSettings {
@@ -56,6 +73,10 @@ struct PlannerSettings {
   /// Independent searches run in parallel, search i with seed + i * kSeedStride;
   /// the cheapest verified plan wins.
   unsigned threads = 1;
+  /// Plan for a box of winds, not only the forecast (empty: the forecast alone).
+  RobustSpec robust;
+  /// Flights the robust search may try per plan (see robust/robust_planner.h).
+  unsigned robust_evaluations = 1000;
 };
 
 /// Reads a site file's "planner" section (null: none) over the defaults.

@@ -118,7 +118,13 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
         const PlanOutcome& before = b.plans[i].outcome;
         PlanOutcome after = polishFrom(in, before, starts[i]);
         if (!after.verified() || (before.verified() && after.plan.cost >= before.plan.cost)) continue;
+        // A cheaper plan for the forecast is made robust in turn (when asked),
+        // and never replaces a robust plan unless it is robust as well.
+        RobustReport robust = makeRobust(in, after);
+        const RobustReport& had = b.plans[i].robust;
+        if (had.requested && had.robust && (!robust.robust || after.plan.cost >= before.plan.cost)) continue;
         CheckedPlan checked = checkOutcome(in, std::move(after));
+        checked.robust = std::move(robust);
         if (!checked.outcome.verified()) continue;  // kept only when both checks pass
         // The main rank: `before` either landed there or found nothing anywhere.
         checked.outcome.landing = before.landing;
@@ -271,7 +277,8 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
   for (size_t i = 0; i < n; ++i) {
     const WindCondition& w = b.conditions[i].wind;
     contexts[i] = {w.valid_utc ? dateInZone(*w.valid_utc, site.time_zone) : date, DZBRIEF_VERSION, &w, site.time_zone,
-                   &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i), &b.envelope[i]};
+                   &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i), &b.envelope[i],
+                   &b.plans[i].robust};
   }
   auto drawSheet = [&](cairo_t* cr, size_t i) {
     drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
@@ -310,6 +317,7 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     r["date"] = contexts[i].date;
     if (!contexts[i].bracket.empty()) r["nearest_sheet_for"] = contexts[i].bracket;
     if (const WindEnvelope& e = b.envelope[i]; e.computed) r["wind_envelope"] = windEnvelopeSummary(e);
+    if (const RobustReport& rr = b.plans[i].robust; rr.requested) r["robust"] = robustSummary(rr);
     if (const HoldingArea& h = b.holding[i]; h.found)
       r["holding_area"] = {{"height_m", h.height_m},
                            {"heading_deg", headingDeg(h.entry.state.heading)},

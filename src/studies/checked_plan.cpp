@@ -28,6 +28,14 @@ CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome) {
 
 namespace {
 
+CheckedPlan planRobustlyAndCheck(PlanRequest& request, unsigned attempts) {
+  PlanOutcome outcome = planLandingWithRetries(request, attempts);
+  RobustReport robust = makeRobust(request, outcome);
+  CheckedPlan c = checkOutcome(request, std::move(outcome));
+  c.robust = std::move(robust);
+  return c;
+}
+
 LandingChoice choiceOf(const Site& site, const std::vector<int>& areas) {
   LandingChoice c;
   for (int i : areas) {
@@ -44,7 +52,7 @@ LandingChoice choiceOf(const Site& site, const std::vector<int>& areas) {
 CheckedPlan planAndCheck(PlanRequest& request, unsigned attempts) {
   const std::vector<std::vector<int>> ranks = landingAreaGroups(request.site->map.features);
   if (ranks.size() <= 1) {
-    CheckedPlan c = checkOutcome(request, planLandingWithRetries(request, attempts));
+    CheckedPlan c = planRobustlyAndCheck(request, attempts);
     if (!ranks.empty()) c.outcome.landing = choiceOf(*request.site, ranks.front());
     return c;
   }
@@ -55,7 +63,7 @@ CheckedPlan planAndCheck(PlanRequest& request, unsigned attempts) {
     PlanRequest attempt = request;
     attempt.landing_areas = ranks[r];
     attempt.settings.seed = first_seed;
-    CheckedPlan c = checkOutcome(attempt, planLandingWithRetries(attempt, attempts));
+    CheckedPlan c = planRobustlyAndCheck(attempt, attempts);
     c.outcome.landing = choiceOf(*request.site, ranks[r]);
     c.outcome.landing.passed_over = passed_over;
     // A disagreement is a bug to report, not a reason to look elsewhere.

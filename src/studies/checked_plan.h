@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "planner/landing_planner.h"
+#include "robust/robust_planner.h"
 #include "verify/independent_check.h"
 
 namespace dzbrief {
@@ -17,9 +18,12 @@ struct CheckedPlan {
   /// not: a bug. The plan is withheld (outcome.verified() is false and
   /// outcome.reason gives both verdicts); commands exit 3.
   bool checks_disagree = false;
+  /// What the robust stage did (requested: false without settings.robust).
+  RobustReport robust;
 };
 
-/// planLandingWithRetries (attempts seeds), then the independent check, to
+/// planLandingWithRetries (attempts seeds), made robust when the request's
+/// settings.robust asks (makeRobust), then the independent check, to
 /// the site's main landing areas; when no plan to them passes both checks,
 /// to each rank of alternates in turn (off-field areas last). The first
 /// verified plan is returned with outcome.landing saying which areas it uses

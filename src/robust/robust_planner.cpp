@@ -1,0 +1,298 @@
+#include "robust/robust_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "core/units.h"
+#include "pilot/pilot_model.h"
+#include "pilot/wind_envelope.h"
+#include "planner/smoother.h"
+
+namespace dzbrief {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double surfaceFromDeg(const WindProfile& w) {
+  const WindVector s = w.surface();
+  return s.isCalm() ? 0.0 : headingDeg(s.fromRad());
+}
+
+// Whether the site's rules land in wind `w` on the final heading `final_rad`
+// at all: it is the allowed direction nearest into the wind, with no
+// tailwind and a crosswind within the site's limit.
+bool landsOn(const Site& site, const WindProfile& w, double final_rad) {
+  const WindVector surface = w.surface();
+  if (std::abs(wrapPi(site.final_approach.finalHeading(surface) - final_rad)) > 1e-9) return false;
+  if (surface.isCalm()) return true;
+  const double off_wind = wrapPi(final_rad - surface.fromRad());
+  return std::cos(off_wind) >= 0.0 && surface.speed() * std::abs(std::sin(off_wind)) <= site.landing_rules.max_crosswind_ms;
+}
+
+/// The winds of a (2n+1)^2 grid over the box, nearest the forecast first
+/// (by ring), the forecast itself first of all; `left_out` counts the
+/// winds in which the site's rules would not land on the forecast's final
+/// direction (another sheet's pattern, or no landing at all): no one plan
+/// can be asked to cover them.
+std::vector<WindProfile> windBox(const Site& site, const WindProfile& forecast, const RobustSpec& spec, int n,
+                                 bool with_forecast, size_t* left_out = nullptr) {
+  const double final_rad = site.final_approach.finalHeading(forecast.surface());
+  std::vector<WindProfile> out;
+  if (with_forecast) out.push_back(forecast);
+  for (int k = 1; k <= n; ++k)
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j) {
+        if (std::max(std::abs(i), std::abs(j)) != k) continue;
+        WindProfile w = perturbedWind(forecast, degToRad(spec.direction_deg * j / n), knotsToMs(spec.speed_kt * i / n));
+        if (landsOn(site, w, final_rad))
+          out.push_back(std::move(w));
+        else if (left_out)
+          ++*left_out;
+      }
+  return out;
+}
+
+// Rule-breaking of one coarse flight, graded so that the search can descend
+// it: seconds spent breaking a rule, the hand-over's heading error beyond
+// the tolerance (10 units per rad), and the touchdown's miss of the area
+// (a unit per 10 m), as the smoother grades its own candidates.
+double flightPenalty(const std::vector<FlightSample>& f, const FlightCheck& check, const FinalApproachRules& rules,
+                     double final_heading) {
+  if (f.size() < 2) return 1e4;
+  double bad = 0.0;
+  bool handed_over = false;
+  for (size_t i = 1; i < f.size(); ++i) {
+    if (!check.ok(f[i - 1], f[i])) bad += std::max(f[i].t - f[i - 1].t, 0.01);
+    if (!handed_over && f[i].final_approach) {
+      handed_over = true;
+      const double off = std::abs(wrapPi(f[i].state.heading - final_heading));
+      bad += 10.0 * std::max(0.0, off - rules.handover_heading_tolerance_rad);
+    }
+  }
+  const FlightSample& last = f.back();
+  const double miss =
+      last.state.h <= rules.goal_height_m ? check.constraints().touchdownMiss(last.state.north, last.state.east) : 1e4;
+  return bad + miss / 10.0;
+}
+
+// The search's score of a schedule: its cost in the forecast, and the rules
+// its flights break, in the forecast and flown by the pilot model in each
+// wind of the box's grid with `steps_per_side` steps (1: its corners and
+// edge midpoints). Holds references to its arguments, which must outlive it.
+class RobustScore {
+ public:
+  RobustScore(const PlanRequest& in, const ConstraintSet& constraints, const RobustSpec& spec, int steps_per_side)
+      : in_(in),
+        canopy_(in.canopy),
+        rules_(in.site->final_approach),
+        // The planner's own rules, so that the search shares nothing with the acceptance check.
+        nominal_sim_(canopy_, in.wind, rules_),
+        nominal_check_(constraints, nominal_sim_) {
+    for (WindProfile& w : windBox(*in.site, in.wind, spec, steps_per_side, false)) winds_.push_back(std::move(w));
+    for (const WindProfile& w : winds_) {  // winds_ is complete: the simulators may hold references into it
+      sims_.push_back(std::make_unique<FlightSimulator>(canopy_, w, rules_));
+      checks_.push_back(std::make_unique<FlightCheck>(constraints, *sims_.back()));
+    }
+    pilot_.step_s = kSearchStep;
+  }
+  RobustScore(const RobustScore&) = delete;
+  RobustScore& operator=(const RobustScore&) = delete;
+
+  struct Value {
+    double cost = 0.0;
+    double penalty = 0.0;
+    bool safe() const { return penalty == 0.0; }
+    double total() const { return cost + kPenaltyWeight * penalty; }
+  };
+
+  Value operator()(const BankSchedule& s) const {
+    Value v;
+    const std::vector<FlightSample> nominal = nominal_sim_.trajectory(in_.start, s, kSearchStep);
+    if (nominal.empty()) return {0.0, 1e6};
+    v.cost = nominal.back().state.cost;
+    v.penalty = flightPenalty(nominal, nominal_check_, rules_, nominal_sim_.finalHeading());
+    for (size_t k = 0; k < winds_.size(); ++k) {
+      const std::vector<FlightSample> flown =
+          flyLikeAPilot(nominal, canopy_, winds_[k], rules_, sims_[k]->finalHeading(), pilot_);
+      v.penalty += flightPenalty(flown, *checks_[k], rules_, sims_[k]->finalHeading());
+    }
+    return v;
+  }
+
+  double handoverTime(const BankSchedule& s) const {
+    for (const FlightSample& f : nominal_sim_.trajectory(in_.start, s, kSearchStep))
+      if (f.final_approach) return f.t;
+    return 0.0;
+  }
+  const FlightSimulator& nominalSim() const { return nominal_sim_; }
+  const FlightCheck& nominalCheck() const { return nominal_check_; }
+
+ private:
+  static constexpr double kSearchStep = 0.5;        // s: the search only ranks; acceptance is dense
+  static constexpr double kPenaltyWeight = 1000.0;  // cost units per unit of rule-breaking, as the smoother's
+
+  const PlanRequest& in_;
+  CanopyModel canopy_;
+  FinalApproachRules rules_;
+  FlightSimulator nominal_sim_;
+  FlightCheck nominal_check_;
+  std::deque<WindProfile> winds_;
+  std::vector<std::unique_ptr<FlightSimulator>> sims_;
+  std::vector<std::unique_ptr<FlightCheck>> checks_;
+  PilotParams pilot_;
+};
+
+// The bank a schedule commands at time t (holding the last value).
+double bankAt(const BankSchedule& s, double t) {
+  for (const auto& seg : s) {
+    if (t < seg.duration_s) return seg.bank_start + (seg.bank_end - seg.bank_start) * t / seg.duration_s;
+    t -= seg.duration_s;
+  }
+  return s.empty() ? 0.0 : s.back().bank_end;
+}
+
+}  // namespace
+
+RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec,
+                                int steps_per_side) {
+  RobustVerdict v;
+  for (const WindProfile& w : windBox(*in.site, in.wind, spec, steps_per_side, true, &v.left_out)) {
+    ++v.flights;
+    const IndependentVerdict judged = judgePilotFlight(in, plan, w);
+    if (judged.verified || v.failed) continue;
+    v.failed = true;
+    v.failure = judged.failure ? *judged.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
+    v.failure_from_deg = surfaceFromDeg(w);
+    v.failure_speed_kt = msToKnots(w.surface().speed());
+  }
+  v.robust = !v.failed;
+  return v;
+}
+
+std::string RobustReport::words() const {
+  if (!requested) return "";
+  const std::string left_out =
+      verdict.left_out == 0
+          ? ""
+          : fmt::format(" {} winds of the box are left out: in them the site's rules land on another direction or "
+                        "not at all (see the other sheets).",
+                        verdict.left_out);
+  if (robust)
+    return fmt::format("Planned for winds {} off the forecast: the pilot model, following the track, flies it safely "
+                       "in all {} winds of that box{}.{}",
+                       spec.words(), verdict.flights,
+                       nominal_was_robust ? ""
+                                          : fmt::format(" (cost {:.2f} rad\u00b2s against {:.2f} for the forecast alone)",
+                                                        cost, nominal_cost),
+                       left_out);
+  std::string why;
+  if (verdict.failed)
+    why = fmt::format(": at {:03.0f}\u00b0 {:.0f} kt {}", verdict.failure_from_deg, verdict.failure_speed_kt,
+                      ruleWords(verdict.failure));
+  return fmt::format("NOT ROBUST for winds {} off the forecast: no plan found flies safely in all of them{}. This is "
+                     "the plan for the forecast alone.{}",
+                     spec.words(), why, left_out);
+}
+
+RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
+  RobustReport report;
+  report.spec = in.settings.robust;
+  if (report.spec.empty() || !outcome.verified()) return report;
+  report.requested = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  report.nominal_cost = report.cost = outcome.plan.cost;
+  report.verdict = checkUnderWindBox(in, outcome.plan.samples, report.spec, kRobustCheckSteps);
+  if (report.verdict.robust) {
+    report.robust = report.nominal_was_robust = true;
+    report.time_s = secondsSince(t0);
+    return report;
+  }
+
+  const ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
+  // Two phases: the box's corners and edge midpoints until a candidate
+  // breaks nothing in them, then every wind of the check grid (three times
+  // the flights), so that what the search calls safe is what acceptance asks.
+  const RobustScore coarse(in, constraints, report.spec, 1);
+  const RobustScore fine(in, constraints, report.spec, kRobustCheckSteps);
+  const RobustScore* score = &coarse;
+  // The nominal plan on knots every 6 s up to its hand-over (and a little
+  // beyond, so that a later hand-over can turn too).
+  constexpr double kKnotSpacingS = 6.0;
+  const BankSchedule& nominal = outcome.search.schedule;
+  const size_t n = static_cast<size_t>(std::ceil(coarse.handoverTime(nominal) / kKnotSpacingS)) + 3;
+  const Parametrization param = knotsEvery(kKnotSpacingS, n);
+  std::vector<double> x(n);
+  for (size_t i = 0; i < n; ++i) x[i] = bankAt(nominal, i * kKnotSpacingS);
+  RobustScore::Value current = (*score)(param.schedule(x));
+  auto refine = [&] {
+    if (score == &fine || !current.safe()) return;
+    score = &fine;
+    current = fine(param.schedule(x));
+  };
+  refine();
+
+  // A (1+1) evolution strategy with the 1/5 success rule: the pilot model's
+  // flights are not smooth enough in the knots for the smoother's
+  // Gauss-Newton step, and random moves need nothing but the score.
+  SmoothParams step_params;
+  StepSize step(step_params);
+  std::mt19937 rng(in.settings.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double max_bank = in.canopy.max_bank_rad;
+  std::vector<BankSchedule> safe_improvements;  // in every wind of the check grid, oldest first
+  if (current.safe()) safe_improvements.push_back(param.schedule(x));
+  constexpr unsigned kStallEvaluations = 60;
+  unsigned failures = 0;
+  for (unsigned e = 0; e < in.settings.robust_evaluations; ++e) {
+    std::vector<double> trial = x;
+    for (double& b : trial) b = std::clamp(b + step.sigma() * gauss(rng), -max_bank, max_bank);
+    const RobustScore::Value v = (*score)(param.schedule(trial));
+    ++report.evaluations;
+    if (v.total() < current.total()) {
+      x = std::move(trial);
+      current = v;
+      step.success();
+      refine();
+      if (current.safe()) safe_improvements.push_back(param.schedule(x));
+      failures = 0;
+    } else {
+      step.failure();
+      // Stalled at the smallest step: start again from the best, at the first step size.
+      if (++failures >= kStallEvaluations) {
+        step = StepSize(step_params);
+        failures = 0;
+      }
+    }
+  }
+
+  // The newest safe candidates, cheapest first, until one passes both checks.
+  constexpr size_t kAcceptanceTries = 3;
+  for (size_t tried = 0; tried < kAcceptanceTries && !safe_improvements.empty(); ++tried) {
+    BankSchedule candidate = std::move(safe_improvements.back());
+    safe_improvements.pop_back();
+    VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, candidate);
+    if (!plan.verified) continue;
+    RobustVerdict verdict = checkUnderWindBox(in, plan.samples, report.spec, kRobustCheckSteps);
+    if (!verdict.robust) continue;
+    report.robust = true;
+    report.verdict = verdict;
+    report.cost = plan.cost;
+    outcome.plan = std::move(plan);
+    outcome.search.schedule = std::move(candidate);
+    break;
+  }
+  report.time_s = secondsSince(t0);
+  outcome.search.planning_time_s += report.time_s;
+  return report;
+}
+
+}  // namespace dzbrief

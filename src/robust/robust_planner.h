@@ -1,0 +1,75 @@
+#pragma once
+// Plans that stay safe when the wind is not the forecast. The nominal plan
+// is least-effort: it grazes its limits, so a wind a knot off may already
+// break one. For a box of winds (RobustSpec: ±speed, ±direction around the
+// forecast) this stage looks for the cheapest plan that the pilot model
+// (pilot/pilot_model.h), following the plan's track, flies safely in every
+// wind of the box:
+//
+//   search   a (1+1) evolution strategy on the plan's bank knots, from the
+//            nominal plan; each candidate is flown in the forecast and by the
+//            pilot model in the box's corners and edge midpoints, all checked
+//            by the planner's rules (FlightCheck), coarsely;
+//   accept   the newest candidate that breaks nothing there is verified
+//            densely in the forecast (the planner's verifier) and flown by
+//            the pilot model in every wind of a finer check grid, each flight
+//            judged by the independent check (verify/). Only then is it robust.
+//
+// When no candidate passes, the nominal plan stays, and the report says it
+// is not robust (the sheet says so in red).
+
+#include <string>
+
+#include "planner/landing_planner.h"
+#include "verify/independent_check.h"
+
+namespace dzbrief {
+
+/// Pilot flights in a grid of winds over a box, each judged independently.
+struct RobustVerdict {
+  bool robust = false;  ///< every flight passed
+  size_t flights = 0;
+  /// Winds of the grid left out: the site's rules land on another direction
+  /// in them, or not at all (too much crosswind, a tailwind).
+  size_t left_out = 0;
+  /// The first failure met, nearest the forecast first.
+  bool failed = false;
+  SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
+  double failure_from_deg = 0.0, failure_speed_kt = 0.0;
+};
+
+/// Flies `plan` by the pilot model in every wind of the grid with
+/// `steps_per_side` steps each side of the forecast, in speed and in
+/// direction, over the box of `spec` ((2 steps_per_side + 1)^2 winds, nearest
+/// the forecast first); each flight is judged by the independent check.
+RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec,
+                                int steps_per_side);
+
+/// What the robust stage did for one plan.
+struct RobustReport {
+  bool requested = false;  ///< false: no spec, nothing done
+  RobustSpec spec;
+  bool robust = false;              ///< the plan in the outcome passed the check grid
+  bool nominal_was_robust = false;  ///< the nominal plan already did (no search)
+  double nominal_cost = 0.0;
+  double cost = 0.0;
+  unsigned evaluations = 0;  ///< candidates the search flew
+  double time_s = 0.0;
+  RobustVerdict verdict;  ///< of the plan in the outcome
+  /// For the sheet: "Planned for winds ±4 kt ... (25 pilot flights pass)" or
+  /// "NOT ROBUST for ...: at 290° 14 kt it ...".
+  std::string words() const;
+};
+
+/// The check grid's steps each side: 2 gives 25 winds (the corners, edges,
+/// half-way points and the forecast).
+constexpr int kRobustCheckSteps = 2;
+
+/// Replaces a verified `outcome`'s plan by the cheapest robust plan found for
+/// in.settings.robust, when the nominal plan is not robust already. The
+/// search is seeded by in.settings.seed and limited to
+/// in.settings.robust_evaluations flights, so it is deterministic. Without
+/// a verified plan, or with an empty spec, the outcome is left alone.
+RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome);
+
+}  // namespace dzbrief
