@@ -647,6 +647,23 @@ void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   if (ctx.holding && ctx.holding->found)
     text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
             format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
+  if (ctx.independent && ctx.independent->verified) {
+    // The margins the independent check measured: the nearest volume (every
+    // volume's is in summary.json) and the touchdown's distance inside the area's edge.
+    const auto& clearances = ctx.independent->min_clearance_m;
+    const auto nearest = std::min_element(clearances.begin(), clearances.end(),
+                                          [](const auto& a, const auto& b) { return a.second < b.second; });
+    std::string margins;
+    if (nearest != clearances.end()) {
+      const std::string& key = nearest->first;
+      margins = format("%.0f m (%.0f ft) from ", nearest->second, metresToFeet(nearest->second)) +
+                escapeMarkup(key.substr(key.find(' ') + 1)) + " at the closest";
+    }
+    if (const auto& edge = ctx.independent->touchdown_inside_edge_m)
+      margins += (margins.empty() ? "" : "; ") +
+                 format("touchdown %.0f m (%.0f ft) inside the landing area's edge", *edge, metresToFeet(*edge));
+    if (!margins.empty()) text += "\n<b>Clearances</b>  " + margins;
+  }
   if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
   std::string warnings;  // plain text, drawn as such (no markup)
   for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + w;

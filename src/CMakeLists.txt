@@ -3,7 +3,7 @@
 # does not compile):
 #
 #   core -> canopy -> pattern, site, weather -> planner, verify, flysight
-#        -> pilot -> robust, output, render -> studies -> cli
+#        -> pilot -> robust -> output, render -> studies -> cli
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core

@@ -99,6 +99,32 @@ TEST(Pilot, ACrosswindStepIsCorrectedBackOntoTheTrack) {
   EXPECT_LT(maxCrossTrack(plan, flown, rules.handover_m, 600.0 - 30 * canopy.sinkRate(0.0)), 0.2);
 }
 
+// On final the pilot flies the law on the final heading, turned by at most
+// 8 deg towards the plan's own final track: in a crosswind that starts at
+// the hand-over it drifts less than a pilot who holds the heading, and never
+// turns further off the final heading than the correction allows (and the
+// bank's lag), inside the 10 deg tolerance.
+TEST(Pilot, OnFinalACrosswindIsCorrectedWithinTheHeadingTolerance) {
+  CanopyParams params;
+  const CanopyModel canopy(params);
+  FinalApproachRules rules;  // hand-over 160 m, final 100 m, heading tolerance 10 deg
+  const WindProfile calm(WindVector{});
+  FlightSimulator calm_sim(canopy, calm, rules);
+  const auto plan = calm_sim.trajectory({0, 0, 400, 0, 0}, {{0, 0, 600}}, 0.1);  // straight north, final north
+  const WindProfile step({{rules.handover_m - 1.0, WindVector::fromDirection(degToRad(270), 3.0)},
+                          {rules.handover_m + 1.0, WindVector{}}});
+  PilotParams holds;
+  holds.final_correction_deg = 0.0;
+  const auto corrected = flyLikeAPilot(plan, canopy, step, rules, 0.0);
+  const auto held = flyLikeAPilot(plan, canopy, step, rules, 0.0, holds);
+  const double td_corrected = std::abs(corrected.back().state.east - plan.back().state.east);
+  const double td_held = std::abs(held.back().state.east - plan.back().state.east);
+  EXPECT_GT(td_held, 60.0);  // 3 m/s for about 32 s
+  EXPECT_LT(td_corrected, 0.75 * td_held);
+  for (const FlightSample& f : corrected)
+    if (f.final_approach) EXPECT_LE(std::abs(wrapPi(f.state.heading)), degToRad(8.5)) << f.t;  // 8 deg and the lag
+}
+
 TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {
   const WindProfile p({{0.0, WindVector::fromDirection(degToRad(270), 5.0)}, {500.0, WindVector::fromDirection(degToRad(300), 10.0)}});
   const WindProfile q = perturbedWind(p, degToRad(20), knotsToMs(-2));

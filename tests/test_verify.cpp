@@ -284,3 +284,32 @@ TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("the header has no \"east_m\" column"), std::string::npos) << r.err;
 }
+
+// #18: a site's volume_clearance_m. The paper sample's plan grazes a volume
+// (the search keeps 1 m); with a 30 m clearance the independent check
+// refuses that same track, naming the clearance, and the planner keeps 30 m
+// from every volume it passes within the volume's band.
+TEST(IndependentCheck, ASitesVolumeClearanceIsKeptByThePlannerAndCheckedIndependently) {
+  Planned p = plan("sites/paper-sample.json");
+  IndependentVerdict ok = check(p, p.rows);
+  ASSERT_TRUE(ok.verified);
+  double closest = 1e9;
+  for (const auto& [volume, metres] : ok.min_clearance_m) closest = std::min(closest, metres);
+  ASSERT_LT(closest, 30.0);
+  p.site->landing_rules.volume_clearance_m = 30.0;
+  IndependentVerdict v = check(p, p.rows);
+  ASSERT_FALSE(v.verified);
+  EXPECT_EQ(v.failure->rule, SafetyRule::kVolume) << v.failure->describe();
+  EXPECT_NE(v.failure->detail.find("30 m clearance"), std::string::npos) << v.failure->detail;
+
+  const PlanOutcome clear = planLandingWithRetries(p.in, 2);
+  ASSERT_TRUE(clear.verified()) << clear.reason;
+  std::vector<TrackRow> rows;
+  for (const FlightSample& s : clear.plan.samples)
+    rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+  IndependentVerdict kept = check(p, rows);
+  ASSERT_TRUE(kept.verified) << kept.failure->describe();
+  for (const auto& [volume, metres] : kept.min_clearance_m) EXPECT_GE(metres, 30.0) << volume;
+  ASSERT_TRUE(kept.touchdown_inside_edge_m.has_value());
+  EXPECT_GE(*kept.touchdown_inside_edge_m, 0.0);
+}

@@ -228,11 +228,11 @@ int runRobustBench(const std::string& site_path, const Args& args) {
 
   std::printf("robustness on %s (pilot model following the track; every flight judged by the independent check)\n",
               site->name.c_str());
-  std::printf("nominal plans surviving each box of wind error (25 winds each, nearest first):\n%-16s %8s", "condition",
+  std::printf("nominal plans surviving each box of wind error (25 winds each):\n%-16s %8s", "condition",
               "nominal");
   for (const RobustSpec& b : study.boxes) std::printf(" %10s", b.text().c_str());
   std::printf(" | robust %-10s %6s %7s %7s %s\n", study.spec.text().c_str(), "ratio", "plan s", "robust s",
-              fmt::format("denser grid ({} steps a side)", study.dense_steps).c_str());
+              fmt::format("denser grid ({0}x{0} winds)", 2 * study.dense_steps + 1).c_str());
   std::vector<size_t> survived(study.boxes.size(), 0);
   size_t planned = 0, robust = 0, dense = 0;
   std::vector<double> ratios, nominal_s, robust_s;

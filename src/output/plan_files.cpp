@@ -318,6 +318,7 @@ json independentSummary(const IndependentVerdict& v) {
           {"step_s", v.step_s},
           {"failure", failure},
           {"min_clearance_m", v.min_clearance_m},
+          {"touchdown_inside_edge_m", v.touchdown_inside_edge_m ? json(*v.touchdown_inside_edge_m) : json(nullptr)},
           {"max_track_deviation_m", v.max_track_deviation_m},
           {"chord_bound_m", v.chord_bound_m}};
 }

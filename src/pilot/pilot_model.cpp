@@ -56,12 +56,12 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
     cur.final_approach = cur.state.h <= rules.handover_m;
     if (cur.final_approach) {
       // The law, on the final heading turned by up to final_correction_deg
-      // towards the planned final line through the planned touchdown: a
+      // towards the plan's own final ground track (at the same height): a
       // pilot keeps the target ahead, and the site's heading tolerance
-      // allows that much.
-      const FlightSample& touchdown = plan.back();
-      const double off_right = -(cur.state.north - touchdown.state.north) * std::sin(final_heading_rad) +
-                               (cur.state.east - touchdown.state.east) * std::cos(final_heading_rad);
+      // allows that much. On the plan, the correction is nil.
+      const PlanPoint here = planAtHeight(plan, cur.state.h);
+      const double off_right = -(cur.state.north - here.north) * std::sin(here.course) +
+                               (cur.state.east - here.east) * std::cos(here.course);
       const double correction = std::clamp(off_right / p.final_correction_distance_m, -1.0, 1.0) *
                                 degToRad(std::min(p.final_correction_deg, 0.8 * radToDeg(rules.heading_tolerance_rad)));
       command = rules.gain * wrapPi(final_heading_rad - correction - cur.state.heading);

@@ -14,9 +14,9 @@
 // - Below the hand-over the pilot flies the site's final-approach law on the
 //   briefed final heading, as the plan did, turned by at most
 //   final_correction_deg (and never more than 80% of the site's heading
-//   tolerance) towards the planned final line: a pilot keeps the target
-//   ahead rather than drift off it in a crosswind. In the planned wind the
-//   plan is on that line, and the correction is nil.
+//   tolerance) towards the plan's own final ground track: a pilot keeps
+//   the target ahead rather than drift off it in a crosswind. On the plan
+//   the correction is nil.
 // - The bank follows the command with a first-order lag of `reaction_s`.
 // The canopy is the paper's model (canopy/CanopyModel), integrated by RK4.
 
@@ -33,8 +33,8 @@ struct PilotParams {
   double heading_gain = 1.2;  ///< rad of bank commanded per rad of heading error
   double reaction_s = 1.0;    ///< time constant of the bank's lag behind the command
   double step_s = 0.1;        ///< integration step, and the spacing of the samples
-  double final_correction_deg = 8.0;           ///< largest turn off the final heading, towards the final line
-  double final_correction_distance_m = 100.0;  ///< off the line by this much or more: the whole correction
+  double final_correction_deg = 8.0;           ///< largest turn off the final heading, towards the plan's final track
+  double final_correction_distance_m = 30.0;   ///< off that track by this much or more: the whole correction
 };
 
 /// Flies `plan` (a verified plan's samples) from its first sample under

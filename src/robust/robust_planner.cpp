@@ -210,7 +210,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   report.requested = true;
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
-  report.verdict = checkUnderWindBox(in, outcome.plan.samples, report.spec, kRobustCheckSteps);
+  report.verdict = checkUnderWindBox(in, outcome.plan.samples, report.spec, kRobustAcceptSteps);
   if (report.verdict.robust) {
     report.robust = report.nominal_was_robust = true;
     report.time_s = secondsSince(t0);
@@ -219,10 +219,10 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
 
   const ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
   // Two phases: the box's corners and edge midpoints until a candidate
-  // breaks nothing in them, then every wind of the check grid (three times
-  // the flights), so that what the search calls safe is what acceptance asks.
+  // breaks nothing in them, then the finer grid (three times the flights),
+  // so that what the search calls safe is close to what acceptance asks.
   const RobustScore coarse(in, constraints, report.spec, 1);
-  const RobustScore fine(in, constraints, report.spec, kRobustCheckSteps);
+  const RobustScore fine(in, constraints, report.spec, kRobustSearchSteps);
   const RobustScore* score = &coarse;
   // The nominal plan on knots every 6 s up to its hand-over (and a little
   // beyond, so that a later hand-over can turn too).
@@ -281,7 +281,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
     safe_improvements.pop_back();
     VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, candidate);
     if (!plan.verified) continue;
-    RobustVerdict verdict = checkUnderWindBox(in, plan.samples, report.spec, kRobustCheckSteps);
+    RobustVerdict verdict = checkUnderWindBox(in, plan.samples, report.spec, kRobustAcceptSteps);
     if (!verdict.robust) continue;
     report.robust = true;
     report.verdict = verdict;

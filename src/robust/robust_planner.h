@@ -12,8 +12,9 @@
 //            by the planner's rules (FlightCheck), coarsely;
 //   accept   the newest candidate that breaks nothing there is verified
 //            densely in the forecast (the planner's verifier) and flown by
-//            the pilot model in every wind of a finer check grid, each flight
-//            judged by the independent check (verify/). Only then is it robust.
+//            the pilot model in every wind of a grid twice as fine as the
+//            search's, each flight judged by the independent check (verify/).
+//            Only then is it robust.
 //
 // When no candidate passes, the nominal plan stays, and the report says it
 // is not robust (the sheet says so in red).
@@ -61,9 +62,12 @@ struct RobustReport {
   std::string words() const;
 };
 
-/// The check grid's steps each side: 2 gives 25 winds (the corners, edges,
-/// half-way points and the forecast).
-constexpr int kRobustCheckSteps = 2;
+/// The grids, in steps each side of the forecast: the search first flies
+/// the box's corners and edge midpoints (1 step, 8 winds), then 2 steps (25
+/// winds); a plan is accepted as robust only when it passes 4 steps (81
+/// winds), each flight judged by the independent check.
+constexpr int kRobustSearchSteps = 2;
+constexpr int kRobustAcceptSteps = 4;
 
 /// Replaces a verified `outcome`'s plan by the cheapest robust plan found for
 /// in.settings.robust, when the nominal plan is not robust already. The

@@ -45,7 +45,7 @@ void ConstraintSet::buildGrid() {
 
 const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) const {
   if (volumes_.empty()) return nullptr;
-  const double clear = clearance_m_;
+  const double clear = clearance_m_ + site_.landing_rules.volume_clearance_m;
   const double e_lo = std::min(a.east, b.east) - clear, e_hi = std::max(a.east, b.east) + clear;
   const double n_lo = std::min(a.north, b.north) - clear, n_hi = std::max(a.north, b.north) + clear;
   // Non-finite points (every volume reports them as a hit) and long segments scan every volume.

@@ -21,7 +21,7 @@ class ConstraintSet {
   explicit ConstraintSet(const Site& site, double clearance_m = 0.0, const std::vector<int>& goal_areas = {});
 
   /// The no-fly feature the straight segment a-b touches (or comes within
-  /// the clearance of), or nullptr.
+  /// the clearance and the site's volume_clearance_m of), or nullptr.
   const SiteFeature* volumeHit(const Point3& a, const Point3& b) const;
   bool insideWorkspace(const Point3& p) const;
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.

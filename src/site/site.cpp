@@ -170,6 +170,7 @@ void readFinalApproach(JsonObject& f, FinalApproachRules& r, LandingRules& rules
   if (auto v = f.number("bank_tolerance_deg")) r.bank_tolerance_rad = degToRad(*v);
   if (auto v = f.length("goal_height")) r.goal_height_m = *v;
   if (auto v = f.length("touchdown_margin")) rules.touchdown_margin_m = *v;
+  if (auto v = f.length("volume_clearance")) rules.volume_clearance_m = *v;
   if (auto v = f.number("calm_heading_deg")) r.calm_heading_rad = wrapPi(degToRad(*v));
   if (f.has("landing_headings_deg"))
     if (auto list = f.numbers("landing_headings_deg"))
@@ -182,6 +183,8 @@ void readFinalApproach(JsonObject& f, FinalApproachRules& r, LandingRules& rules
   if (!(r.goal_height_m >= 0.0)) diags.error("\"final_approach.goal_height\" must not be negative");
   if (!(rules.touchdown_margin_m >= 0.0 && rules.touchdown_margin_m <= 500.0))
     diags.error("\"final_approach.touchdown_margin\" must be from 0 to 500 m");
+  if (!(rules.volume_clearance_m >= 0.0 && rules.volume_clearance_m <= 500.0))
+    diags.error("\"final_approach.volume_clearance\" must be from 0 to 500 m (1640 ft)");
 }
 
 /// The "pattern" section: the decision height and the rules that keep turns

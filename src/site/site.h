@@ -45,6 +45,9 @@ struct Workspace {
 /// its "final_approach" section.
 struct LandingRules {
   double touchdown_margin_m = 0.0;  ///< touchdown at least this far inside a landing area's edge
+  /// Every no-fly volume kept at least this far from the flight, beyond its
+  /// own buffer: the planner keeps it (see ConstraintSet), both verifiers check it.
+  double volume_clearance_m = 0.0;
   /// Largest crosswind on the final a site accepts, m/s.
   double max_crosswind_ms = std::numeric_limits<double>::infinity();
 };

@@ -24,7 +24,7 @@ RobustRow studyCondition(const PlanRequest& base, const BriefingCondition& c, co
   if (!outcome.verified()) return row;
   row.nominal_cost = outcome.plan.cost;
   for (size_t b = 0; b < study.boxes.size(); ++b)
-    row.survives[b] = checkUnderWindBox(in, outcome.plan.samples, study.boxes[b], kRobustCheckSteps).robust;
+    row.survives[b] = checkUnderWindBox(in, outcome.plan.samples, study.boxes[b], kRobustSearchSteps).robust;
   in.settings.robust = study.spec;
   const RobustReport report = makeRobust(in, outcome);
   row.robust = report.robust;
@@ -64,7 +64,7 @@ RobustStudyResult runRobustStudy(const PlanRequest& base, const std::vector<Brie
   for (auto& t : pool) t.join();
 
   r.csv = "condition,nominal_cost,nominal_s";
-  for (const RobustSpec& b : study.boxes) r.csv += ",survives_" + b.text();
+  for (const RobustSpec& b : study.boxes) r.csv += fmt::format(",survives_{:g}kt_{:g}deg", b.speed_kt, b.direction_deg);
   r.csv += ",robust,robust_cost,cost_ratio,robust_s,dense_flights,dense_left_out,dense_pass,dense_failure\n";
   for (const RobustRow& row : r.rows) {
     r.csv += row.condition + "," + (row.nominal_cost ? fmt::format("{:.4f}", *row.nominal_cost) : "") + "," +

@@ -20,8 +20,8 @@ struct RobustStudy {
   /// The box the robust plans are planned for.
   RobustSpec spec{4, 20};
   /// Steps each side of the denser grid the robust plans are checked in
-  /// (4: 81 winds, against the 25 they were accepted with).
-  int dense_steps = 4;
+  /// (8: 289 winds, against the 81 they were accepted with and the 25 of the search).
+  int dense_steps = 8;
   unsigned jobs = 1;  ///< conditions at a time (one search thread each)
 };
 
@@ -40,7 +40,7 @@ struct RobustRow {
 
 struct RobustStudyResult {
   std::vector<RobustRow> rows;
-  /// condition,nominal_cost,nominal_s,survives_<box>...,robust,robust_cost,
+  /// condition,nominal_cost,nominal_s,survives_<S>kt_<D>deg...,robust,robust_cost,
   /// cost_ratio,robust_s,dense_flights,dense_left_out,dense_pass,dense_failure
   std::string csv;
 };

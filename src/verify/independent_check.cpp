@@ -256,16 +256,21 @@ class Checker {
       // the chord bound, against the exact volume.
       std::unique_ptr<std::remove_pointer_t<OGRPreparedGeometryH>, OgrPreparedDeleter> prepared(
           OGRCreatePreparedGeometry(OGRGeometry::ToHandle(exact.get())));
+      // The site's own clearance beyond every volume counts as part of it.
+      const double site_clearance = site_.landing_rules.volume_clearance_m;
+      const double reach = chord + site_clearance;
       for (const auto& [i, s] : pieces) {
-        if (std::min(s.x0, s.x1) - chord > b.xmax() || std::max(s.x0, s.x1) + chord < b.xmin() ||
-            std::min(s.y0, s.y1) - chord > b.ymax() || std::max(s.y0, s.y1) + chord < b.ymin())
-          continue;  // outside the volume's box, even grown by the chord bound
+        if (std::min(s.x0, s.x1) - reach > b.xmax() || std::max(s.x0, s.x1) + reach < b.xmin() ||
+            std::min(s.y0, s.y1) - reach > b.ymax() || std::max(s.y0, s.y1) + reach < b.ymin())
+          continue;  // outside the volume's box, even grown by the chord bound and the clearance
         OGRLineString line;
         line.addPoint(s.x0, s.y0);
         line.addPoint(s.x1, s.y1);
-        std::unique_ptr<OGRGeometry> grown(chord > 0 ? line.Buffer(chord, 2) : line.clone());
+        std::unique_ptr<OGRGeometry> grown(reach > 0 ? line.Buffer(reach, 2) : line.clone());
         if (OGRPreparedGeometryIntersects(prepared.get(), OGRGeometry::ToHandle(grown.get()))) {
-          note(SafetyRule::kVolume, rows[i - 1], key);
+          note(SafetyRule::kVolume, rows[i - 1],
+               site_clearance > 0 ? fmt::format("{} (or within the site's {:.0f} m clearance of it)", key, site_clearance)
+                                  : key);
           if (clearance) (*clearance)[key] = 0.0;
           break;
         }
@@ -287,6 +292,24 @@ class Checker {
     }
   }
 
+ public:
+  /// How far (north, east) lies inside the drawn edge of the landing area
+  /// holding it (the nearest edge, holes included); none outside every area.
+  std::optional<double> insideEdgeBy(double north, double east) const {
+    OGRPoint p(east, north);
+    std::optional<double> best;
+    for (const auto& f : site_.map.features) {
+      if (f.kind != FeatureKind::kLandingArea) continue;
+      const std::unique_ptr<OGRGeometry> area = toOgr(f.drawn);
+      if (!area->Intersects(&p)) continue;
+      std::unique_ptr<OGRGeometry> boundary(area->Boundary());
+      const double d = boundary ? boundary->Distance(&p) : 0.0;
+      if (!best || d > *best) best = d;
+    }
+    return best;
+  }
+
+ private:
   bool insideLandingArea(double north, double east) const {
     OGRPoint p(east, north);
     for (const auto& f : site_.map.features) {
@@ -393,6 +416,7 @@ IndependentVerdict checkTrackIndependently(const Site& site, const CanopyParams&
     if (candidate && (!first || candidate->t_s < first->t_s)) first = candidate;
   v.failure = first;
   v.verified = !first;
+  if (!track.empty()) v.touchdown_inside_edge_m = checker.insideEdgeBy(track.back().north, track.back().east);
   return v;
 }
 

@@ -64,6 +64,9 @@ struct IndependentVerdict {
   /// Smallest horizontal distance from the flight, while within each volume's
   /// band, to the volume (0 if it enters); keyed "<index> <name>".
   std::map<std::string, double> min_clearance_m;
+  /// How far the touchdown lies inside the drawn edge of its landing area;
+  /// none when it lies in none.
+  std::optional<double> touchdown_inside_edge_m;
   double max_track_deviation_m = 0;  ///< between the track and its RK4 re-flight
   double chord_bound_m = 0;          ///< how far a chord between checked points may stray from the arc
 };

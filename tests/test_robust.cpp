@@ -1,0 +1,165 @@
+// Plans for a box of winds (src/robust): the spec's text, the box's winds,
+// and a robust plan that survives a denser grid of winds than it was
+// planned with, each flight judged by the independent check.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/units.h"
+#include "planner/landing_planner.h"
+#include "robust/robust_planner.h"
+#include "site/site.h"
+#include "test_util.h"
+
+using namespace dzbrief;
+using dzbrief::testing::CommandResult;
+using dzbrief::testing::readAll;
+using dzbrief::testing::runDzbrief;
+using dzbrief::testing::ScratchDir;
+using dzbrief::testing::sourcePath;
+
+TEST(RobustSpec, ReadsASpeedAndADirectionSpreadInEitherOrder) {
+  struct Case {
+    const char* text;
+    double speed_kt, direction_deg;
+  };
+  for (const Case& c : {Case{"4kt,20deg", 4, 20}, Case{"20deg,4kt", 4, 20}, Case{"4kt", 4, 0}, Case{"15deg", 0, 15},
+                        Case{" 2.5kt , 10deg ", 2.5, 10}, Case{"none", 0, 0}, Case{"0", 0, 0}}) {
+    const RobustSpec s = parseRobustSpec(c.text);
+    EXPECT_DOUBLE_EQ(s.speed_kt, c.speed_kt) << c.text;
+    EXPECT_DOUBLE_EQ(s.direction_deg, c.direction_deg) << c.text;
+  }
+  EXPECT_EQ(parseRobustSpec("20deg,4kt").text(), "4kt,20deg");
+  EXPECT_TRUE(parseRobustSpec("none").empty());
+}
+
+// Expected failures: each is refused with a message that shows the form.
+TEST(RobustSpec, RefusesWhatItCannotRead) {
+  for (const char* bad : {"", "4", "4kts", "4 knots", "4kt,4kt", "20deg,10deg", "4kt,20deg,3kt", "-4kt", "nankt", "infkt",
+                          "4kt;20deg", "25kt", "100deg", "4kt,", ",20deg", "4kt,20\xc2\xb0"}) {
+    try {
+      parseRobustSpec(bad);
+      ADD_FAILURE() << "accepted \"" << bad << "\"";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_TRUE(m.find("4kt,20deg") != std::string::npos || m.find("more than") != std::string::npos ||
+                  m.find("twice") != std::string::npos)
+          << bad << ": " << m;
+    }
+  }
+}
+
+namespace {
+
+class ElsinoreRobust : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+    in_ = PlanRequest::forSite(*site_);
+    in_.settings.iterations = 4000;
+    in_.settings.threads = 1;
+  }
+  void wind(double from_deg, double kt) { in_.setWind(WindProfile(WindVector::fromDirection(degToRad(from_deg), knotsToMs(kt)))); }
+  std::unique_ptr<Site> site_;
+  PlanRequest in_;
+};
+
+}  // namespace
+
+// The acceptance check, on one condition: a plan made robust for
+// 4 kt and 20 deg passes every flight of a 17 x 17 grid over that box (289
+// winds, against the 81 it was accepted with and the 25 of the search), and
+// the forecast's own plan does not pass the 25.
+TEST_F(ElsinoreRobust, ARobustPlanSurvivesADenserGridThanItWasPlannedWith) {
+  wind(270, 5);
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const double nominal = outcome.plan.cost;
+  in_.settings.robust = parseRobustSpec("4kt,20deg");
+  EXPECT_FALSE(checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, kRobustSearchSteps).robust);
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_TRUE(report.robust) << report.words();
+  EXPECT_FALSE(report.nominal_was_robust);
+  EXPECT_EQ(report.verdict.flights, 81u);
+  EXPECT_TRUE(outcome.verified());
+  EXPECT_GT(outcome.plan.cost, nominal);  // robustness costs bank effort
+  EXPECT_DOUBLE_EQ(report.cost, outcome.plan.cost);
+  EXPECT_NE(report.words().find("all 81 winds"), std::string::npos) << report.words();
+  const RobustVerdict dense = checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, 8);
+  EXPECT_EQ(dense.flights, 289u);
+  EXPECT_TRUE(dense.robust) << dense.failure.describe();
+}
+
+// A box the site cannot cover with one plan: the nominal plan stays, marked
+// NOT ROBUST with the first failure; and winds for which the site's rules land
+// on the other runway direction are left out of the box, and said to be.
+TEST_F(ElsinoreRobust, WithoutARobustPlanTheForecastsPlanStaysMarkedNotRobust) {
+  wind(45, 10);
+  in_.settings.robust_evaluations = 50;
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const double nominal = outcome.plan.cost;
+  in_.settings.robust = parseRobustSpec("6kt,30deg");
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_FALSE(report.robust);
+  EXPECT_TRUE(outcome.verified());
+  EXPECT_DOUBLE_EQ(outcome.plan.cost, nominal);
+  EXPECT_EQ(report.evaluations, 50u);
+  EXPECT_TRUE(report.verdict.failed);
+  EXPECT_GT(report.verdict.left_out, 0u);  // 045 deg is almost across the runways (308/128)
+  EXPECT_EQ(report.verdict.flights + report.verdict.left_out, 81u);
+  EXPECT_EQ(report.words().rfind("NOT ROBUST", 0), 0u) << report.words();
+  EXPECT_NE(report.words().find("left out"), std::string::npos) << report.words();
+}
+
+TEST_F(ElsinoreRobust, TheSearchIsDeterministicForASeed) {
+  wind(270, 5);
+  in_.settings.robust = parseRobustSpec("4kt,20deg");
+  in_.settings.robust_evaluations = 200;
+  PlanOutcome a = planLanding(in_), b = a;
+  const RobustReport ra = makeRobust(in_, a), rb = makeRobust(in_, b);
+  EXPECT_EQ(ra.robust, rb.robust);
+  EXPECT_DOUBLE_EQ(a.plan.cost, b.plan.cost);
+  EXPECT_EQ(ra.evaluations, rb.evaluations);
+}
+
+// Through the commands: --robust on plan and brief, the sheet's red note,
+// summary.json's "robust", a bad spec named by its flag, and bench --robust.
+TEST(CliRobust, BriefSaysWhetherEachPlanIsRobustAndABadSpecIsRefused) {
+  const std::string site = sourcePath("sites/elsinore.json");
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + site + " --iterations 1500 --robust 4kt,20deg --out " + out.path() +
+                               " --wind-grid 270:270:45@5kt");
+  ASSERT_LE(r.status, 1) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  for (const auto& c : s["conditions"]) {
+    if (c["status"] != "verified") continue;
+    ASSERT_TRUE(c.contains("robust")) << c.dump();
+    EXPECT_EQ(c["robust"]["spec"], "4kt,20deg");
+    EXPECT_TRUE(c["robust"]["robust"].is_boolean());
+    EXPECT_EQ(c["robust"]["words"].get<std::string>().empty(), false);
+  }
+  EXPECT_NE(r.err.find("robust"), std::string::npos) << r.err;
+
+  ScratchDir bad;
+  CommandResult e = runDzbrief("plan --site " + site + " --robust 4knots --out " + bad.path() + "/p");
+  EXPECT_EQ(e.status, 2) << e.err;
+  EXPECT_NE(e.err.find("--robust"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("4kt,20deg"), std::string::npos) << e.err;
+  EXPECT_FALSE(std::filesystem::exists(bad.path() + "/p/summary.json"));
+}
+
+TEST(CliRobust, BenchRobustWritesOneRowPerCondition) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("bench --robust --site " + sourcePath("sites/elsinore.json") +
+                               " --iterations 1500 --directions 270 --speeds 5 --out " + out.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = readAll(out.file("robust.csv"));
+  EXPECT_EQ(csv.rfind("condition,nominal_cost,nominal_s,survives_2kt_10deg,survives_4kt_10deg", 0), 0u) << csv;
+  EXPECT_NE(csv.find("wind-270-05kt,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;
+  EXPECT_NE(r.out.find("survived"), std::string::npos) << r.out;
+}
