@@ -144,6 +144,14 @@ TEST(CliRobust, BriefSaysWhetherEachPlanIsRobustAndABadSpecIsRefused) {
   }
   EXPECT_NE(r.err.find("robust"), std::string::npos) << r.err;
 
+  ScratchDir one;
+  CommandResult p = runDzbrief("plan --site " + site + " --iterations 1500 --robust 2kt --wind-from 270 --wind-speed 5kt --out " +
+                               one.path());
+  ASSERT_EQ(p.status, 0) << p.err;
+  const nlohmann::json ps = nlohmann::json::parse(readAll(one.file("summary.json")));
+  EXPECT_EQ(ps["robust"]["spec"], "2kt,0deg");
+  EXPECT_NE(p.err.find("2 kt"), std::string::npos) << p.err;
+
   ScratchDir bad;
   CommandResult e = runDzbrief("plan --site " + site + " --robust 4knots --out " + bad.path() + "/p");
   EXPECT_EQ(e.status, 2) << e.err;

@@ -7,6 +7,14 @@
 
 namespace dzbrief {
 
+double bankAt(const BankSchedule& schedule, double t) {
+  for (const auto& seg : schedule) {
+    if (t < seg.duration_s) return seg.bank_start + (seg.bank_end - seg.bank_start) * t / seg.duration_s;
+    t -= seg.duration_s;
+  }
+  return schedule.empty() ? 0.0 : schedule.back().bank_end;
+}
+
 FlightSimulator::FlightSimulator(const CanopyModel& canopy, const WindProfile& wind,
                                  FinalApproachRules rules, double law_dt)
     : canopy_(canopy), wind_(wind), rules_(rules), law_dt_(law_dt) {

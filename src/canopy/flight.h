@@ -51,6 +51,9 @@ struct BankSegment {
 };
 using BankSchedule = std::vector<BankSegment>;
 
+/// The bank a schedule commands t seconds into it (its last bank after its end).
+double bankAt(const BankSchedule& schedule, double t);
+
 /// A point of a flown trajectory.
 struct FlightSample {
   double t = 0.0;

@@ -71,7 +71,7 @@ int runPlan(const Args& args) {
     std::fprintf(stderr, "dzbrief: internal error: the two safety checks disagree. %s\n", plan.outcome.reason.c_str());
     return kExitInternal;  // nothing is written, and the folder's earlier plan is retracted
   }
-  writePlanFiles(*folder, request, plan.outcome, wind, plan.independent);
+  writePlanFiles(*folder, request, plan.outcome, wind, plan.independent, plan.robust);
   printOutcome(request, plan.outcome);
   if (plan.robust.requested) std::fprintf(stderr, "dzbrief: %s\n", plan.robust.words().c_str());
   return plan.outcome.verified() ? kExitOk : kExitNoSafePlan;

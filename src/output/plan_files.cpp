@@ -493,8 +493,9 @@ json planSummary(const PlanRequest& in, const PlanOutcome& o, const WindConditio
 }
 
 void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutcome& outcome, const WindCondition& wind,
-                    const IndependentVerdict& independent) {
+                    const IndependentVerdict& independent, const RobustReport& robust) {
   json summary = planSummary(in, outcome, wind, independent);
+  if (robust.requested) summary["robust"] = robustSummary(robust);
   std::vector<std::pair<std::string, std::string>> files;
   if (outcome.verified()) {
     files.emplace_back("plan.csv", planCsv(outcome.plan, *in.site->frame, in.wind));

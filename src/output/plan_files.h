@@ -62,7 +62,8 @@ nlohmann::json planSummary(const PlanRequest& in, const PlanOutcome& outcome, co
 /// Writes summary.json always, and plan.csv, plan.geojson, plan.kml, plan.gpx and
 /// plan-flysight.csv only for a
 /// verified plan (the folder's manifest removes those of an earlier run otherwise).
+/// With a requested `robust` report, summary.json says what it found.
 void writePlanFiles(OutputFolder& folder, const PlanRequest& in, const PlanOutcome& outcome, const WindCondition& wind,
-                    const IndependentVerdict& independent);
+                    const IndependentVerdict& independent, const RobustReport& robust = {});
 
 }  // namespace dzbrief

@@ -36,7 +36,11 @@ std::string RobustSpec::text() const {
 }
 
 std::string RobustSpec::words() const {
-  return fmt::format("\u00b1{:g} kt ({:.1f} m/s) and \u00b1{:g}\u00b0", speed_kt, knotsToMs(speed_kt), direction_deg);
+  const std::string speed = fmt::format("\u00b1{:g} kt ({:.1f} m/s)", speed_kt, knotsToMs(speed_kt));
+  const std::string direction = fmt::format("\u00b1{:g}\u00b0", direction_deg);
+  if (direction_deg <= 0.0) return speed;
+  if (speed_kt <= 0.0) return direction;
+  return speed + " and " + direction;
 }
 
 RobustSpec parseRobustSpec(const std::string& text) {

@@ -91,15 +91,6 @@ const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
 
 namespace {
 
-// The bank a schedule commands at time t (holding the last value).
-double bankAt(const BankSchedule& s, double t) {
-  for (const auto& seg : s) {
-    if (t < seg.duration_s) return seg.bank_start + (seg.bank_end - seg.bank_start) * t / seg.duration_s;
-    t -= seg.duration_s;
-  }
-  return s.empty() ? 0.0 : s.back().bank_end;
-}
-
 struct Score {
   bool safe = false;
   double cost = 0.0;

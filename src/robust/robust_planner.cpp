@@ -151,15 +151,6 @@ class RobustScore {
   PilotParams pilot_;
 };
 
-// The bank a schedule commands at time t (holding the last value).
-double bankAt(const BankSchedule& s, double t) {
-  for (const auto& seg : s) {
-    if (t < seg.duration_s) return seg.bank_start + (seg.bank_end - seg.bank_start) * t / seg.duration_s;
-    t -= seg.duration_s;
-  }
-  return s.empty() ? 0.0 : s.back().bank_end;
-}
-
 }  // namespace
 
 RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec,
