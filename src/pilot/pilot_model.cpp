@@ -31,9 +31,18 @@ PlanPoint planAtHeight(const std::vector<FlightSample>& plan, double h) {
           std::atan2(b.state.east - a.state.east, b.state.north - a.state.north), a.bank + u * (b.bank - a.bank)};
 }
 
-/// One RK4 step with the bank ramping linearly from b0 to b1.
-FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double b0, double b1, double dt) {
-  return rk4Step(canopy, wind, s, dt, [&](const FlightState&, double tau) { return b0 + (b1 - b0) * tau / dt; });
+/// RK4 over dt with the bank ramping linearly from b0 to b1, in steps of at
+/// most max_step (so that a track sampled every 0.1 s is flown as
+/// accurately as the independent check re-flies it).
+FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, FlightState s, double b0, double b1, double dt,
+                double max_step) {
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / max_step - 1e-9)));
+  const double h = dt / n;
+  for (int k = 0; k < n; ++k) {
+    const double from = b0 + (b1 - b0) * k / n, to = b0 + (b1 - b0) * (k + 1) / n;
+    s = rk4Step(canopy, wind, s, h, [&](const FlightState&, double tau) { return from + (to - from) * tau / h; });
+  }
+  return s;
 }
 
 }  // namespace
@@ -84,12 +93,12 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
     out.push_back(cur);
     double dt = p.step_s;
     const double next_bank = std::clamp(cur.bank + (command - cur.bank) * std::min(1.0, dt / p.reaction_s), -max_bank, max_bank);
-    FlightState next = rk4(canopy, wind, cur.state, cur.bank, next_bank, dt);
+    FlightState next = rk4(canopy, wind, cur.state, cur.bank, next_bank, dt, p.rk4_step_s);
     double bank_after = next_bank;
     if (next.h < 0.0) {  // stop at the ground
       dt *= cur.state.h / (cur.state.h - next.h);
       bank_after = cur.bank + (next_bank - cur.bank) * dt / p.step_s;
-      next = rk4(canopy, wind, cur.state, cur.bank, bank_after, dt);
+      next = rk4(canopy, wind, cur.state, cur.bank, bank_after, dt, p.rk4_step_s);
       next.h = 0.0;
     }
     cur.t += dt;

@@ -32,7 +32,8 @@ struct PilotParams {
   double lookahead_s = 6.0;   ///< how far ahead along the track the pilot steers to, in seconds of glide
   double heading_gain = 1.2;  ///< rad of bank commanded per rad of heading error
   double reaction_s = 1.0;    ///< time constant of the bank's lag behind the command
-  double step_s = 0.1;        ///< integration step, and the spacing of the samples
+  double step_s = 0.1;        ///< the pilot's decision step, and the spacing of the samples
+  double rk4_step_s = 0.05;   ///< largest RK4 step within one (the robust search, which only ranks, coarsens it)
   double final_correction_deg = 8.0;           ///< largest turn off the final heading, towards the plan's final track
   double final_correction_distance_m = 30.0;   ///< off that track by this much or more: the whole correction
 };

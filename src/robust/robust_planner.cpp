@@ -28,9 +28,13 @@ double surfaceFromDeg(const WindProfile& w) {
 }
 
 // Whether the site's rules land in wind `w` on the final heading `final_rad`
-// at all: it is the allowed direction nearest into the wind, with no
-// tailwind and a crosswind within the site's limit.
+// (one of the site's landing directions): it is the allowed direction
+// nearest into the wind, with no tailwind and a crosswind within the
+// site's limit.
 bool landsOn(const Site& site, const WindProfile& w, double final_rad) {
+  // Without landing directions of its own, a site lands into whatever wind
+  // the pilot finds: every wind of the box is that pattern's.
+  if (site.final_approach.landing_headings_rad.empty()) return true;
   const WindVector surface = w.surface();
   if (std::abs(wrapPi(site.final_approach.finalHeading(surface) - final_rad)) > 1e-9) return false;
   if (surface.isCalm()) return true;
@@ -103,6 +107,7 @@ class RobustScore {
       checks_.push_back(std::make_unique<FlightCheck>(constraints, *sims_.back()));
     }
     pilot_.step_s = kSearchStep;
+    pilot_.rk4_step_s = kSearchStep;
   }
   RobustScore(const RobustScore&) = delete;
   RobustScore& operator=(const RobustScore&) = delete;
