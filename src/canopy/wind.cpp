@@ -19,6 +19,11 @@ WindVector WindVector::fromDirection(double from_rad, double speed_ms) {
   return {-speed_ms * std::cos(from_rad), -speed_ms * std::sin(from_rad)};
 }
 
+WindOnFinal windOnFinal(double heading_rad, double from_rad, double speed_ms) {
+  const double off_wind = wrapPi(heading_rad - from_rad);
+  return {speed_ms * std::abs(std::sin(off_wind)), std::cos(off_wind) < 0.0};
+}
+
 WindProfile::WindProfile(WindVector constant) : levels_{WindLevel{0.0, constant}} {
   if (!std::isfinite(constant.north) || !std::isfinite(constant.east))
     throw std::invalid_argument("wind components must be finite");

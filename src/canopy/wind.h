@@ -23,6 +23,14 @@ struct WindVector {
   static WindVector fromDirection(double from_rad, double speed_ms);
 };
 
+/// A surface wind seen from a final approach on `heading_rad`.
+struct WindOnFinal {
+  double crosswind_ms = 0.0;  ///< across the final, either side
+  bool tailwind = false;      ///< it blows from behind the canopy
+};
+/// The speed `speed_ms` from `from_rad` resolved on a final heading.
+WindOnFinal windOnFinal(double heading_rad, double from_rad, double speed_ms);
+
 /// One level of a wind profile.
 struct WindLevel {
   double height_m;  ///< above the landing area

@@ -73,13 +73,18 @@ std::vector<Method> methodsFlag(const Args& args) {
   return methods;
 }
 
+std::vector<double> numberListFlag(const Args& args, const std::string& name, std::vector<double> fallback) {
+  const auto text = args.get(name);
+  if (!text) return fallback;
+  std::vector<double> out;
+  for (const std::string& part : splitList("--" + name, *text)) out.push_back(parseNumber("--" + name, part));
+  return out;
+}
+
 std::vector<double> budgetsFlag(const Args& args) {
-  std::vector<double> budgets;
-  for (const auto& b : splitList("--budgets", args.get("budgets").value_or("1,5"))) {
-    const double v = parseNumber("--budgets", b);
+  const std::vector<double> budgets = numberListFlag(args, "budgets", {1, 5});
+  for (double v : budgets)
     if (!(v > 0 && v <= 600)) throw InputError("--budgets: each budget must be in (0, 600] seconds");
-    budgets.push_back(v);
-  }
   return budgets;
 }
 
@@ -191,14 +196,6 @@ int runQualityBench(const std::string& site_path, const Args& args) {
                                               [](double x) { return fmt::format("{:g}x", x); }, 1.05)}});
   progress("bench: results in " + args.required("out"));
   return kExitOk;
-}
-
-std::vector<double> numberListFlag(const Args& args, const std::string& name, std::vector<double> fallback) {
-  const auto text = args.get(name);
-  if (!text) return fallback;
-  std::vector<double> out;
-  for (const std::string& part : splitList("--" + name, *text)) out.push_back(parseNumber("--" + name, part));
-  return out;
 }
 
 int runRobustBench(const std::string& site_path, const Args& args) {

@@ -84,9 +84,7 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
   const LandingRules& rules = in.site->landing_rules;
   for (double speed : speeds)
     for (double from : directions) {
-      const double off_wind = wrapPi(sim.finalHeading() - from);
-      const double crosswind = speed * std::abs(std::sin(off_wind));
-      const bool tailwind = std::cos(off_wind) < 0.0;
+      const auto [crosswind, tailwind] = windOnFinal(sim.finalHeading(), from, speed);
       if (crosswind <= rules.max_crosswind_ms && !tailwind) continue;
       std::string why = fmt::format(
           "a surface wind from {:03.0f} deg at {:.0f} kt gives a {:.1f} kt ({:.1f} m/s) crosswind on the site's landing "

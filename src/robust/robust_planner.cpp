@@ -38,8 +38,8 @@ bool landsOn(const Site& site, const WindProfile& w, double final_rad) {
   const WindVector surface = w.surface();
   if (std::abs(wrapPi(site.final_approach.finalHeading(surface) - final_rad)) > 1e-9) return false;
   if (surface.isCalm()) return true;
-  const double off_wind = wrapPi(final_rad - surface.fromRad());
-  return std::cos(off_wind) >= 0.0 && surface.speed() * std::abs(std::sin(off_wind)) <= site.landing_rules.max_crosswind_ms;
+  const WindOnFinal on_final = windOnFinal(final_rad, surface.fromRad(), surface.speed());
+  return !on_final.tailwind && on_final.crosswind_ms <= site.landing_rules.max_crosswind_ms;
 }
 
 /// The winds of a (2n+1)^2 grid over the box, nearest the forecast first
