@@ -458,6 +458,39 @@ void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
     drawTextLine(cr, 20, 78, source, 14, false, kSheetWidth - 40);
   }
   drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
+  if (!ctx.load_line.empty()) drawTextLine(cr, kSheetWidth - 20 - 560, 56, ctx.load_line, 16, true, 560, Align::kRight);
+}
+
+// The load's other canopies: thin grey tracks under this one's, each named
+// where it first comes into the map (their openings are spread along the
+// jump run; their touchdowns crowd the landing area).
+void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, const MapFrame& f, LabelPlacer& placer) {
+  cairo_save(cr);
+  cairo_set_line_width(cr, 2.0);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  const PageBox inner{f.x + 30, f.y + 30, f.w - 60, f.h - 60};
+  for (const OtherCanopy& k : others) {
+    if (k.samples.empty()) continue;
+    cairo_new_path(cr);
+    cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
+    cairo_move_to(cr, f.px(k.samples.front().state.east), f.py(k.samples.front().state.north));
+    for (const FlightSample& p : k.samples) cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
+    cairo_stroke(cr);
+    const auto in_view = std::find_if(k.samples.begin(), k.samples.end(), [&](const FlightSample& p) {
+      return inner.contains(f.px(p.state.east), f.py(p.state.north));
+    });
+    if (in_view == k.samples.end()) continue;
+    const double x = f.px(in_view->state.east), y = f.py(in_view->state.north);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 3.5, 0, 2 * kPi);
+    cairo_fill(cr);
+    const double w = textWidth(cr, k.name, 12, false) + 6;
+    const PageBox at = placer.place({{x + 6, y - 8, w, 16}, {x - 6 - w, y - 8, w, 16}, {x - w / 2, y + 6, w, 16},
+                                     {x - w / 2, y - 22, w, 16}});
+    setColour(cr, {0.3, 0.3, 0.35});
+    drawTextLine(cr, at.x + 3, at.y, k.name, 12, false, w);
+  }
+  cairo_restore(cr);
 }
 
 /// Where the landing note goes (empty when there is none): kept clear of
@@ -535,6 +568,7 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   const std::string note = landingNote(o);
   const PageBox note_box = landingNoteBox(cr, f, note);
   if (!note.empty()) placer.occupy(note_box);
+  if (ctx.others) drawOtherCanopies(cr, *ctx.others, f, placer);
   if (o.verified()) drawTrack(cr, in, o, pattern, site.decision_height_m, f, placer);
   drawFeatureLabels(cr, f, site, placer);
   cairo_restore(cr);

@@ -22,6 +22,12 @@ namespace dzbrief {
 constexpr int kSheetWidth = 1754;
 constexpr int kSheetHeight = 1240;
 
+/// Another canopy of the same load, drawn faintly on a jumper's sheet.
+struct OtherCanopy {
+  std::string name;
+  std::vector<FlightSample> samples;  ///< its flight, in site metres
+};
+
 struct SheetContext {
   std::string date;  ///< YYYY-MM-DD: the forecast's own date, or the briefing's
   std::string version;
@@ -40,6 +46,10 @@ struct SheetContext {
   /// What planning for a box of winds found (--robust); not owned. Null or
   /// not requested: nothing is said.
   const RobustReport* robust = nullptr;
+  /// The other canopies of the load this plan is part of; not owned. Null: none.
+  const std::vector<OtherCanopy>* others = nullptr;
+  /// The jumper's place in the load, under the verdict ("" : not in a load).
+  std::string load_line;
 };
 
 /// Draws the sheet in kSheetWidth x kSheetHeight pixel space.

@@ -2,7 +2,7 @@
 # cmake/DzbriefModule.cmake: an include of a module not listed in DEPENDS
 # does not compile):
 #
-#   core -> canopy -> pattern, site, weather -> planner, verify, flysight
+#   core -> canopy -> pattern, site, weather -> planner, verify, flysight, load
 #        -> pilot -> robust -> output, render -> studies -> cli
 include(DzbriefModule)
 
@@ -21,7 +21,7 @@ dzbrief_module(pattern DIR ${CMAKE_CURRENT_SOURCE_DIR}/pattern
   DEPENDS canopy core)
 
 dzbrief_module(site DIR ${CMAKE_CURRENT_SOURCE_DIR}/site
-  SOURCES site/volumes.cpp site/geo_frame.cpp site/site_map.cpp site/buffer.cpp site/site.cpp site/constraints.cpp
+  SOURCES site/volumes.cpp site/geo_frame.cpp site/site_map.cpp site/buffer.cpp site/site.cpp site/constraints.cpp site/traffic.cpp
   DEPENDS canopy core
   LIBS CGAL::CGAL GDAL::GDAL)
 
@@ -39,7 +39,7 @@ target_include_directories(dzbrief_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 
 # Shares nothing with the planner on purpose (see verify/independent_check.h).
 dzbrief_module(verify DIR ${CMAKE_CURRENT_SOURCE_DIR}/verify
-  SOURCES verify/independent_check.cpp
+  SOURCES verify/independent_check.cpp verify/separation_check.cpp
   DEPENDS site canopy core
   LIBS GDAL::GDAL)
 
@@ -52,6 +52,11 @@ dzbrief_module(pilot DIR ${CMAKE_CURRENT_SOURCE_DIR}/pilot
 dzbrief_module(robust DIR ${CMAKE_CURRENT_SOURCE_DIR}/robust
   SOURCES robust/robust_planner.cpp
   DEPENDS pilot planner verify site canopy core)
+
+# A load file: the jumpers, their canopies and the jump run.
+dzbrief_module(load DIR ${CMAKE_CURRENT_SOURCE_DIR}/load
+  SOURCES load/load_file.cpp
+  DEPENDS site canopy core)
 
 dzbrief_module(flysight DIR ${CMAKE_CURRENT_SOURCE_DIR}/flysight
   SOURCES flysight/track.cpp
@@ -66,19 +71,20 @@ dzbrief_module(output DIR ${CMAKE_CURRENT_SOURCE_DIR}/output
 dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
   SOURCES ${PROJECT_SOURCE_DIR}/render/canvas.cpp ${PROJECT_SOURCE_DIR}/render/site_layer.cpp
           ${PROJECT_SOURCE_DIR}/render/briefing_sheet.cpp ${PROJECT_SOURCE_DIR}/render/plot.cpp
-          ${PROJECT_SOURCE_DIR}/render/charts.cpp
+          ${PROJECT_SOURCE_DIR}/render/charts.cpp ${PROJECT_SOURCE_DIR}/render/load_sheet.cpp
   DEPENDS robust pilot pattern planner verify weather site core
   LIBS PkgConfig::PANGOCAIRO ZLIB::ZLIB)
 
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
           studies/map_scaling.cpp studies/plan_quality.cpp studies/robust_study.cpp
-  DEPENDS render output robust flysight pilot pattern planner verify weather site core)
+          studies/load_planning.cpp studies/load_files.cpp
+  DEPENDS load render output robust flysight pilot pattern planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli
   SOURCES cli/args.cpp cli/command_line.cpp cli/request_flags.cpp cli/plan_command.cpp cli/brief_command.cpp cli/site_command.cpp cli/bench_command.cpp
-          cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp
-  DEPENDS studies render output robust flysight pilot pattern planner verify weather site core
+          cli/compare_command.cpp cli/forecast_command.cpp cli/verify_command.cpp cli/load_command.cpp
+  DEPENDS studies load render output robust flysight pilot pattern planner verify weather site core
   LIBS CLI11::CLI11)
 
 add_executable(dzbrief cli/main.cpp)

@@ -110,7 +110,7 @@ std::string describeParseError(const CLI::ParseError& e, const CLI::App& root) {
 }  // namespace
 
 std::vector<Subcommand> declareCommands(CLI::App& root) {
-  std::vector<Subcommand> all = {declareBriefCommand(root), declarePlanCommand(root)};
+  std::vector<Subcommand> all = {declareBriefCommand(root), declarePlanCommand(root), declareLoadCommand(root)};
   for (Subcommand s : declareSiteCommands(root)) all.push_back(s);
   for (auto declare : {declareBenchCommand, declareCompareCommand, declareForecastCommand, declareVerifyCommand})
     all.push_back(declare(root));

@@ -23,6 +23,7 @@ std::vector<Subcommand> declareCommands(CLI::App& root);
 
 Subcommand declarePlanCommand(CLI::App& root);
 Subcommand declareBriefCommand(CLI::App& root);
+Subcommand declareLoadCommand(CLI::App& root);
 std::vector<Subcommand> declareSiteCommands(CLI::App& root);
 Subcommand declareBenchCommand(CLI::App& root);
 Subcommand declareCompareCommand(CLI::App& root);

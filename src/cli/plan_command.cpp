@@ -45,27 +45,13 @@ void printOutcome(const PlanRequest& in, const PlanOutcome& o) {
   if (const std::string note = landingNote(o); !note.empty()) std::fprintf(stderr, "dzbrief: %s\n", note.c_str());
 }
 
-/// The one wind of a plan: --winds/--forecast (one time), else the flags or the site's.
-WindCondition planWind(const Site& site, const Args& args, PlanRequest& request) {
-  std::vector<WindCondition> winds = windsFromFlags(site, args);
-  if (winds.empty())
-    return whatIfCondition(request.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)"
-                                                                         : "the site file's default wind");
-  if (winds.size() != 1)
-    throw InputError("the winds hold " + std::to_string(winds.size()) +
-                     " forecast hours; pick one with --hour H or --from/--to (brief makes a sheet for each)");
-  request.setWind(winds.front().wind, winds.front().spread);
-  for (const auto& w : winds.front().warnings) std::fprintf(stderr, "dzbrief: wind: %s\n", w.c_str());
-  return winds.front();
-}
-
 int runPlan(const Args& args) {
   const std::string site_path = args.required("site");
   // First, so that any failure below retracts this command's earlier output.
   auto folder = outputFolderFlag(args, "plan");
   auto site = loadSiteForCommand(site_path);
   PlanRequest request = requestFromFlags(*site, args);
-  const WindCondition wind = planWind(*site, args, request);
+  const WindCondition wind = oneWindFromFlags(*site, args, request);
   const CheckedPlan plan = planAndCheck(request);
   if (plan.checks_disagree) {
     std::fprintf(stderr, "dzbrief: internal error: the two safety checks disagree. %s\n", plan.outcome.reason.c_str());

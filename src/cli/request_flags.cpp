@@ -7,6 +7,7 @@
 #include "core/diagnostics.h"
 #include "core/units.h"
 #include "planner/landing_planner.h"
+#include "studies/briefing.h"
 
 namespace dzbrief {
 
@@ -269,6 +270,19 @@ PlanRequest requestFromFlags(const Site& site, const Args& args) {
   if (args.declares("wind-from"))
     if (auto wind = pointWindFlags(args)) request.setWind(*wind);
   return request;
+}
+
+WindCondition oneWindFromFlags(const Site& site, const Args& args, PlanRequest& request) {
+  std::vector<WindCondition> winds = windsFromFlags(site, args);
+  if (winds.empty())
+    return whatIfCondition(request.wind, args.has("wind-from") ? "--wind-from/--wind-speed (not a forecast)"
+                                                                         : "the site file's default wind");
+  if (winds.size() != 1)
+    throw InputError("the winds hold " + std::to_string(winds.size()) +
+                     " forecast hours; pick one with --hour H or --from/--to (brief makes a sheet for each)");
+  request.setWind(winds.front().wind, winds.front().spread);
+  for (const auto& w : winds.front().warnings) std::fprintf(stderr, "dzbrief: wind: %s\n", w.c_str());
+  return winds.front();
 }
 
 }  // namespace dzbrief

@@ -65,6 +65,9 @@ PlanRequest requestFromFlags(const Site& site, const Args& args);
 /// --station, --date, --hour, --from and --to applied; empty without either.
 std::vector<WindCondition> windsFromFlags(const Site& site, const Args& args);
 /// The Open-Meteo request for a site: its landing area, time zone, --model and --forecast-url.
+/// The one wind of a plan or a load: --winds/--forecast (one time), else
+/// --wind-from/--wind-speed or the site's; set on `request`. Prints the wind's warnings.
+WindCondition oneWindFromFlags(const Site& site, const Args& args, PlanRequest& request);
 ForecastRequest forecastRequestFor(const Site& site, const Args& args);
 /// --date as a calendar day; throws InputError on an impossible date.
 std::optional<UtcDay> dateFromFlags(const Args& args);

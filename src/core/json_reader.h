@@ -36,6 +36,11 @@ class JsonObject {
   /// A nested object; nullopt when absent or not an object.
   std::optional<JsonObject> object(const std::string& key, bool required = false);
 
+  /// The value as written (marked as read), for a caller that reads a
+  /// shape of its own (an array of objects, a string or an object); nullptr
+  /// when absent.
+  const nlohmann::json* value(const std::string& key, bool required = false) { return raw(key, required); }
+
   std::string where() const { return where_; }
   /// The object as written, for a reader in a higher module.
   const nlohmann::json& asJson() const { return value_; }

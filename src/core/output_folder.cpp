@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <regex>
 
 #include "core/diagnostics.h"
@@ -37,6 +38,16 @@ nlohmann::json readManifest(const std::string& dir) {
 bool plainName(const std::string& name) {
   return !name.empty() && name[0] != '.' && name.find('/') == std::string::npos;
 }
+// The folder part of "SUB/NAME" ("" for a plain name); nullopt for any other form.
+std::optional<std::string> subfolderOf(const std::string& name) {
+  const size_t slash = name.find('/');
+  if (slash == std::string::npos) return plainName(name) ? std::optional<std::string>("") : std::nullopt;
+  const std::string sub = name.substr(0, slash), file = name.substr(slash + 1);
+  if (!plainName(sub) || !(file.empty() || plainName(file))) return std::nullopt;
+  return sub;
+}
+// A folder we made is listed in the manifest as "SUB/".
+bool isFolderEntry(const std::string& name) { return !name.empty() && name.back() == '/'; }
 }  // namespace
 
 OutputFolder::OutputFolder(std::string dir, std::string command) : dir_(std::move(dir)), command_(std::move(command)) {
@@ -105,7 +116,7 @@ std::vector<std::string> OutputFolder::owned() const {
   const nlohmann::json doc = readManifest(dir_);
   if (!doc.contains("files") || !doc["files"].contains(command_) || !doc["files"][command_].is_array()) return out;
   for (const auto& f : doc["files"][command_])
-    if (f.is_string() && plainName(f.get<std::string>())) out.push_back(f.get<std::string>());
+    if (f.is_string() && subfolderOf(f.get<std::string>())) out.push_back(f.get<std::string>());
   return out;
 }
 
@@ -127,25 +138,45 @@ void OutputFolder::writeManifest(const std::vector<std::string>& files) {
 void OutputFolder::retract(const std::vector<std::string>& keep) {
   const std::vector<std::string> before = owned();
   if (before.empty()) return;
-  for (const std::string& name : before)
-    if (std::find(keep.begin(), keep.end(), name) == keep.end()) {
-      std::error_code ec;
-      fs::remove(path(name), ec);
-    }
-  writeManifest(keep);
+  // Files first, then our folders, each removed only if empty by then (a
+  // file the user put in one keeps it, and it stays listed).
+  std::vector<std::string> kept = keep;
+  for (bool folders : {false, true})
+    for (const std::string& name : before)
+      if (isFolderEntry(name) == folders && std::find(keep.begin(), keep.end(), name) == keep.end()) {
+        std::error_code ec;
+        const bool removed = fs::remove(path(folders ? name.substr(0, name.size() - 1) : name), ec);
+        if (folders && !removed && fs::exists(path(name.substr(0, name.size() - 1)), ec)) kept.push_back(name);
+      }
+  writeManifest(kept);
 }
 
 void OutputFolder::commit(std::vector<std::pair<std::string, std::string>> files) {
   std::vector<std::string> names;
   AtomicFileSet set;
+  const std::vector<std::string> before = owned();
   for (auto& [name, contents] : files) {
-    if (!plainName(name)) throw std::logic_error("OutputFolder: \"" + name + "\" is not a plain file name");
+    const std::optional<std::string> sub = subfolderOf(name);
+    if (!sub || isFolderEntry(name))
+      throw std::logic_error("OutputFolder: \"" + name + "\" is not a plain file name or SUB/NAME");
+    if (!sub->empty() && std::find(names.begin(), names.end(), *sub + "/") == names.end()) {
+      // A folder of ours is listed, so that a later run may remove it once
+      // empty; one that was there before (the user's) is used and never listed.
+      std::error_code ec;
+      const std::string folder = path(*sub);
+      if (fs::exists(folder, ec) && !fs::is_directory(folder, ec))
+        throw InputError(folder + ": exists and is not a folder; this run writes a folder of that name there. Move "
+                         "the file away or choose another --out");
+      const bool ours = std::find(before.begin(), before.end(), *sub + "/") != before.end();
+      if (fs::create_directory(folder, ec) || ours) names.push_back(*sub + "/");
+      if (ec) throw EnvironmentError(folder + ": cannot create the folder: " + ec.message());
+    }
     names.push_back(name);
     set.add(path(name), std::move(contents));
   }
   // Record the union first: if the writes fail half-way, the manifest still
   // owns every file that may now be there, and the destructor removes them.
-  std::vector<std::string> both = owned();
+  std::vector<std::string> both = before;
   for (const auto& n : names)
     if (std::find(both.begin(), both.end(), n) == both.end()) both.push_back(n);
   writeManifest(both);

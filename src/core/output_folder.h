@@ -1,7 +1,8 @@
 #pragma once
 // An output folder that a dzbrief command shares with the user. The command
 // owns exactly the files it wrote there, listed in a manifest
-// (.dzbrief-manifest.json, one list per command); it never touches another file.
+// (.dzbrief-manifest.json, one list per command), and the subfolders it
+// created (removed only when empty); it never touches another file.
 //
 // Lifetime: construct it before any input is read, so that a failure at any
 // later point (bad input, no safe plan, a full disk) still retracts what the
@@ -33,7 +34,8 @@ class OutputFolder {
   /// `name` inside the folder.
   std::string path(const std::string& name) const;
 
-  /// Writes every file added to `files` (names relative to the folder) so that
+  /// Writes every file added to `files` (names relative to the folder: NAME,
+  /// or SUB/NAME one folder down, which is created when missing) so that
   /// each appears whole, then removes this command's files from an earlier run
   /// that this run did not write, and records the new list in the manifest.
   void commit(std::vector<std::pair<std::string, std::string>> files);

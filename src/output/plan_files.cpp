@@ -22,7 +22,7 @@ namespace dzbrief {
 
 using nlohmann::json;
 
-std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind) {
+std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind, double t0_s) {
   std::string out = "t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,cost,wind_north_ms,wind_east_ms\n";
   // Times print in milliseconds. A sample that falls within half a
   // millisecond of the one before (an event on a regular step) replaces it,
@@ -30,7 +30,7 @@ std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const Win
   std::vector<std::pair<long long, std::string>> rows;
   char row[320];
   for (const FlightSample& s : plan.samples) {
-    const long long ms = std::llround(s.t * 1000.0);
+    const long long ms = std::llround((t0_s + s.t) * 1000.0);
     GeoPoint g = frame.toGeo({s.state.north, s.state.east});
     WindVector w = wind.at(s.state.h);
     std::snprintf(row, sizeof row, "%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.9f,%.9f,%.6f,%.3f,%.3f\n", ms / 1000.0, s.state.north,
@@ -161,7 +161,7 @@ std::string planKml(const PlanRequest& in, const VerifiedPlan& plan, const std::
   std::string coords;
   for (const FlightSample& s : plan.samples) {
     const GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
-    out += "<when>" + isoTime(opening, s.t) + "</when>\n";
+    out += "<when>" + isoTime(opening, in.opening_clock_s + s.t) + "</when>\n";
     coords += fmt::format("<gx:coord>{:.9f} {:.9f} {:.2f}</gx:coord>\n", g.lon_deg, g.lat_deg, s.state.h + site.field_elevation_m);
   }
   out += coords + "</gx:Track>\n</Placemark>\n";
@@ -170,7 +170,7 @@ std::string planKml(const PlanRequest& in, const VerifiedPlan& plan, const std::
     out += "<Placemark><name>" + xmlEscape(k.name) + "</name><description>" +
            xmlEscape(fmt::format("{:.0f} ft ({:.0f} m) AGL at {:.1f} s{}{}", metresToFeet(k.at.state.h), k.at.state.h, k.at.t,
                                  k.what.empty() ? "" : ": ", k.what)) +
-           "</description><styleUrl>#point</styleUrl><TimeStamp><when>" + isoTime(opening, k.at.t) +
+           "</description><styleUrl>#point</styleUrl><TimeStamp><when>" + isoTime(opening, in.opening_clock_s + k.at.t) +
            "</when></TimeStamp><Point><altitudeMode>absolute</altitudeMode><coordinates>" +
            fmt::format("{:.9f},{:.9f},{:.2f}", g.lon_deg, g.lat_deg, k.at.state.h + site.field_elevation_m) +
            "</coordinates></Point></Placemark>\n";
@@ -207,7 +207,7 @@ std::string planGpx(const PlanRequest& in, const VerifiedPlan& plan, const std::
   for (const KeyPoint& k : keyPoints(in, plan)) {
     const GeoPoint g = site.frame->toGeo({k.at.state.north, k.at.state.east});
     out += fmt::format("<wpt lat=\"{:.9f}\" lon=\"{:.9f}\"><ele>{:.2f}</ele><time>{}</time><name>{}</name><desc>{}</desc></wpt>\n",
-                       g.lat_deg, g.lon_deg, k.at.state.h + site.field_elevation_m, isoTime(opening, k.at.t),
+                       g.lat_deg, g.lon_deg, k.at.state.h + site.field_elevation_m, isoTime(opening, in.opening_clock_s + k.at.t),
                        xmlEscape(k.name), xmlEscape(fmt::format("{:.0f} ft AGL{}{}", metresToFeet(k.at.state.h),
                                                                  k.what.empty() ? "" : ": ", k.what)));
   }
@@ -215,7 +215,7 @@ std::string planGpx(const PlanRequest& in, const VerifiedPlan& plan, const std::
   for (const FlightSample& s : plan.samples) {
     const GeoPoint g = site.frame->toGeo({s.state.north, s.state.east});
     out += fmt::format("<trkpt lat=\"{:.9f}\" lon=\"{:.9f}\"><ele>{:.2f}</ele><time>{}</time></trkpt>\n", g.lat_deg,
-                       g.lon_deg, s.state.h + site.field_elevation_m, isoTime(opening, s.t));
+                       g.lon_deg, s.state.h + site.field_elevation_m, isoTime(opening, in.opening_clock_s + s.t));
   }
   return out + "</trkseg>\n</trk>\n</gpx>\n";
 }

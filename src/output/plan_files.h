@@ -16,7 +16,8 @@
 namespace dzbrief {
 
 /// One row per verified sample: t_s,north_m,east_m,h_m,heading_deg,bank_deg,lat_deg,lon_deg,cost,...
-std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind);
+/// t_s counts from t0_s at the opening (a load's clock; 0 for one plan).
+std::string planCsv(const VerifiedPlan& plan, const LocalFrame& frame, const WindProfile& wind, double t0_s = 0.0);
 /// A LineString of [lon, lat, alt_msl] with the summary in its properties.
 std::string planGeoJson(const VerifiedPlan& plan, const Site& site, const nlohmann::json& summary);
 /// A point a pilot briefs: the opening, each turn's start, the decision
@@ -29,7 +30,8 @@ struct KeyPoint {
 std::vector<KeyPoint> keyPoints(const PlanRequest& in, const VerifiedPlan& plan);
 
 /// For Google Earth: the track as a time-stamped gx:Track (absolute
-/// altitudes, MSL; the opening at `opening`), a placemark per key point, and
+/// altitudes, MSL; the opening at `opening` plus in.opening_clock_s, so that
+/// a load's tracks share one clock), a placemark per key point, and
 /// the site's volumes as polygons at their bands.
 std::string planKml(const PlanRequest& in, const VerifiedPlan& plan, const std::string& name, UtcTime opening);
 /// GPX 1.1: a waypoint per key point and the track, each point with ele (m MSL) and time.

@@ -23,7 +23,8 @@ constexpr double kSearchAngleMarginRad = 0.5 * 3.141592653589793 / 180.0;
 }  // namespace
 
 FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const FlightSample& to,
-                                            const FlightSample** where, const SiteFeature** volume) const {
+                                            const FlightSample** where, const SiteFeature** volume,
+                                            const TrafficTrack** other, bool with_traffic) const {
   if (where) *where = &to;
   const double max_bank = sim_.canopy().maxBank() + 1e-9;
   if (!(std::abs(to.bank) <= max_bank) || !(std::abs(from.bank) <= max_bank)) return Rule::kBank;
@@ -39,6 +40,13 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
     if (volume) *volume = f;
     return Rule::kVolume;
   }
+  if (with_traffic && constraints_.traffic())
+    for (const FlightSample* s : {&from, &to})
+      if (const TrafficTrack* k = constraints_.trafficHit(s->t, point(*s))) {
+        if (where) *where = s;
+        if (other) *other = k;
+        return Rule::kSeparation;
+      }
   if (to.final_approach && !from.final_approach &&
       std::abs(wrapPi(sim_.finalHeading() - to.state.heading)) > rules.handover_heading_tolerance_rad - angle_margin + 1e-12)
     return Rule::kHandoverHeading;
@@ -58,7 +66,8 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
 std::string FlightCheck::violation(const FlightSample& from, const FlightSample& to) const {
   const FlightSample* where = &to;
   const SiteFeature* volume = nullptr;
-  switch (firstBroken(from, to, &where, &volume)) {
+  const TrafficTrack* other = nullptr;
+  switch (firstBroken(from, to, &where, &volume, &other)) {
     case Rule::kNone:
       return {};
     case Rule::kBank:
@@ -74,6 +83,8 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
       return "leaves the workspace" + at(*where);
     case Rule::kVolume:
       return "enters no-fly volume " + std::to_string(volume->index) + " '" + volume->name + "'" + at(*where);
+    case Rule::kSeparation:
+      return "comes within the load's separation of " + other->name + at(*where);
     case Rule::kFinalBank:
       return "banks more than the final-approach tolerance below the final height" + at(*where);
     case Rule::kFinalHeading:

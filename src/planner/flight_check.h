@@ -17,15 +17,24 @@ class FlightCheck {
   /// Empty if the chunk from-to is safe; otherwise what it breaks.
   std::string violation(const FlightSample& from, const FlightSample& to) const;
   /// The same rules without building a message (the search's hot path).
+  /// Sample times are seconds since the opening (see ConstraintSet::setTraffic).
   bool ok(const FlightSample& from, const FlightSample& to) const { return firstBroken(from, to) == Rule::kNone; }
+  /// Every rule but separation from other canopies, for flights whose time
+  /// since the opening is not known (the gate library's finals).
+  bool okIgnoringTraffic(const FlightSample& from, const FlightSample& to) const {
+    return firstBroken(from, to, nullptr, nullptr, nullptr, false) == Rule::kNone;
+  }
 
   const ConstraintSet& constraints() const { return constraints_; }
 
  private:
-  enum class Rule { kNone, kBank, kLowBank, kWorkspace, kVolume, kHandoverHeading, kFinalBank, kFinalHeading, kOutsideLanding };
+  enum class Rule {
+    kNone, kBank, kLowBank, kWorkspace, kVolume, kSeparation, kHandoverHeading, kFinalBank, kFinalHeading, kOutsideLanding
+  };
   /// The first rule the chunk breaks, and the sample it breaks it at.
   Rule firstBroken(const FlightSample& from, const FlightSample& to, const FlightSample** where = nullptr,
-                   const SiteFeature** volume = nullptr) const;
+                   const SiteFeature** volume = nullptr, const TrafficTrack** other = nullptr,
+                   bool with_traffic = true) const;
 
   const ConstraintSet& constraints_;
   const FlightSimulator& sim_;

@@ -34,7 +34,7 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
         for (size_t i = 0; i < probe.size() && safe; ++i) {
           moved[i].state.north = probe[i].state.north + dn;
           moved[i].state.east = probe[i].state.east + de;
-          safe = check.ok(moved[i > 0 ? i - 1 : 0], moved[i]);
+          safe = check.okIgnoringTraffic(moved[i > 0 ? i - 1 : 0], moved[i]);
         }
         if (safe) gates.push_back({dn, de, heading});
       }

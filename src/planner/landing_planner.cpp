@@ -19,6 +19,13 @@
 
 namespace dzbrief {
 
+ConstraintSet searchConstraints(const PlanRequest& in) {
+  ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
+  constraints.setTraffic(in.traffic.get(), in.opening_clock_s);
+  return constraints;
+}
+
+
 PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts) {
   const unsigned first = in.settings.seed;
   PlanOutcome out;
@@ -221,7 +228,7 @@ PlanOutcome planOnce(const PlanRequest& in) {
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
   checkOpening(site, ConstraintSet(site), in.start);  // the site's rules exactly, for the message
-  const ConstraintSet constraints(site, kSearchClearanceM, in.landing_areas);
+  const ConstraintSet constraints = searchConstraints(in);
   FlightCheck check(constraints, sim);
 
   PlanOutcome out;
@@ -275,7 +282,7 @@ PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::ve
   const auto t_start = std::chrono::steady_clock::now();
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, in.site->final_approach);
-  const ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
+  const ConstraintSet constraints = searchConstraints(in);
   FlightCheck check(constraints, sim);
   SmoothOptions so;
   so.seed = in.settings.seed;

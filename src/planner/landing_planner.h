@@ -60,6 +60,11 @@ struct PlanOutcome {
 /// accepted here and refused there.
 constexpr double kSearchClearanceM = 1.0;
 
+/// The rules a search for `in` keeps: the site's, with kSearchClearanceM,
+/// to in.landing_areas, separated from in.traffic. Holds references into
+/// in.site and in.traffic, which must outlive it.
+ConstraintSet searchConstraints(const PlanRequest& in);
+
 /// Independent searches per plan unless the user says otherwise.
 constexpr unsigned kDefaultSearches = 2;
 

@@ -4,6 +4,7 @@
 // opening) and the planner's configuration. Every command and study plans
 // from a PlanRequest; none recomputes the opening by hand.
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "canopy/wind.h"
 #include "core/diagnostics.h"
 #include "site/site.h"
+#include "site/traffic.h"
 
 namespace dzbrief {
 
@@ -93,6 +95,11 @@ struct PlanRequest {
   /// The landing areas the plan may end in (positions in site->map.features);
   /// empty: every one. The studies set it to try the main area first.
   std::vector<int> landing_areas;
+  /// Other canopies of a load to keep separated from (null: alone in the
+  /// sky), and when this canopy opens on the load's clock (seconds from the
+  /// load's first opening; see site/traffic.h).
+  std::shared_ptr<const Traffic> traffic;
+  double opening_clock_s = 0.0;
 
   /// The site's defaults: its canopy, its wind, the opening its rule gives
   /// for that wind, and its planner section. Throws InputError naming the

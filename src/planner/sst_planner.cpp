@@ -24,9 +24,11 @@ namespace {
 namespace ob = ompl::base;
 namespace oc = ompl::control;
 
-// State layout: position, heading, running cost and a flag the propagator
-// raises when the motion that produced the state broke a rule.
-enum StateIndex { kNorth, kEast, kH, kHeading, kCost, kViolation, kDimensions };
+// State layout: position, heading, running cost, a flag the propagator
+// raises when the motion that produced the state broke a rule, and the time
+// since the opening (separation from other canopies depends on it; nothing
+// else does).
+enum StateIndex { kNorth, kEast, kH, kHeading, kCost, kViolation, kTime, kDimensions };
 
 double* values(ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
 const double* values(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
@@ -36,8 +38,9 @@ FlightState toFlight(const ob::State* s) {
   return {v[kNorth], v[kEast], v[kH], v[kHeading], v[kCost]};
 }
 
-void fromFlight(const FlightState& f, bool violation, ob::State* s) {
+void fromFlight(const FlightState& f, bool violation, ob::State* s, double t = 0.0) {
   double* v = values(s);
+  v[kTime] = t;
   v[kNorth] = f.north;
   v[kEast] = f.east;
   v[kH] = f.h;
@@ -107,6 +110,8 @@ class FlightStateSpace : public ob::RealVectorStateSpace {
     b.setHigh(kCost, 1e9);
     b.setLow(kViolation, 0.0);
     b.setHigh(kViolation, 1.0);
+    b.setLow(kTime, 0.0);
+    b.setHigh(kTime, 1e6);
     setBounds(b);
   }
   double distance(const ob::State* a, const ob::State* b) const override {
@@ -172,14 +177,21 @@ class FlightPropagator : public oc::StatePropagator {
     double bank = control->as<oc::RealVectorControlSpace::ControlType>()->values[0];
     FlightState end = start;
     bool violated = false;
+    // The simulator's samples count from this step's start; the check's, from the opening.
+    const double t0 = v[kTime];
+    double t_end = 0.0;
     sim_.fly(start, {{bank, bank, duration}}, options_.check_chunk_s, options_.gate,
              [&](const FlightSample& a, const FlightSample& b) {
                end = b.state;
-               if (check_.ok(a, b)) return true;
+               t_end = b.t;
+               FlightSample a_load = a, b_load = b;
+               a_load.t += t0;
+               b_load.t += t0;
+               if (check_.ok(a_load, b_load)) return true;
                violated = true;
                return false;
              });
-    fromFlight(end, violated, result);
+    fromFlight(end, violated, result, t0 + t_end);
   }
   bool canPropagateBackward() const override { return false; }
 

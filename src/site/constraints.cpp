@@ -21,6 +21,17 @@ ConstraintSet::ConstraintSet(const Site& site, double clearance_m, const std::ve
   buildGrid();
 }
 
+void ConstraintSet::setTraffic(const Traffic* traffic, double opening_clock_s) {
+  traffic_ = traffic && !traffic->empty() ? traffic : nullptr;
+  opening_clock_s_ = opening_clock_s;
+}
+
+const TrafficTrack* ConstraintSet::trafficHit(double t, const Point3& p) const {
+  if (!traffic_) return nullptr;
+  return traffic_->conflict(opening_clock_s_ + t, p.north, p.east, p.h,
+                            clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0);
+}
+
 void ConstraintSet::buildGrid() {
   if (volumes_.empty()) return;
   CGAL::Bbox_2 all = volumes_.front().feature->area.bbox();

@@ -6,9 +6,17 @@
 #include <vector>
 
 #include "site/site.h"
+#include "site/traffic.h"
 #include "site/volumes.h"
 
 namespace dzbrief {
+
+/// Kept beyond the separation rule by a search (a ConstraintSet with a
+/// clearance): the search checks separation at the ends of its chunks (0.1
+/// to 0.25 s apart) and two canopies close at up to about 30 m/s, so the
+/// independent check, every 0.1 s at other instants, finds the same pairs
+/// separated.
+constexpr double kSearchSeparationMarginM = 5.0;
 
 class ConstraintSet {
  public:
@@ -41,6 +49,17 @@ class ConstraintSet {
   /// clearance from its edge.
   double touchdownMiss(double north, double east) const;
 
+  /// Other canopies to keep separated from (a load's earlier jumpers; not
+  /// owned, must outlive this object), and the load-clock time of this
+  /// flight's opening: a sample t s after the opening is at load time
+  /// opening_clock_s + t. Null: the canopy is alone in the sky.
+  void setTraffic(const Traffic* traffic, double opening_clock_s);
+  const Traffic* traffic() const { return traffic_; }
+  /// The track that a point t s after the opening is not separated from
+  /// (with a search's margin, kSearchSeparationMarginM, when the clearance is
+  /// not 0), or nullptr.
+  const TrafficTrack* trafficHit(double t, const Point3& p) const;
+
   size_t volumeCount() const { return volumes_.size(); }
   const std::vector<const SiteFeature*>& landingAreas() const { return landing_; }
   const Workspace& workspace() const { return site_.workspace; }
@@ -62,6 +81,8 @@ class ConstraintSet {
   void buildGrid();
   const Site& site_;
   double clearance_m_;
+  const Traffic* traffic_ = nullptr;
+  double opening_clock_s_ = 0.0;
   std::vector<Volume> volumes_;
   std::vector<const SiteFeature*> landing_;
   VolumeGrid grid_;

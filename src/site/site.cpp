@@ -1,5 +1,7 @@
 #include "site/site.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,17 +25,59 @@ std::string fmt(double v) {
 }
 
 void readCanopy(JsonObject& o, CanopyParams& c, DiagnosticList& diags) {
+  const std::string at = "\"" + o.where() + ".";
   if (auto v = o.string("name")) {
     c.name = *v;
-    if (std::string why = textProblem(*v); !why.empty()) diags.error("\"canopy.name\" " + why);
+    if (std::string why = textProblem(*v); !why.empty()) diags.error(at + "name\" " + why);
   }
   if (auto v = o.speed("airspeed")) c.airspeed_ms = *v;
   if (auto v = o.number("glide_ratio")) c.glide_ratio = *v;
   if (auto v = o.number("max_bank_deg")) c.max_bank_rad = degToRad(*v);
   o.rejectUnknownKeys();
-  if (std::string why = airspeedProblem(c.airspeed_ms); !why.empty()) diags.error("\"canopy.airspeed\": " + why);
-  if (std::string why = glideRatioProblem(c.glide_ratio); !why.empty()) diags.error("\"canopy.glide_ratio\": " + why);
-  if (std::string why = bankLimitProblem(c.max_bank_rad); !why.empty()) diags.error("\"canopy.max_bank_deg\": " + why);
+  if (std::string why = airspeedProblem(c.airspeed_ms); !why.empty()) diags.error(at + "airspeed\": " + why);
+  if (std::string why = glideRatioProblem(c.glide_ratio); !why.empty()) diags.error(at + "glide_ratio\": " + why);
+  if (std::string why = bankLimitProblem(c.max_bank_rad); !why.empty()) diags.error(at + "max_bank_deg\": " + why);
+}
+
+// The "load" section: how far apart a load's canopies keep (site/traffic.h),
+// and the canopy classes a load file may name.
+void readLoad(JsonObject& o, Site& site, DiagnosticList& diags) {
+  if (auto sep = o.object("separation")) {
+    SeparationRule& r = site.separation;
+    if (auto v = sep->length("horizontal")) r.horizontal_m = *v;
+    if (auto v = sep->length("vertical")) r.vertical_m = *v;
+    if (auto v = sep->length("touchdown_spacing")) r.touchdown_spacing_m = *v;
+    if (auto v = sep->number("touchdown_interval_s")) r.touchdown_interval_s = *v;
+    if (auto v = sep->string("touchdown")) {
+      if (*v == "spread")
+        r.touchdown = SeparationRule::Touchdown::kSpread;
+      else if (*v == "sequence")
+        r.touchdown = SeparationRule::Touchdown::kSequence;
+      else
+        diags.error("\"load.separation.touchdown\" must be \"spread\" (each canopy lands on a spot of its own) or "
+                    "\"sequence\" (on the same spot, touchdown_interval_s apart), not \"" + *v + "\"");
+    }
+    sep->rejectUnknownKeys();
+    auto within = [&](const char* key, double v, double lo, double hi, const char* unit) {
+      if (!(v >= lo && v <= hi))
+        diags.error(fmt::format("\"load.separation.{}\" is {}; give {} to {} {}", key, v, lo, hi, unit));
+    };
+    within("horizontal_m", r.horizontal_m, 5, 1000, "m");
+    within("vertical_m", r.vertical_m, 3, 500, "m");
+    within("touchdown_spacing_m", r.touchdown_spacing_m, 0, 500, "m");
+    within("touchdown_interval_s", r.touchdown_interval_s, 0, 600, "s");
+  }
+  if (auto classes = o.object("canopy_classes")) {
+    for (const auto& [key, value] : classes->asJson().items()) {
+      if (auto c = classes->object(key)) {
+        CanopyParams params = site.canopy;
+        params.name = key;
+        readCanopy(*c, params, diags);
+        site.canopy_classes.emplace_back(key, params);
+      }
+    }
+  }
+  o.rejectUnknownKeys();
 }
 
 }  // namespace
@@ -242,6 +286,7 @@ void readSections(JsonObject& root, Site& site, DiagnosticList& diags) {
   if (auto w = root.object("workspace")) readWorkspace(*w, site.workspace, diags);
   if (auto f = root.object("final_approach")) readFinalApproach(*f, site.final_approach, site.landing_rules, diags);
   if (auto p = root.object("pattern")) readPattern(*p, site, diags);
+  if (auto l = root.object("load")) readLoad(*l, site, diags);
   if (auto p = root.object("planner")) site.planner_section = p->asJson();  // the planner reads it
   readBriefingKeys(root, site, diags);
   root.rejectUnknownKeys();

@@ -6,6 +6,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "canopy/canopy_model.h"
 #include "canopy/flight.h"
@@ -16,6 +18,7 @@
 #include "core/units.h"
 #include "site/geo_frame.h"
 #include "site/site_map.h"
+#include "site/traffic.h"
 
 namespace dzbrief {
 
@@ -77,6 +80,11 @@ struct Site {
   /// A surface wind of unknown direction (METAR VRB) up to this speed is
   /// planned as calm; above it there is no plan.
   double max_variable_wind_ms = knotsToMs(6.0);
+  /// How far apart the canopies of a load keep (the "load" section).
+  SeparationRule separation;
+  /// Canopy classes a load file may name ("student", "sport", ...), in the
+  /// site file's order; a class's figures default to the site's canopy.
+  std::vector<std::pair<std::string, CanopyParams>> canopy_classes;
 
   /// The opening state for a wind (the upwind rule needs it).
   FlightState openingState(const WindProfile& wind) const;
