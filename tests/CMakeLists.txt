@@ -6,7 +6,7 @@ include(GoogleTest)
 set(test_modules
   canopy:canopy units:planner volumes:site site:site map_formats:site weather:weather forecast:cli realday:output
   flysight:flysight planner:planner verify:output golden:planner render:render cli:cli command_line:cli studies:studies corpus:cli
-  property:planner pattern:output pilot:pilot robust:robust)
+  property:planner pattern:output pilot:pilot robust:robust load:studies)
 foreach(entry IN LISTS test_modules)
   string(REPLACE ":" ";" pair "${entry}")
   list(GET pair 0 module)

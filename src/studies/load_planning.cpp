@@ -79,11 +79,16 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
       // no one else in the sky (if not, separation is not the reason), then
       // the smallest exit delay that gives a separated plan.
       PlanRequest alone = requestFor(base, jp.jumper, nullptr);
-      if (!planAndCheck(alone, options.attempts).outcome.verified()) {
+      const FlightState& o = jp.jumper.opening;
+      if (const TrafficTrack* k = traffic->conflict(jp.jumper.opening_clock_s, o.north, o.east, o.h, 0.0)) {
+        jp.advice = fmt::format("opens within the separation of {}, who is in the air there at that moment. ", k->name);
+      } else if (!planAndCheck(alone, options.attempts).outcome.verified()) {
         jp.advice = "no plan even alone in the sky: " + jp.plan.outcome.reason;
       } else {
         jp.advice = fmt::format("no separated plan behind the {} canopies planned before; alone they would have one. ",
                                 planned.size());
+      }
+      if (jp.advice.rfind("no plan even alone", 0) != 0) {
         bool found = false;
         for (double delay : options.advice_delays_s) {
           LoadSpec later = load;
