@@ -78,7 +78,7 @@ dzbrief_module(render DIR ${PROJECT_SOURCE_DIR}/render
 dzbrief_module(studies DIR ${CMAKE_CURRENT_SOURCE_DIR}/studies
   SOURCES studies/checked_plan.cpp studies/briefing.cpp studies/runtime_study.cpp studies/flight_comparison.cpp
           studies/map_scaling.cpp studies/plan_quality.cpp studies/robust_study.cpp
-          studies/load_planning.cpp studies/load_files.cpp
+          studies/load_planning.cpp studies/load_files.cpp studies/load_study.cpp
   DEPENDS load render output robust flysight pilot pattern planner verify weather site core)
 
 dzbrief_module(cli DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli

@@ -340,3 +340,25 @@ TEST(CliLoad, ABadLoadIsRefusedAndNothingIsWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliLoad, BenchLoadWritesARowPerSizeAndCondition) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("bench --load --site " + sourcePath("sites/elsinore.json") + " --load-file " +
+                               sourcePath("loads/six-way.json") +
+                               " --sizes 2,3 --directions 270 --speeds 10 --iterations 1000 --out " + out.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = readAll(out.file("load.csv"));
+  EXPECT_EQ(csv.rfind("size,condition,verified,jumpers_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio", 0), 0u)
+      << csv;
+  EXPECT_NE(csv.find("\n2,wind-270-10kt,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n3,wind-270-10kt,"), std::string::npos) << csv;
+  EXPECT_NE(r.out.find("peak MiB"), std::string::npos) << r.out;
+  CommandResult bad = runDzbrief("bench --load --site " + sourcePath("sites/elsinore.json") + " --load-file " +
+                                 sourcePath("loads/six-way.json") + " --sizes 7 --out " + out.path() + "/x");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--sizes"), std::string::npos) << bad.err;
+}
+
+}  // namespace

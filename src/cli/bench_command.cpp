@@ -7,6 +7,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "cli/request_flags.h"
@@ -19,6 +20,8 @@
 #include "studies/map_scaling.h"
 #include "studies/plan_quality.h"
 #include "studies/robust_study.h"
+#include "studies/load_study.h"
+#include "load/load_file.h"
 #include "studies/runtime_study.h"
 
 namespace dzbrief {
@@ -198,17 +201,18 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   return kExitOk;
 }
 
-int runRobustBench(const std::string& site_path, const Args& args) {
-  auto site = loadSiteForCommand(site_path);
-  RobustStudy study;
-  if (auto v = args.get("spec")) study.spec = namingFlag("--spec", [&] { return parseRobustSpec(*v); });
-  if (study.spec.empty()) throw InputError("--spec: give a box to plan for, e.g. 4kt,20deg");
-  study.jobs = std::max(1u, std::thread::hardware_concurrency());
-  PlanRequest base = PlanRequest::forSite(*site);
+/// The site's request, with --iterations as the budget when given.
+PlanRequest benchRequest(const Site& site, const Args& args) {
+  PlanRequest base = PlanRequest::forSite(site);
   if (auto v = args.count("iterations")) {
     if (*v == 0) throw InputError("--iterations: must be at least 1");
     base.settings.iterations = *v;
   }
+  return base;
+}
+
+/// The brief grid of --directions by --speeds (default 0-315 by 45 at 5 and 10 kt).
+std::vector<BriefingCondition> gridFromFlags(const Args& args) {
   std::vector<double> speeds_ms;
   for (double kt : numberListFlag(args, "speeds", {5, 10})) {
     if (!(kt >= 0 && kt < 40)) throw InputError(fmt::format("--speeds: {:g} kt is not a wind speed from 0 to 40 kt", kt));
@@ -217,8 +221,67 @@ int runRobustBench(const std::string& site_path, const Args& args) {
   const std::vector<double> directions = numberListFlag(args, "directions", {0, 45, 90, 135, 180, 225, 270, 315});
   for (double d : directions)
     if (!(d >= 0 && d <= 360)) throw InputError(fmt::format("--directions: {:g} is not a compass direction", d));
+  return windGridConditions(directions, speeds_ms);
+}
+
+int runLoadBench(const std::string& site_path, const Args& args) {
+  auto site = loadSiteForCommand(site_path);
+  const LoadSpec load = loadLoadFile(args.get("load-file").value_or("loads/fifteen-students-first.json"), *site);
+  std::vector<size_t> sizes;
+  for (double n : numberListFlag(args, "sizes", {2, 6, 10, 15})) {
+    if (!(n >= 1 && n <= static_cast<double>(load.jumpers.size()) && n == std::floor(n)))
+      throw InputError(fmt::format("--sizes: {:g} is not a load size from 1 to the {} jumpers of {}", n,
+                                   load.jumpers.size(), load.file));
+    sizes.push_back(static_cast<size_t>(n));
+  }
+  const PlanRequest base = benchRequest(*site, args);
+  const std::vector<BriefingCondition> grid = gridFromFlags(args);
+  auto folder = outputFolderFlag(args, "bench-load");
+  const unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  progress(fmt::format("bench: loads of {} jumpers (the first of {}) on {}, {} conditions, {} at a time",
+                       fmt::join(sizes, ", "), load.file, site->name, grid.size(), jobs));
+  const LoadStudyResult r = runLoadStudy(base, load, sizes, grid, jobs);
+  std::printf("loads on %s: every jumper planned in landing order, kept apart; each plan through both verifiers, "
+              "every pair checked every 0.1 s\n",
+              site->name.c_str());
+  std::printf("%5s %11s %9s %9s %12s %12s %14s %14s %10s\n", "size", "success", "median s", "max s", "median cost",
+              "extra cost", "min horiz m", "min dist m", "peak MiB");
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    std::vector<double> times, costs, extra;
+    size_t ok = 0, n = 0;
+    double min_h = std::numeric_limits<double>::infinity(), min_d = min_h;
+    for (const LoadStudyRow& row : r.rows) {
+      if (row.size != sizes[k]) continue;
+      ++n;
+      times.push_back(row.wall_s);
+      if (!row.verified) continue;
+      ++ok;
+      costs.push_back(row.total_cost);
+      if (row.alone_total_cost > 0) extra.push_back(row.total_cost / row.alone_total_cost);
+      min_h = std::min(min_h, row.min_horizontal_m);
+      min_d = std::min(min_d, row.min_distance_m);
+    }
+    std::printf("%5zu %5zu of %-3zu %9.1f %9.1f %12.3f %11.2fx %14s %14s %10.0f\n", sizes[k], ok, n, quantile(times, 0.5),
+                quantile(times, 1.0), quantile(costs, 0.5), quantile(extra, 0.5),
+                std::isfinite(min_h) ? fmt::format("{:.1f}", min_h).c_str() : "-",
+                std::isfinite(min_d) ? fmt::format("{:.1f}", min_d).c_str() : "-", r.peak_rss_mib[k]);
+  }
+  std::printf("(extra cost: the load's total bank effort over the same jumpers each planned alone, median over the "
+              "conditions that verified; min horiz: the smallest distance over the ground between two canopies less "
+              "than the vertical separation apart in height)\n");
+  folder->commit({{"load.csv", r.csv}});
+  return kExitOk;
+}
+
+int runRobustBench(const std::string& site_path, const Args& args) {
+  auto site = loadSiteForCommand(site_path);
+  RobustStudy study;
+  if (auto v = args.get("spec")) study.spec = namingFlag("--spec", [&] { return parseRobustSpec(*v); });
+  if (study.spec.empty()) throw InputError("--spec: give a box to plan for, e.g. 4kt,20deg");
+  study.jobs = std::max(1u, std::thread::hardware_concurrency());
+  const PlanRequest base = benchRequest(*site, args);
+  const std::vector<BriefingCondition> grid = gridFromFlags(args);
   auto folder = outputFolderFlag(args, "bench-robust");
-  const std::vector<BriefingCondition> grid = windGridConditions(directions, speeds_ms);
   progress(fmt::format("bench: robustness on {}, {} conditions, {} at a time; robust plans for {}", site->name,
                        grid.size(), study.jobs, study.spec.words()));
   const RobustStudyResult r = runRobustStudy(base, grid, study);
@@ -276,6 +339,7 @@ int runBench(const Args& args) {
   if (args.has("maps")) return runMapScalingBench(site_path, args);
   if (args.has("quality")) return runQualityBench(site_path, args);
   if (args.has("robust")) return runRobustBench(site_path, args);
+  if (args.has("load")) return runLoadBench(site_path, args);
   auto site = loadSiteForCommand(site_path);
   RuntimeStudy study;
   study.methods = methodsFlag(args);
@@ -348,10 +412,19 @@ Subcommand declareBenchCommand(CLI::App& root) {
                 "it passes a denser grid of winds than it was planned with -> DIR/robust.csv")
       ->group("Robust");
   addValueFlag(*app, "spec", "SPEC", "With --robust: the box to plan for (default 4kt,20deg)", "Robust");
-  addValueFlag(*app, "iterations", "N", "With --robust: planning budget in SST iterations (default: the site's time)",
+  addValueFlag(*app, "iterations", "N", "With --robust or --load: planning budget in SST iterations (default: the site's time)",
                "Robust");
-  addValueFlag(*app, "directions", "D1,D2,...", "With --robust: wind directions (default 0,45,...,315)", "Robust");
-  addValueFlag(*app, "speeds", "KT1,KT2,...", "With --robust: wind speeds in knots (default 5,10)", "Robust");
+  addValueFlag(*app, "directions", "D1,D2,...", "With --robust or --load: wind directions (default 0,45,...,315)",
+               "Robust");
+  addValueFlag(*app, "speeds", "KT1,KT2,...", "With --robust or --load: wind speeds in knots (default 5,10)", "Robust");
+  app->add_flag("--load",
+                "Instead: whole loads on the site's brief grid. For loads of --sizes jumpers (the\n"
+                "first of --load-file), per condition: whether every jumper verifies and every pair\n"
+                "keeps apart, the time, the total bank effort against each planned alone, the\n"
+                "closest approach and the peak memory -> DIR/load.csv")
+      ->group("Load");
+  addValueFlag(*app, "load-file", "FILE", "With --load: the load (default loads/fifteen-students-first.json)", "Load");
+  addValueFlag(*app, "sizes", "N1,N2,...", "With --load: load sizes (default 2,6,10,15)", "Load");
   return {app, runBench};
 }
 
