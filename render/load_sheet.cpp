@@ -18,6 +18,7 @@ namespace {
 constexpr double kMapX = 20, kMapY = 104, kMapW = 1090, kMapH = 1036;
 constexpr double kPanelX = 1130, kPanelW = kSheetWidth - kPanelX - 20;
 constexpr double kMarkEveryS = 30.0;
+constexpr double kInsetPx = 340;  // the landing-area inset, in the map's lower right
 
 MapFrame loadFrame(const Site& site, const LoadSheetData& d) {
   double ext[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
@@ -42,7 +43,12 @@ MapFrame loadFrame(const Site& site, const LoadSheetData& d) {
     lo_hi[0] -= grow;
     lo_hi[1] += grow;
   }
-  return MapFrame::fit(kMapX, kMapY, kMapW, kMapH, ext[0], ext[1], ext[2], ext[3]);
+  // The tracks fit left of the landing-area inset, then the frame widens
+  // back to the whole map about the same scale.
+  MapFrame f = MapFrame::fit(kMapX, kMapY, kMapW - kInsetPx - 20, kMapH, ext[0], ext[1], ext[2], ext[3]);
+  f.centre_east += (kInsetPx + 20) / 2 / f.px_per_m;
+  f.w = kMapW;
+  return f;
 }
 
 void drawTracks(cairo_t* cr, const LoadSheetData& d, const MapFrame& f, LabelPlacer& placer) {
@@ -127,6 +133,67 @@ void drawClosest(cairo_t* cr, const LoadSheetData& d, const MapFrame& f) {
   drawTextLine(cr, x + 45, y - 55, "closest approach", 14, true, w - 10);
 }
 
+// The landing area close up, where the touchdowns crowd: each track's last
+// 40 s and its touchdown disc, in the corner of the map.
+void drawLandingInset(cairo_t* cr, const Site& site, const LoadSheetData& d, double x, double y, double size) {
+  constexpr double kLastS = 40.0;
+  double ext[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  auto include = [&](double n, double e) {
+    ext[0] = std::min(ext[0], n);
+    ext[1] = std::max(ext[1], n);
+    ext[2] = std::min(ext[2], e);
+    ext[3] = std::max(ext[3], e);
+  };
+  for (const SiteFeature& f : site.map.features)
+    if (f.kind == FeatureKind::kLandingArea && f.priority <= 1 && !f.off_field) {
+      const CGAL::Bbox_2& b = f.drawn.bbox();
+      include(b.ymin(), b.xmin());
+      include(b.ymax(), b.xmax());
+    }
+  for (const LoadSheetJumper& j : d.jumpers)
+    if (!j.samples.empty()) include(j.samples.back().state.north, j.samples.back().state.east);
+  if (!std::isfinite(ext[0])) return;
+  drawOverlayBox(cr, x, y, size, size);
+  const MapFrame f = MapFrame::fit(x + 6, y + 26, size - 12, size - 32, ext[0] - 25, ext[1] + 25, ext[2] - 25, ext[3] + 25);
+  cairo_save(cr);
+  cairo_rectangle(cr, x + 6, y + 26, size - 12, size - 32);
+  cairo_clip(cr);
+  drawSiteLayer(cr, f, site, false);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (size_t i = 0; i < d.jumpers.size(); ++i) {
+    const auto& s = d.jumpers[i].samples;
+    if (s.empty()) continue;
+    cairo_new_path(cr);
+    setColour(cr, loadTrackColour(i));
+    cairo_set_line_width(cr, 3);
+    bool started = false;
+    for (const FlightSample& p : s) {
+      if (p.t < s.back().t - kLastS) continue;
+      if (!started) cairo_move_to(cr, f.px(p.state.east), f.py(p.state.north));
+      else cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
+      started = true;
+    }
+    cairo_stroke(cr);
+  }
+  for (size_t i = 0; i < d.jumpers.size(); ++i) {
+    const LoadSheetJumper& j = d.jumpers[i];
+    if (j.samples.empty() || j.landing_order == 0) continue;
+    const double px = f.px(j.samples.back().state.east), py = f.py(j.samples.back().state.north);
+    cairo_new_path(cr);
+    cairo_arc(cr, px, py, 9, 0, 2 * kPi);
+    setColour(cr, loadTrackColour(i));
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+    drawText(cr, px, py - 7, std::to_string(j.landing_order), 11, true, Align::kCentre);
+  }
+  cairo_restore(cr);
+  setColour(cr, {0.1, 0.1, 0.1});
+  drawTextLine(cr, x + 8, y + 5, fmt::format("Landing area: the last {:.0f} s of each track", kLastS), 13, true, size - 16);
+}
+
 double drawJumperTable(cairo_t* cr, const LoadSheetData& d, double x, double y, double w) {
   setColour(cr, {0.1, 0.1, 0.1});
   y += drawText(cr, x, y, "Jumpers, in exit order", 20, true) + 6;
@@ -197,12 +264,14 @@ void drawLoadSheet(cairo_t* cr, const Site& site, const LoadSheetData& d) {
   avoidFeatureEdges(placer, f, site);
   placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});
   placer.occupy({f.x + 20, f.y + f.h - 72, f.w / 5 + 30, 60});
+  placer.occupy({f.x + f.w - kInsetPx - 14, f.y + f.h - kInsetPx - 14, kInsetPx, kInsetPx});
   drawTracks(cr, d, f, placer);
   drawClosest(cr, d, f);
   drawFeatureLabels(cr, f, site, placer);
   cairo_restore(cr);
   drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, f.y + f.h - 44);
+  drawLandingInset(cr, site, d, f.x + f.w - kInsetPx - 14, f.y + f.h - kInsetPx - 14, kInsetPx);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   cairo_set_line_width(cr, 1);
   cairo_rectangle(cr, f.x, f.y, f.w, f.h);
@@ -216,14 +285,14 @@ void drawLoadSheet(cairo_t* cr, const Site& site, const LoadSheetData& d) {
   const SeparationRule& r = d.rule;
   y += drawText(cr, kPanelX, y,
                 fmt::format("Separation: at least {:.0f} m ({:.0f} ft) apart over the ground, or {:.0f} m ({:.0f} ft) "
-                            "in height, at every moment; touchdowns {} ({:.0f} m, {:.0f} ft, apart{}).",
+                            "in height, at every moment; touchdowns {}, at least {:.0f} m ({:.0f} ft) apart{}.",
                             r.horizontal_m, metresToFeet(r.horizontal_m), r.vertical_m, metresToFeet(r.vertical_m),
                             r.touchdown == SeparationRule::Touchdown::kSpread ? "spread over the landing area"
                                                                               : "sequenced on the spot",
                             r.touchdown_spacing_m, metresToFeet(r.touchdown_spacing_m),
                             r.touchdown == SeparationRule::Touchdown::kSpread
                                 ? ""
-                                : fmt::format(", or {:.0f} s", r.touchdown_interval_s)),
+                                : fmt::format(" or {:.0f} s apart", r.touchdown_interval_s)),
                 15, false, Align::kLeft, kPanelW) +
        8;
   if (d.has_closest) {

@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "core/diagnostics.h"
+#include "core/units.h"
+
 namespace dzbrief {
 
 namespace {
@@ -27,6 +30,24 @@ PlanRequest requestFor(const PlanRequest& base, const LoadJumper& j, std::shared
   r.traffic = std::move(traffic);
   r.settings.robust = {};
   return r;
+}
+
+// planAndCheck for one jumper. An opening the site's rules refuse (inside a
+// no-fly volume, outside the workspace: the jump run put it there in this
+// wind) is that jumper's problem, not the load's: no plan, with the reason.
+CheckedPlan planJumper(PlanRequest& request, unsigned attempts) {
+  try {
+    return planAndCheck(request, attempts);
+  } catch (const InputError& e) {
+    CheckedPlan c;
+    c.outcome.status = PlanStatus::kRuledOut;
+    const FlightState& o = request.start;
+    c.outcome.reason = fmt::format("the opening ({:.0f} m N, {:.0f} m E of the site origin, {:.0f} ft) cannot be "
+                                   "planned from: {} Move the jump run (the load file's jump_run) or give this jumper "
+                                   "an \"opening\"",
+                                   o.north, o.east, metresToFeet(o.h), e.what());
+    return c;
+  }
 }
 
 // The expected touchdown time: the opening plus a wings-level descent.
@@ -70,7 +91,7 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     jp.planned_as = step;
     auto traffic = std::make_shared<const Traffic>(out.rule, planned);
     jp.request = requestFor(base, jp.jumper, traffic);
-    jp.plan = planAndCheck(jp.request, options.attempts);
+    jp.plan = planJumper(jp.request, options.attempts);
     if (jp.plan.outcome.verified()) {
       planned.push_back(trafficOf(jp));
       jp.touchdown_clock_s = jp.jumper.opening_clock_s + jp.plan.outcome.plan.flight_time_s;
@@ -82,7 +103,7 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
       const FlightState& o = jp.jumper.opening;
       if (const TrafficTrack* k = traffic->conflict(jp.jumper.opening_clock_s, o.north, o.east, o.h, 0.0)) {
         jp.advice = fmt::format("opens within the separation of {}, who is in the air there at that moment. ", k->name);
-      } else if (!planAndCheck(alone, options.attempts).outcome.verified()) {
+      } else if (!planJumper(alone, options.attempts).outcome.verified()) {
         jp.advice = "no plan even alone in the sky: " + jp.plan.outcome.reason;
       } else {
         jp.advice = fmt::format("no separated plan behind the {} canopies planned before; alone they would have one. ",
@@ -99,7 +120,7 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
           LoadJumper shifted = moved;
           shifted.opening_clock_s = jp.jumper.opening_clock_s + delay;
           PlanRequest r = requestFor(base, shifted, traffic);
-          if (planAndCheck(r, options.attempts).outcome.verified()) {
+          if (planJumper(r, options.attempts).outcome.verified()) {
             jp.advice += fmt::format("With {:.0f} s more exit spacing before {} (and everyone after), dzbrief finds "
                                      "one: plan the load again with that spacing.",
                                      delay, jp.jumper.name);
@@ -129,7 +150,7 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     std::vector<LoadTrackRows> alone_rows;
     for (LoadJumperPlan& jp : out.jumpers) {
       PlanRequest alone = requestFor(base, jp.jumper, nullptr);
-      const CheckedPlan c = planAndCheck(alone, options.attempts);
+      const CheckedPlan c = planJumper(alone, options.attempts);
       if (!c.outcome.verified()) continue;
       jp.alone_cost = c.outcome.plan.cost;
       alone_rows.push_back({jp.jumper.name, jp.jumper.opening_clock_s, trackRowsOf(c.outcome.plan)});
