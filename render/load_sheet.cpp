@@ -20,32 +20,50 @@ constexpr double kPanelX = 1130, kPanelW = kSheetWidth - kPanelX - 20;
 constexpr double kMarkEveryS = 30.0;
 constexpr double kInsetPx = 340;  // the landing-area inset, in the map's lower right
 
+// A touchdown: a disc in the track's colour with its landing order in white.
+void drawTouchdownDisc(cairo_t* cr, double x, double y, double radius, Rgb colour, size_t order) {
+  cairo_new_path(cr);  // text drawing leaves a current point: no line to the arc
+  cairo_arc(cr, x, y, radius, 0, 2 * kPi);
+  setColour(cr, colour);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_set_line_width(cr, radius / 6);
+  cairo_stroke(cr);
+  drawText(cr, x, y - radius * 0.75, std::to_string(order), radius * 1.2, true, Align::kCentre);
+}
+
+// A north/east box grown point by point: {north_min, north_max, east_min, east_max}.
+struct Extent {
+  double v[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                 std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  void include(double north, double east) {
+    v[0] = std::min(v[0], north);
+    v[1] = std::max(v[1], north);
+    v[2] = std::min(v[2], east);
+    v[3] = std::max(v[3], east);
+  }
+  bool empty() const { return !std::isfinite(v[0]); }
+};
+
 MapFrame loadFrame(const Site& site, const LoadSheetData& d) {
-  double ext[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  auto include = [&](double n, double e) {
-    ext[0] = std::min(ext[0], n);
-    ext[1] = std::max(ext[1], n);
-    ext[2] = std::min(ext[2], e);
-    ext[3] = std::max(ext[3], e);
-  };
+  Extent ext;
   for (const LoadSheetJumper& j : d.jumpers)
-    for (const FlightSample& s : j.samples) include(s.state.north, s.state.east);
+    for (const FlightSample& s : j.samples) ext.include(s.state.north, s.state.east);
   for (const SiteFeature& f : site.map.features)
     if (f.kind == FeatureKind::kLandingArea) {
       const CGAL::Bbox_2& b = f.drawn.bbox();
-      include(b.ymin(), b.xmin());
-      include(b.ymax(), b.xmax());
+      ext.include(b.ymin(), b.xmin());
+      ext.include(b.ymax(), b.xmax());
     }
-  if (!std::isfinite(ext[0])) siteExtent(site, ext);
-  for (double* lo_hi : {ext, ext + 2}) {
+  if (ext.empty()) siteExtent(site, ext.v);
+  for (double* lo_hi : {ext.v, ext.v + 2}) {
     const double grow = std::max(0.0, 600.0 - (lo_hi[1] - lo_hi[0])) / 2 + 0.05 * (lo_hi[1] - lo_hi[0]);
     lo_hi[0] -= grow;
     lo_hi[1] += grow;
   }
   // The tracks fit left of the landing-area inset, then the frame widens
   // back to the whole map about the same scale.
-  MapFrame f = MapFrame::fit(kMapX, kMapY, kMapW - kInsetPx - 20, kMapH, ext[0], ext[1], ext[2], ext[3]);
+  MapFrame f = MapFrame::fit(kMapX, kMapY, kMapW - kInsetPx - 20, kMapH, ext.v[0], ext.v[1], ext.v[2], ext.v[3]);
   f.centre_east += (kInsetPx + 20) / 2 / f.px_per_m;
   f.w = kMapW;
   return f;
@@ -104,15 +122,8 @@ void drawTracks(cairo_t* cr, const LoadSheetData& d, const MapFrame& f, LabelPla
   for (size_t i = 0; i < d.jumpers.size(); ++i) {
     const LoadSheetJumper& j = d.jumpers[i];
     if (j.samples.empty() || j.landing_order == 0) continue;
-    const double x = f.px(j.samples.back().state.east), y = f.py(j.samples.back().state.north);
-    cairo_new_path(cr);
-    cairo_arc(cr, x, y, 11, 0, 2 * kPi);
-    setColour(cr, loadTrackColour(i));
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_set_line_width(cr, 2);
-    cairo_stroke(cr);
-    drawText(cr, x, y - 8, std::to_string(j.landing_order), 13, true, Align::kCentre);
+    drawTouchdownDisc(cr, f.px(j.samples.back().state.east), f.py(j.samples.back().state.north), 11,
+                      loadTrackColour(i), j.landing_order);
   }
 }
 
@@ -137,25 +148,19 @@ void drawClosest(cairo_t* cr, const LoadSheetData& d, const MapFrame& f) {
 // 40 s and its touchdown disc, in the corner of the map.
 void drawLandingInset(cairo_t* cr, const Site& site, const LoadSheetData& d, double x, double y, double size) {
   constexpr double kLastS = 40.0;
-  double ext[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  auto include = [&](double n, double e) {
-    ext[0] = std::min(ext[0], n);
-    ext[1] = std::max(ext[1], n);
-    ext[2] = std::min(ext[2], e);
-    ext[3] = std::max(ext[3], e);
-  };
+  Extent ext;
   for (const SiteFeature& f : site.map.features)
     if (f.kind == FeatureKind::kLandingArea && f.priority <= 1 && !f.off_field) {
       const CGAL::Bbox_2& b = f.drawn.bbox();
-      include(b.ymin(), b.xmin());
-      include(b.ymax(), b.xmax());
+      ext.include(b.ymin(), b.xmin());
+      ext.include(b.ymax(), b.xmax());
     }
   for (const LoadSheetJumper& j : d.jumpers)
-    if (!j.samples.empty()) include(j.samples.back().state.north, j.samples.back().state.east);
-  if (!std::isfinite(ext[0])) return;
+    if (!j.samples.empty()) ext.include(j.samples.back().state.north, j.samples.back().state.east);
+  if (ext.empty()) return;
   drawOverlayBox(cr, x, y, size, size);
-  const MapFrame f = MapFrame::fit(x + 6, y + 26, size - 12, size - 32, ext[0] - 25, ext[1] + 25, ext[2] - 25, ext[3] + 25);
+  const MapFrame f = MapFrame::fit(x + 6, y + 26, size - 12, size - 32, ext.v[0] - 25, ext.v[1] + 25,
+                                    ext.v[2] - 25, ext.v[3] + 25);
   cairo_save(cr);
   cairo_rectangle(cr, x + 6, y + 26, size - 12, size - 32);
   cairo_clip(cr);
@@ -179,15 +184,8 @@ void drawLandingInset(cairo_t* cr, const Site& site, const LoadSheetData& d, dou
   for (size_t i = 0; i < d.jumpers.size(); ++i) {
     const LoadSheetJumper& j = d.jumpers[i];
     if (j.samples.empty() || j.landing_order == 0) continue;
-    const double px = f.px(j.samples.back().state.east), py = f.py(j.samples.back().state.north);
-    cairo_new_path(cr);
-    cairo_arc(cr, px, py, 9, 0, 2 * kPi);
-    setColour(cr, loadTrackColour(i));
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_set_line_width(cr, 1.5);
-    cairo_stroke(cr);
-    drawText(cr, px, py - 7, std::to_string(j.landing_order), 11, true, Align::kCentre);
+    drawTouchdownDisc(cr, f.px(j.samples.back().state.east), f.py(j.samples.back().state.north), 9,
+                      loadTrackColour(i), j.landing_order);
   }
   cairo_restore(cr);
   setColour(cr, {0.1, 0.1, 0.1});

@@ -191,6 +191,24 @@ TEST(LoadFile, FolderNamesKeepLettersAndDropWhatAFolderCannotHold) {
   EXPECT_EQ(jumperFolderName(0, "..."), "01-jumper");
 }
 
+// "First" and "Second" on sport canopies, opening at the site's opening point `spacing_s` apart.
+LoadSpec twoAtTheSiteOpening(const Site& site, double spacing_s) {
+  LoadSpec load;
+  load.name = "Two in a row";
+  const FlightState open = site.openingState(site.wind);
+  for (int i = 0; i < 2; ++i) {
+    LoadJumperSpec j;
+    j.name = i == 0 ? "First" : "Second";
+    j.canopy_class = "sport";
+    j.opening_height_m = open.h;
+    j.opening = LocalPoint{open.north, open.east};
+    j.opening_heading_rad = open.heading;
+    j.exit_s = spacing_s * i;
+    load.jumpers.push_back(j);
+  }
+  return load;
+}
+
 // Two jumpers who would collide if each were planned alone: the same canopy
 // opening at the same point 8 s apart (about 100 m: separated at the
 // opening) fly the same plan, so the second touches down on the first one's
@@ -201,19 +219,7 @@ TEST(LoadPlanner, SeparatesTwoJumpersWhoWouldCollideIfPlannedAlone) {
   PlanRequest base = PlanRequest::forSite(*site);
   base.settings.iterations = 3000;
   base.settings.threads = 1;
-  LoadSpec load;
-  load.name = "Two in a row";
-  const FlightState open = site->openingState(site->wind);
-  for (int i = 0; i < 2; ++i) {
-    LoadJumperSpec j;
-    j.name = i == 0 ? "First" : "Second";
-    j.canopy_class = "sport";
-    j.opening_height_m = open.h;
-    j.opening = LocalPoint{open.north, open.east};
-    j.opening_heading_rad = open.heading;
-    j.exit_s = 8.0 * i;
-    load.jumpers.push_back(j);
-  }
+  const LoadSpec load = twoAtTheSiteOpening(*site, 8.0);
   LoadOptions options;
   options.compare_alone = true;
   const LoadPlan plan = planLoad(base, load, options);
@@ -242,19 +248,7 @@ TEST(LoadPlanner, AJumperWhoOpensTooCloseIsToldTheExitDelayThatWorks) {
   PlanRequest base = PlanRequest::forSite(*site);
   base.settings.iterations = 1500;
   base.settings.threads = 1;
-  LoadSpec load;
-  load.name = "Too close";
-  const FlightState open = site->openingState(site->wind);
-  for (int i = 0; i < 2; ++i) {
-    LoadJumperSpec j;
-    j.name = i == 0 ? "First" : "Second";
-    j.canopy_class = "sport";
-    j.opening_height_m = open.h;
-    j.opening = LocalPoint{open.north, open.east};
-    j.opening_heading_rad = open.heading;
-    j.exit_s = 4.0 * i;
-    load.jumpers.push_back(j);
-  }
+  const LoadSpec load = twoAtTheSiteOpening(*site, 4.0);
   LoadOptions options;
   options.advice_delays_s = {2, 4, 8};
   const LoadPlan plan = planLoad(base, load, options);
