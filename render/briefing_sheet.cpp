@@ -458,7 +458,7 @@ void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
     drawTextLine(cr, 20, 78, source, 14, false, kSheetWidth - 40);
   }
   drawText(cr, kSheetWidth - 20, 22, o.verified() ? "VERIFIED" : "NO SAFE PLAN", 26, true, Align::kRight);
-  if (!ctx.load_line.empty()) drawTextLine(cr, kSheetWidth - 20 - 560, 56, ctx.load_line, 16, true, 560, Align::kRight);
+  if (!ctx.load_line.empty()) drawTextLine(cr, kSheetWidth - 20 - 800, 56, ctx.load_line, 16, true, 800, Align::kRight);
 }
 
 // The load's other canopies: thin grey tracks under this one's, each named
