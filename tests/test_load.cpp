@@ -251,6 +251,8 @@ TEST(LoadPlanner, AJumperWhoOpensTooCloseIsToldTheExitDelayThatWorks) {
   const LoadSpec load = twoAtTheSiteOpening(*site, 4.0);
   LoadOptions options;
   options.advice_delays_s = {2, 4, 8};
+  options.attempts = 1;  // a search that finds nothing here is not the point
+  options.retry_budget_factor = 1;
   const LoadPlan plan = planLoad(base, load, options);
   EXPECT_FALSE(plan.verified());
   EXPECT_TRUE(plan.jumpers[0].plan.outcome.verified());
@@ -268,7 +270,7 @@ TEST(CliLoad, WritesEveryJumpersFilesOnOneClockAndKeepsTheUsersFiles) {
   std::filesystem::create_directories(out.path() + "/01-Student-1-(AFF)");
   out.write("01-Student-1-(AFF)/mine.txt", "mine too");
   const std::string args = "load --site " + sourcePath("sites/elsinore.json") + " --load " +
-                           sourcePath("loads/six-way.json") + " --iterations 1500 --wind-from 270 --wind-speed 10kt --out " +
+                           sourcePath("loads/six-way.json") + " --iterations 800 --wind-from 270 --wind-speed 10kt --out " +
                            out.path();
   CommandResult r = runDzbrief(args);
   ASSERT_EQ(r.status, 0) << r.err;

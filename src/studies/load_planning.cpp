@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <numeric>
 
@@ -42,10 +43,11 @@ CheckedPlan planJumper(PlanRequest& request, unsigned attempts) {
     CheckedPlan c;
     c.outcome.status = PlanStatus::kRuledOut;
     const FlightState& o = request.start;
-    c.outcome.reason = fmt::format("the opening ({:.0f} m N, {:.0f} m E of the site origin, {:.0f} ft) cannot be "
-                                   "planned from: {} Move the jump run (the load file's jump_run) or give this jumper "
+    c.outcome.reason = fmt::format("the opening ({:.0f} m {}, {:.0f} m {} of the site origin, {:.0f} ft) cannot be "
+                                   "planned from: {}. Move the jump run (the load file's jump_run) or give this jumper "
                                    "an \"opening\"",
-                                   o.north, o.east, metresToFeet(o.h), e.what());
+                                   std::abs(o.north), o.north < 0 ? "S" : "N", std::abs(o.east), o.east < 0 ? "W" : "E",
+                                   metresToFeet(o.h), e.what());
     return c;
   }
 }
@@ -92,6 +94,19 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     auto traffic = std::make_shared<const Traffic>(out.rule, planned);
     jp.request = requestFor(base, jp.jumper, traffic);
     jp.plan = planJumper(jp.request, options.attempts);
+    // Late in a busy load the sky is crowded and the search needs longer:
+    // once more, with a larger budget, before the jumper is given up on.
+    if (jp.plan.outcome.status == PlanStatus::kNotFound && options.retry_budget_factor > 1.0) {
+      PlanRequest longer = jp.request;
+      longer.settings.seed = jp.request.settings.seed + options.attempts;
+      longer.settings.time_s *= options.retry_budget_factor;
+      longer.settings.iterations = static_cast<unsigned>(longer.settings.iterations * options.retry_budget_factor);
+      CheckedPlan second = planJumper(longer, 1);
+      if (second.outcome.verified() || second.checks_disagree) {
+        jp.request = std::move(longer);
+        jp.plan = std::move(second);
+      }
+    }
     if (jp.plan.outcome.verified()) {
       planned.push_back(trafficOf(jp));
       jp.touchdown_clock_s = jp.jumper.opening_clock_s + jp.plan.outcome.plan.flight_time_s;

@@ -42,6 +42,9 @@ struct LoadJumperPlan {
 
 struct LoadOptions {
   unsigned attempts = 4;  ///< seeds per jumper (see planAndCheck)
+  /// A jumper whose searches all found nothing is tried once more with this
+  /// many times the budget (time or iterations) and the next seed.
+  double retry_budget_factor = 4.0;
   /// Also plan each jumper alone: the cost of separation, and whether the
   /// alone plans would have kept apart.
   bool compare_alone = false;
