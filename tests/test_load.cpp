@@ -330,6 +330,11 @@ TEST(CliLoad, ABadLoadIsRefusedAndNothingIsWritten) {
   EXPECT_NE(r.err.find("Ann"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("wingsuit"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(d.path() + "/out"));
+  CommandResult robust = runDzbrief("load --site " + sourcePath("sites/elsinore.json") + " --load " +
+                                    sourcePath("loads/six-way.json") + " --robust 4kt --out " + d.path() + "/out");
+  EXPECT_EQ(robust.status, 2) << robust.err;
+  EXPECT_NE(robust.err.find("--robust"), std::string::npos) << robust.err;
+  EXPECT_FALSE(std::filesystem::exists(d.path() + "/out"));
   CommandResult m = runDzbrief("load --site " + sourcePath("sites/elsinore.json") + " --out " + d.path() + "/out");
   EXPECT_EQ(m.status, 2) << m.err;
   EXPECT_NE(m.err.find("--load"), std::string::npos) << m.err;

@@ -47,6 +47,9 @@ int runLoad(const Args& args) {
   const std::string load_path = args.required("load");
   const std::string out = args.required("out");
   auto folder = outputFolderFlag(args, "load");
+  if (args.has("robust"))
+    throw InputError("--robust: a load is planned for the forecast alone (each jumper's wind envelope against the "
+                     "others is not built yet); leave --robust out, or plan one jumper with dzbrief plan --robust");
   dateFromFlags(args);
   auto site = loadSiteForCommand(site_path);
   const LoadSpec spec = loadLoadFile(load_path, *site);
