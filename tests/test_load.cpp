@@ -13,6 +13,7 @@
 #include "core/diagnostics.h"
 #include "core/units.h"
 #include "load/load_file.h"
+#include "planner/landing_planner.h"
 #include "site/site.h"
 #include "site/traffic.h"
 #include "studies/load_files.h"
@@ -209,6 +210,44 @@ LoadSpec twoAtTheSiteOpening(const Site& site, double spacing_s) {
   return load;
 }
 
+// In a 10 kt wind from 180 the jump run heads south, and the first
+// students open over Elsinore Raceway (never flown over). The advice is the
+// smallest move of the jump run that puts every opening where a plan can
+// start, in the load file's terms; its openings all pass that check.
+TEST(LoadPlanner, AnOpeningOverANoFlyAreaIsToldTheJumpRunThatClearsEveryOpening) {
+  const auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  const LoadSpec load = loadLoadFile(sourcePath("loads/fifteen-students-first.json"), *site);
+  const WindProfile south(WindVector::fromDirection(degToRad(180), knotsToMs(10)));
+  const std::vector<LoadJumper> as_given = loadJumpers(load, *site, south);
+  EXPECT_NE(openingProblem(*site, as_given[0].opening).find("Elsinore Raceway"), std::string::npos);
+
+  const std::optional<JumpRunMove> move = clearJumpRun(load, *site, south);
+  ASSERT_TRUE(move.has_value());
+  EXPECT_NE(move->change.find("\"offset_m\""), std::string::npos) << move->change;
+  for (const LoadJumper& j : loadJumpers(move->moved, *site, south))
+    EXPECT_EQ(openingProblem(*site, j.opening), "") << j.name;
+  // The smallest move: none of half its size clears them all.
+  LoadSpec half = load;
+  half.jump_run_offset_m += (move->moved.jump_run_offset_m - load.jump_run_offset_m) / 2;
+  bool all_clear = true;
+  for (const LoadJumper& j : loadJumpers(half, *site, south)) all_clear &= openingProblem(*site, j.opening).empty();
+  EXPECT_FALSE(all_clear);
+
+  // planLoad states it for a refused jumper, without planning them (here
+  // the load is the first student alone, whose opening a smaller move clears).
+  LoadSpec first = load;
+  first.jumpers.resize(1);
+  PlanRequest base = PlanRequest::forSite(*site);
+  base.settings.iterations = 200;
+  base.setWind(south);
+  const LoadPlan plan = planLoad(base, first, {});
+  EXPECT_EQ(plan.jumpers[0].plan.outcome.status, PlanStatus::kRuledOut);
+  EXPECT_NE(plan.jumpers[0].advice.find("Elsinore Raceway"), std::string::npos) << plan.jumpers[0].advice;
+  const std::optional<JumpRunMove> for_first = clearJumpRun(first, *site, south);
+  ASSERT_TRUE(for_first.has_value());
+  EXPECT_NE(plan.jumpers[0].advice.find(for_first->change), std::string::npos) << plan.jumpers[0].advice;
+}
+
 // Two jumpers who would collide if each were planned alone: the same canopy
 // opening at the same point 8 s apart (about 100 m: separated at the
 // opening) fly the same plan, so the second touches down on the first one's
@@ -351,7 +390,10 @@ TEST(CliLoad, BenchLoadWritesARowPerSizeAndCondition) {
                                " --sizes 2,3 --directions 270 --speeds 10 --iterations 1000 --out " + out.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = readAll(out.file("load.csv"));
-  EXPECT_EQ(csv.rfind("size,condition,verified,jumpers_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio", 0), 0u)
+  EXPECT_EQ(csv.rfind("size,condition,verified,jumpers_verified,openings_refused,reordered,wall_s,total_cost,"
+                      "alone_total_cost,extra_cost_ratio",
+                      0),
+            0u)
       << csv;
   EXPECT_NE(csv.find("\n2,wind-270-10kt,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n3,wind-270-10kt,"), std::string::npos) << csv;
@@ -363,3 +405,4 @@ TEST(CliLoad, BenchLoadWritesARowPerSizeAndCondition) {
 }
 
 }  // namespace
+

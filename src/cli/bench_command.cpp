@@ -244,16 +244,19 @@ int runLoadBench(const std::string& site_path, const Args& args) {
   std::printf("loads on %s: every jumper planned in landing order, kept apart; each plan through both verifiers, "
               "every pair checked every 0.1 s\n",
               site->name.c_str());
-  std::printf("%5s %11s %9s %9s %12s %12s %14s %14s %10s\n", "size", "success", "median s", "max s", "median cost",
-              "extra cost", "min horiz m", "min dist m", "peak MiB");
+  std::printf("%5s %11s %9s %13s %9s %9s %9s %12s %12s %14s %14s %10s\n", "size", "success", "refused", "moved run ok",
+              "reordered", "median s", "max s", "median cost", "extra cost", "min horiz m", "min dist m", "peak MiB");
   for (size_t k = 0; k < sizes.size(); ++k) {
     std::vector<double> times, costs, extra;
-    size_t ok = 0, n = 0;
+    size_t ok = 0, n = 0, refused = 0, moved_ok = 0, reordered = 0;
     double min_h = std::numeric_limits<double>::infinity(), min_d = min_h;
     for (const LoadStudyRow& row : r.rows) {
       if (row.size != sizes[k]) continue;
       ++n;
       times.push_back(row.wall_s);
+      refused += row.openings_refused > 0;
+      moved_ok += row.moved_jump_run_verified.value_or(false);
+      reordered += row.reordered;
       if (!row.verified) continue;
       ++ok;
       costs.push_back(row.total_cost);
@@ -261,14 +264,16 @@ int runLoadBench(const std::string& site_path, const Args& args) {
       min_h = std::min(min_h, row.min_horizontal_m);
       min_d = std::min(min_d, row.min_distance_m);
     }
-    std::printf("%5zu %5zu of %-3zu %9.1f %9.1f %12.3f %11.2fx %14s %14s %10.0f\n", sizes[k], ok, n, quantile(times, 0.5),
-                quantile(times, 1.0), quantile(costs, 0.5), quantile(extra, 0.5),
+    std::printf("%5zu %5zu of %-3zu %9zu %6zu of %-3zu %9zu %9.1f %9.1f %12.3f %11.2fx %14s %14s %10.0f\n", sizes[k], ok,
+                n, refused, moved_ok, refused, reordered, quantile(times, 0.5), quantile(times, 1.0), quantile(costs, 0.5), quantile(extra, 0.5),
                 std::isfinite(min_h) ? fmt::format("{:.1f}", min_h).c_str() : "-",
                 std::isfinite(min_d) ? fmt::format("{:.1f}", min_d).c_str() : "-", r.peak_rss_mib[k]);
   }
   std::printf("(extra cost: the load's total bank effort over the same jumpers each planned alone, median over the "
               "conditions that verified; min horiz: the smallest distance over the ground between two canopies less "
-              "than the vertical separation apart in height)\n");
+              "than the vertical separation apart in height; refused: conditions where the jump run put an opening where "
+              "the site's rules forbid flying; moved run ok: of those, how many verified when planned again with the "
+              "jump run the sheet advises; reordered: conditions where priority repair's order stood)\n");
   folder->commit({{"load.csv", r.csv}});
   return kExitOk;
 }
@@ -421,7 +426,8 @@ Subcommand declareBenchCommand(CLI::App& root) {
                 "Instead: whole loads on the site's brief grid. For loads of --sizes jumpers (the\n"
                 "first of --load-file), per condition: whether every jumper verifies and every pair\n"
                 "keeps apart, the time, the total bank effort against each planned alone, the\n"
-                "closest approach and the peak memory -> DIR/load.csv")
+                "closest approach and the peak memory; loads with an opening the site refuses are\n"
+                "planned again with the jump run the sheet advises -> DIR/load.csv")
       ->group("Load");
   addValueFlag(*app, "load-file", "FILE", "With --load: the load (default loads/fifteen-students-first.json)", "Load");
   addValueFlag(*app, "sizes", "N1,N2,...", "With --load: load sizes (default 2,6,10,15)", "Load");

@@ -19,7 +19,8 @@ namespace {
 const char* kDescription =
     "Plans every canopy of a load (loads/NAME.json; see loads/README.md) from its\n"
     "opening to a touchdown, in landing order, each one kept apart from those\n"
-    "planned before it by the site's separation rule (its \"load\" section), and\n"
+    "planned before it by the site's separation rule (its \"load\" section); a\n"
+    "jumper left without a plan is planned first in another order. It then\n"
     "checks every plan with both verifiers and every pair every 0.1 s. Writes,\n"
     "atomically:\n"
     "  DIR/load.png          every track on one sheet, marks every 30 s, landing order\n"
@@ -33,13 +34,14 @@ const char* kExits =
     "apart; 1 not (the sheet and summary.json say what to change); 2 bad input\n"
     "(nothing is written); 3 internal error; 4 the machine";
 
-void printProgress(size_t done, size_t total, const LoadJumperPlan& j) {
+void printProgress(size_t done, size_t total, const LoadJumperPlan& j, unsigned pass) {
   const PlanOutcome& o = j.plan.outcome;
-  progress(fmt::format("[{}/{}] {} (exit {}, opens at {:.0f} s, {:.0f} ft): {}", done, total, j.jumper.name,
+  progress(fmt::format("[{}{}/{}] {} (exit {}, opens at {:.0f} s, {:.0f} ft): {}",
+                       pass ? fmt::format("another order {}: ", pass) : "", done, total, j.jumper.name,
                        j.jumper.exit_index + 1, j.jumper.opening_clock_s, metresToFeet(j.jumper.opening.h),
                        o.verified() ? fmt::format("verified, cost {:.3f}, lands at {:.0f} s", o.plan.cost,
                                                   j.touchdown_clock_s)
-                                    : "NO SEPARATED PLAN: " + (j.advice.empty() ? o.reason : j.advice)));
+                                    : "no separated plan: " + o.reason));
 }
 
 int runLoad(const Args& args) {
@@ -68,6 +70,10 @@ int runLoad(const Args& args) {
       return kExitInternal;
     }
   folder->commit(loadFiles(plan, spec, wind, date));
+  for (const LoadJumperPlan& j : plan.jumpers)
+    if (!j.plan.outcome.verified())
+      std::fprintf(stderr, "dzbrief: %s: NO SEPARATED PLAN: %s\n", j.jumper.name.c_str(),
+                   (j.advice.empty() ? j.plan.outcome.reason : j.advice).c_str());
   for (const PairSeparation& p : plan.separation.pairs)
     if (!p.separated) std::fprintf(stderr, "dzbrief: lost separation: %s\n", p.failure.c_str());
   std::fprintf(stderr, "dzbrief: %s: %zu of %zu jumpers verified, %s, in %.1f s; files in %s\n", spec.name.c_str(),

@@ -104,19 +104,23 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
   return "";
 }
 
-/// Throws InputError for an opening no plan can start from.
-void checkOpening(const Site& site, const ConstraintSet& constraints, const FlightState& s) {
+}  // namespace
+
+std::string openingProblem(const Site& site, const FlightState& s) {
+  const ConstraintSet constraints(site);
   if (!constraints.insideWorkspace({s.north, s.east, s.h}))
-    throw InputError(site.file + ": " +
-                     fmt::format("the start ({:.0f} m N, {:.0f} m E, {:.0f} m) is outside the workspace or below the ground", s.north,
-                         s.east, s.h));
+    return site.file + ": " +
+           fmt::format("the start ({:.0f} m N, {:.0f} m E, {:.0f} m) is outside the workspace or below the ground",
+                       s.north, s.east, s.h);
   if (const SiteFeature* f = constraints.volumeHit({s.north, s.east, s.h}, {s.north, s.east, s.h}))
-    throw InputError(site.file + ": the start is inside no-fly volume " + std::to_string(f->index) + " '" +
-                     f->name + "'");
+    return site.file + ": the start is inside no-fly volume " + std::to_string(f->index) + " '" + f->name + "'";
   if (s.h <= site.final_approach.handover_m)
-    throw InputError(site.file + ": " + fmt::format("the start height ({:.0f} m) must be above the hand-over height ({:.0f} m)",
-                                           s.h, site.final_approach.handover_m));
+    return site.file + ": " + fmt::format("the start height ({:.0f} m) must be above the hand-over height ({:.0f} m)",
+                                          s.h, site.final_approach.handover_m);
+  return "";
 }
+
+namespace {
 
 // The cheapest plan the dense verifier has passed, kept in `out`: every
 // candidate of the search and the smoother is offered here. Holds
@@ -227,7 +231,8 @@ PlanOutcome planOnce(const PlanRequest& in) {
   const Site& site = *in.site;
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, site.final_approach);
-  checkOpening(site, ConstraintSet(site), in.start);  // the site's rules exactly, for the message
+  // The site's rules exactly, for the message.
+  if (const std::string problem = openingProblem(site, in.start); !problem.empty()) throw InputError(problem);
   const ConstraintSet constraints = searchConstraints(in);
   FlightCheck check(constraints, sim);
 

@@ -65,6 +65,11 @@ constexpr double kSearchClearanceM = 1.0;
 /// in.site and in.traffic, which must outlive it.
 ConstraintSet searchConstraints(const PlanRequest& in);
 
+/// Why no plan can start from `opening` at `site` by the site's own rules
+/// (outside the workspace, inside a no-fly volume, at or below the hand-over
+/// height), naming the site file; "" when a plan can.
+std::string openingProblem(const Site& site, const FlightState& opening);
+
 /// Independent searches per plan unless the user says otherwise.
 constexpr unsigned kDefaultSearches = 2;
 

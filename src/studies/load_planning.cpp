@@ -10,6 +10,7 @@
 
 #include "core/diagnostics.h"
 #include "core/units.h"
+#include "planner/landing_planner.h"
 
 namespace dzbrief {
 
@@ -44,8 +45,7 @@ CheckedPlan planJumper(PlanRequest& request, unsigned attempts) {
     c.outcome.status = PlanStatus::kRuledOut;
     const FlightState& o = request.start;
     c.outcome.reason = fmt::format("the opening ({:.0f} m {}, {:.0f} m {} of the site origin, {:.0f} ft) cannot be "
-                                   "planned from: {}. Move the jump run (the load file's jump_run) or give this jumper "
-                                   "an \"opening\"",
+                                   "planned from: {}",
                                    std::abs(o.north), o.north < 0 ? "S" : "N", std::abs(o.east), o.east < 0 ? "W" : "E",
                                    metresToFeet(o.h), e.what());
     return c;
@@ -57,12 +57,138 @@ double expectedTouchdown(const LoadJumper& j) {
   return j.opening_clock_s + j.opening.h / CanopyModel(j.canopy).sinkRate(0.0);
 }
 
-}  // namespace
+// Whether a plan made earlier keeps clear of `traffic` at every sample, with
+// the search's margin: then it stands in a new planning order unchanged.
+bool clearOf(const LoadJumperPlan& jp, const Traffic& traffic) {
+  for (const FlightSample& s : jp.plan.outcome.plan.samples)
+    if (traffic.conflict(jp.jumper.opening_clock_s + s.t, s.state.north, s.state.east, s.state.h,
+                         kSearchSeparationMarginM))
+      return false;
+  return true;
+}
 
-size_t LoadPlan::verifiedCount() const {
+// The jumpers of `jumpers` planned one at a time in `order` (indices into
+// it), each clear of the tracks of those before it. With `earlier` (a pass
+// in another order), a jumper whose plan there is clear of the new traffic
+// keeps it, and the rest are planned again.
+std::vector<LoadJumperPlan> planInOrder(const PlanRequest& base, const std::vector<LoadJumper>& jumpers,
+                                        const std::vector<size_t>& order, const SeparationRule& rule,
+                                        const LoadOptions& options, const std::vector<LoadJumperPlan>* earlier,
+                                        unsigned pass, const LoadProgress& progress) {
+  std::vector<LoadJumperPlan> out(jumpers.size());
+  std::vector<TrafficTrack> planned;
+  for (size_t step = 0; step < order.size(); ++step) {
+    const size_t i = order[step];
+    LoadJumperPlan& jp = out[i];
+    auto traffic = std::make_shared<const Traffic>(rule, planned);
+    if (earlier && (*earlier)[i].plan.outcome.verified() && clearOf((*earlier)[i], *traffic)) {
+      jp = (*earlier)[i];
+      jp.request.traffic = traffic;
+    } else {
+      jp.jumper = jumpers[i];
+      jp.request = requestFor(base, jp.jumper, traffic);
+      jp.plan = planJumper(jp.request, options.attempts);
+      // Late in a busy load the sky is crowded and the search needs longer:
+      // once more, with a larger budget, before the jumper is given up on.
+      if (jp.plan.outcome.status == PlanStatus::kNotFound && options.retry_budget_factor > 1.0) {
+        PlanRequest longer = jp.request;
+        longer.settings.seed = jp.request.settings.seed + options.attempts;
+        longer.settings.time_s *= options.retry_budget_factor;
+        longer.settings.iterations = static_cast<unsigned>(longer.settings.iterations * options.retry_budget_factor);
+        CheckedPlan second = planJumper(longer, 1);
+        if (second.outcome.verified() || second.checks_disagree) {
+          jp.request = std::move(longer);
+          jp.plan = std::move(second);
+        }
+      }
+    }
+    jp.planned_as = step;
+    if (jp.plan.outcome.verified()) {
+      planned.push_back(trafficOf(jp));
+      jp.touchdown_clock_s = jp.jumper.opening_clock_s + jp.plan.outcome.plan.flight_time_s;
+    }
+    if (progress) progress(step + 1, order.size(), jp, pass);
+  }
+  return out;
+}
+
+size_t verifiedIn(const std::vector<LoadJumperPlan>& jumpers) {
   return static_cast<size_t>(std::count_if(jumpers.begin(), jumpers.end(),
                                            [](const LoadJumperPlan& j) { return j.plan.outcome.verified(); }));
 }
+
+// What to change for a jumper with no separated plan, computed: first
+// whether they have a plan with no one else in the sky (if not, separation
+// is not the reason), then the smallest exit delay that gives a separated
+// plan behind the same traffic.
+std::string adviceFor(const PlanRequest& base, const LoadSpec& load, const LoadJumperPlan& jp, size_t exit_index,
+                      const LoadOptions& options, bool reordered) {
+  const Site& site = *base.site;
+  const Traffic& traffic = *jp.request.traffic;
+  const FlightState& o = jp.jumper.opening;
+  std::string advice;
+  if (const TrafficTrack* k = traffic.conflict(jp.jumper.opening_clock_s, o.north, o.east, o.h, 0.0)) {
+    advice = fmt::format("opens within the separation of {}, who is in the air there at that moment. ", k->name);
+  } else {
+    PlanRequest alone = requestFor(base, jp.jumper, nullptr);
+    if (!planJumper(alone, options.attempts).outcome.verified())
+      return "no plan even alone in the sky: " + jp.plan.outcome.reason;
+    advice = fmt::format("no separated plan behind the {} canopies planned before{}; alone they would have one. ",
+                         traffic.tracks().size(), reordered ? " (planned earlier in another order, too)" : "");
+  }
+  for (double delay : options.advice_delays_s) {
+    LoadSpec later = load;
+    LoadJumperSpec& spec = later.jumpers[exit_index];
+    spec.exit_s = (spec.exit_s ? *spec.exit_s : exit_index * load.exit_spacing_s) + delay;
+    // The delayed jumper's clock is the original load's (its zero does not move).
+    LoadJumper shifted = loadJumpers(later, site, base.wind)[exit_index];
+    shifted.opening_clock_s = jp.jumper.opening_clock_s + delay;
+    PlanRequest r = requestFor(base, shifted, jp.request.traffic);
+    if (planJumper(r, options.attempts).outcome.verified())
+      return advice + fmt::format("With {:.0f} s more exit spacing before {} (and everyone after), dzbrief finds "
+                                  "one: plan the load again with that spacing.",
+                                  delay, jp.jumper.name);
+  }
+  return advice + fmt::format("Up to {:.0f} s more exit spacing before {} gives none either: put them on another "
+                              "pass or load.",
+                              options.advice_delays_s.empty() ? 0.0 : options.advice_delays_s.back(), jp.jumper.name);
+}
+
+}  // namespace
+
+std::optional<JumpRunMove> clearJumpRun(const LoadSpec& load, const Site& site, const WindProfile& wind) {
+  struct Move {
+    double sideways_m, along_m;
+  };
+  std::vector<Move> moves;
+  for (double sideways = -1000; sideways <= 1000; sideways += 100)
+    for (double along = -600; along <= 600; along += 200)
+      if (sideways != 0 || along != 0) moves.push_back({sideways, along});
+  std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) {
+    return std::abs(a.sideways_m) + std::abs(a.along_m) < std::abs(b.sideways_m) + std::abs(b.along_m);
+  });
+  for (const Move& m : moves) {
+    JumpRunMove out{load, ""};
+    out.moved.jump_run_offset_m += m.sideways_m;
+    out.moved.first_opening_along_m += m.along_m;
+    const std::vector<LoadJumper> jumpers = loadJumpers(out.moved, site, wind);
+    bool clear = true;
+    for (size_t i = 0; i < jumpers.size() && clear; ++i)
+      clear = load.jumpers[i].opening || openingProblem(site, jumpers[i].opening).empty();
+    if (!clear) continue;
+    if (m.sideways_m != 0)
+      out.change = fmt::format("{:.0f} m further {} (\"offset_m\": {:.0f})", std::abs(m.sideways_m),
+                               m.sideways_m > 0 ? "right" : "left", out.moved.jump_run_offset_m);
+    if (m.along_m != 0)
+      out.change += fmt::format("{}with the first opening {:.0f} m {} along it (\"first_opening_along_m\": {:.0f})",
+                                out.change.empty() ? "" : " and ", std::abs(m.along_m),
+                                m.along_m > 0 ? "later" : "earlier", out.moved.first_opening_along_m);
+    return out;
+  }
+  return std::nullopt;
+}
+
+size_t LoadPlan::verifiedCount() const { return verifiedIn(jumpers); }
 
 std::vector<LoadTrackRows> loadTrackRows(const std::vector<LoadJumperPlan>& jumpers) {
   std::vector<LoadTrackRows> out;
@@ -83,73 +209,49 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return expectedTouchdown(jumpers[a]) < expectedTouchdown(jumpers[b]); });
+  out.jumpers = planInOrder(base, jumpers, order, out.rule, options, nullptr, 0, progress);
 
-  out.jumpers.resize(jumpers.size());
-  std::vector<TrafficTrack> planned;
-  for (size_t step = 0; step < order.size(); ++step) {
-    const size_t i = order[step];
+  // Priority repair: a jumper the traffic left without a plan is planned
+  // first in a new order, and those after keep their plans where these stay
+  // clear of it. The new order stands only if more jumpers have plans.
+  for (unsigned round = 0; round < options.repair_rounds; ++round) {
+    std::vector<size_t> promoted, rest;
+    for (size_t i : order) {
+      const LoadJumperPlan& jp = out.jumpers[i];
+      const bool blocked_by_traffic = jp.plan.outcome.status == PlanStatus::kNotFound && jp.request.traffic &&
+                                      !jp.request.traffic->empty();
+      (blocked_by_traffic ? promoted : rest).push_back(i);
+    }
+    if (promoted.empty()) break;
+    std::vector<size_t> reordered = promoted;
+    reordered.insert(reordered.end(), rest.begin(), rest.end());
+    std::vector<LoadJumperPlan> candidate =
+        planInOrder(base, jumpers, reordered, out.rule, options, &out.jumpers, round + 1, progress);
+    ++out.repair_rounds;
+    if (verifiedIn(candidate) <= verifiedIn(out.jumpers)) break;
+    out.jumpers = std::move(candidate);
+    order = std::move(reordered);
+    out.reordered = true;
+  }
+  std::optional<std::string> jump_run_advice;  // computed once, for every opening the jump run put in a volume
+  for (size_t i = 0; i < out.jumpers.size(); ++i) {
     LoadJumperPlan& jp = out.jumpers[i];
-    jp.jumper = jumpers[i];
-    jp.planned_as = step;
-    auto traffic = std::make_shared<const Traffic>(out.rule, planned);
-    jp.request = requestFor(base, jp.jumper, traffic);
-    jp.plan = planJumper(jp.request, options.attempts);
-    // Late in a busy load the sky is crowded and the search needs longer:
-    // once more, with a larger budget, before the jumper is given up on.
-    if (jp.plan.outcome.status == PlanStatus::kNotFound && options.retry_budget_factor > 1.0) {
-      PlanRequest longer = jp.request;
-      longer.settings.seed = jp.request.settings.seed + options.attempts;
-      longer.settings.time_s *= options.retry_budget_factor;
-      longer.settings.iterations = static_cast<unsigned>(longer.settings.iterations * options.retry_budget_factor);
-      CheckedPlan second = planJumper(longer, 1);
-      if (second.outcome.verified() || second.checks_disagree) {
-        jp.request = std::move(longer);
-        jp.plan = std::move(second);
-      }
-    }
-    if (jp.plan.outcome.verified()) {
-      planned.push_back(trafficOf(jp));
-      jp.touchdown_clock_s = jp.jumper.opening_clock_s + jp.plan.outcome.plan.flight_time_s;
+    if (jp.plan.outcome.verified()) continue;
+    if (jp.plan.outcome.status != PlanStatus::kRuledOut) {
+      jp.advice = adviceFor(base, load, jp, i, options, out.repair_rounds > 0);
+    } else if (load.jumpers[i].opening) {
+      jp.advice = jp.plan.outcome.reason + ". Give this jumper another \"opening\" in the load file.";
     } else {
-      // What to change, computed: first whether the jumper has a plan with
-      // no one else in the sky (if not, separation is not the reason), then
-      // the smallest exit delay that gives a separated plan.
-      PlanRequest alone = requestFor(base, jp.jumper, nullptr);
-      const FlightState& o = jp.jumper.opening;
-      if (const TrafficTrack* k = traffic->conflict(jp.jumper.opening_clock_s, o.north, o.east, o.h, 0.0)) {
-        jp.advice = fmt::format("opens within the separation of {}, who is in the air there at that moment. ", k->name);
-      } else if (!planJumper(alone, options.attempts).outcome.verified()) {
-        jp.advice = "no plan even alone in the sky: " + jp.plan.outcome.reason;
-      } else {
-        jp.advice = fmt::format("no separated plan behind the {} canopies planned before; alone they would have one. ",
-                                planned.size());
+      if (!jump_run_advice) {
+        const std::optional<JumpRunMove> move = clearJumpRun(load, site, base.wind);
+        jump_run_advice = move ? "With the jump run " + move->change +
+                                     ", every opening on it is where a plan can start: plan the load again with "
+                                     "that jump run."
+                               : "No jump run within 1 km sideways and 600 m along of this one puts every opening "
+                                 "where a plan can start: give these jumpers an \"opening\".";
       }
-      if (jp.advice.rfind("no plan even alone", 0) != 0) {
-        bool found = false;
-        for (double delay : options.advice_delays_s) {
-          LoadSpec later = load;
-          LoadJumperSpec& spec = later.jumpers[i];
-          spec.exit_s = (spec.exit_s ? *spec.exit_s : i * load.exit_spacing_s) + delay;
-          const LoadJumper moved = loadJumpers(later, site, base.wind)[i];
-          // The delayed jumper's clock is the original load's (its zero does not move).
-          LoadJumper shifted = moved;
-          shifted.opening_clock_s = jp.jumper.opening_clock_s + delay;
-          PlanRequest r = requestFor(base, shifted, traffic);
-          if (planJumper(r, options.attempts).outcome.verified()) {
-            jp.advice += fmt::format("With {:.0f} s more exit spacing before {} (and everyone after), dzbrief finds "
-                                     "one: plan the load again with that spacing.",
-                                     delay, jp.jumper.name);
-            found = true;
-            break;
-          }
-        }
-        if (!found)
-          jp.advice += fmt::format("Up to {:.0f} s more exit spacing before {} gives none either: put them on another "
-                                   "pass or load, or earlier in the exit order.",
-                                   options.advice_delays_s.empty() ? 0.0 : options.advice_delays_s.back(), jp.jumper.name);
-      }
+      jp.advice = jp.plan.outcome.reason + ". " + *jump_run_advice;
     }
-    if (progress) progress(step + 1, order.size(), jp);
   }
 
   std::vector<size_t> landed;

@@ -13,7 +13,9 @@
 // grows linearly with the load; and the canopy that lands first, which
 // everyone after must flow around, gets the least-effort pattern. It is not
 // complete: an order that blocks a later jumper is reported with what to
-// change (computed: the exit delay that gives that jumper a plan).
+// change (computed: the exit delay that gives that jumper a plan). Before
+// that, priority repair: a jumper left without a plan by the traffic is
+// planned first in a new order, which stands if more jumpers then have plans.
 
 #include <functional>
 #include <optional>
@@ -48,6 +50,10 @@ struct LoadOptions {
   /// Also plan each jumper alone: the cost of separation, and whether the
   /// alone plans would have kept apart.
   bool compare_alone = false;
+  /// Rounds of priority repair: the jumpers the traffic left without a plan
+  /// are planned first in a new order (the others keep their plans where
+  /// these stay clear of them); the new order stands if more have plans.
+  unsigned repair_rounds = 2;
   /// Exit delays tried for a jumper who has no separated plan, seconds.
   std::vector<double> advice_delays_s = {4, 8, 16, 30};
 };
@@ -59,20 +65,37 @@ struct LoadPlan {
   SeparationVerdict separation;         ///< of the verified plans, by the independent check
   /// With compare_alone: the same check of the plans made alone.
   std::optional<SeparationVerdict> alone_separation;
+  unsigned repair_rounds = 0;  ///< rounds of priority repair tried
+  bool reordered = false;      ///< a repaired order stands (LoadJumperPlan::planned_as)
   double wall_s = 0.0;
   size_t verifiedCount() const;
   /// Every jumper has a plan that passed both verifiers, and every pair kept apart.
   bool verified() const { return verifiedCount() == jumpers.size() && separation.separated; }
 };
 
-/// Called after each jumper is planned, in the planning order.
-using LoadProgress = std::function<void(size_t done, size_t total, const LoadJumperPlan&)>;
+/// Called after each jumper is planned, in the planning order; pass 0 is
+/// the landing order, pass k the k-th round of priority repair.
+using LoadProgress = std::function<void(size_t done, size_t total, const LoadJumperPlan&, unsigned pass)>;
 
 /// Plans `load` at base.site in base.wind with base.settings (robust
 /// planning is not used for loads). Deterministic for a seed and an
 /// iteration limit.
 LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptions& options = {},
                   const LoadProgress& progress = {});
+
+/// A jump run moved so that every opening on it is where a plan can start.
+struct JumpRunMove {
+  LoadSpec moved;      ///< the load with the moved jump run
+  std::string change;  ///< the move, in the load file's terms ("200 m further right (\"offset_m\": 400)")
+};
+
+/// For a load whose jump run puts an opening where no plan can start in
+/// `wind` (a no-fly volume, outside the workspace): the smallest move of the
+/// jump run, sideways in 100 m steps up to 1 km and along it in 200 m steps
+/// up to 600 m, that puts every opening on it where one can (by
+/// openingProblem); nullopt when none does. Jumpers with their own
+/// "opening" are left where they are.
+std::optional<JumpRunMove> clearJumpRun(const LoadSpec& load, const Site& site, const WindProfile& wind);
 
 /// The tracks of a load's verified plans on its clock, for the separation check and the sheets.
 std::vector<LoadTrackRows> loadTrackRows(const std::vector<LoadJumperPlan>& jumpers);

@@ -36,12 +36,17 @@ LoadStudyRow studyOne(const PlanRequest& base, const LoadSpec& load, size_t size
   const LoadPlan plan = planLoad(in, part, options);
   row.verified = plan.verified();
   row.jumpers_verified = plan.verifiedCount();
+  row.reordered = plan.reordered;
   row.wall_s = plan.wall_s;
   for (const LoadJumperPlan& j : plan.jumpers) {
+    if (j.plan.outcome.status == PlanStatus::kRuledOut) ++row.openings_refused;
     if (!j.plan.outcome.verified()) continue;
     row.total_cost += j.plan.outcome.plan.cost;
     row.alone_total_cost += j.alone_cost.value_or(std::nan(""));
   }
+  if (row.openings_refused > 0)
+    if (const std::optional<JumpRunMove> move = clearJumpRun(part, *in.site, in.wind))
+      row.moved_jump_run_verified = planLoad(in, move->moved, options).verified();
   row.min_horizontal_m = row.min_distance_m = std::numeric_limits<double>::infinity();
   for (const PairSeparation& p : plan.separation.pairs) {
     row.min_horizontal_m = std::min(row.min_horizontal_m, p.min_horizontal_m);
@@ -77,11 +82,12 @@ LoadStudyResult runLoadStudy(const PlanRequest& base, const LoadSpec& load, cons
     r.rows.insert(r.rows.end(), rows.begin(), rows.end());
     r.peak_rss_mib.push_back(peakRssMiB());
   }
-  r.csv = "size,condition,verified,jumpers_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio,min_horizontal_m,"
+  r.csv = "size,condition,verified,jumpers_verified,openings_refused,reordered,moved_jump_run_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio,min_horizontal_m,"
           "min_distance_m\n";
   for (const LoadStudyRow& row : r.rows)
-    r.csv += fmt::format("{},{},{},{},{:.3f},{:.4f},{},{},{},{}\n", row.size, row.condition, row.verified ? 1 : 0,
-                         row.jumpers_verified, row.wall_s, row.total_cost, number(row.alone_total_cost, "{:.4f}"),
+    r.csv += fmt::format("{},{},{},{},{},{},{},{:.3f},{:.4f},{},{},{},{}\n", row.size, row.condition,
+                         row.verified ? 1 : 0, row.jumpers_verified, row.openings_refused, row.reordered ? 1 : 0,
+                         row.moved_jump_run_verified ? (*row.moved_jump_run_verified ? "1" : "0") : "", row.wall_s, row.total_cost, number(row.alone_total_cost, "{:.4f}"),
                          number(row.total_cost / row.alone_total_cost), number(row.min_horizontal_m, "{:.1f}"),
                          number(row.min_distance_m, "{:.1f}"));
   return r;

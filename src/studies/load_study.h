@@ -4,6 +4,7 @@
 // condition, whether the whole load plans and verifies, its time, its total
 // bank effort against each jumper planned alone, and the closest approach.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,12 @@ struct LoadStudyRow {
   std::string condition;
   bool verified = false;  ///< every jumper verified and every pair separated
   size_t jumpers_verified = 0;
+  size_t openings_refused = 0;  ///< jumpers whose opening the site's rules refuse in this wind
+  bool reordered = false;       ///< priority repair's order stood (LoadPlan::reordered)
+  /// With openings refused: the load planned again with the jump run
+  /// clearJumpRun advises, as the sheet tells the dropzone to (nullopt: none
+  /// refused, or no such jump run).
+  std::optional<bool> moved_jump_run_verified;
   double wall_s = 0.0;
   double total_cost = 0.0;        ///< of the verified plans
   double alone_total_cost = 0.0;  ///< the same jumpers, each planned alone
@@ -29,7 +36,7 @@ struct LoadStudyResult {
   std::vector<LoadStudyRow> rows;
   /// The process's peak resident memory after each size's loads, MiB (sizes in order).
   std::vector<double> peak_rss_mib;
-  /// size,condition,verified,jumpers_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio,min_horizontal_m,min_distance_m
+  /// size,condition,verified,jumpers_verified,openings_refused,reordered,moved_jump_run_verified,wall_s,total_cost,alone_total_cost,extra_cost_ratio,min_horizontal_m,min_distance_m
   std::string csv;
 };
 
