@@ -390,8 +390,8 @@ TEST(CliLoad, BenchLoadWritesARowPerSizeAndCondition) {
                                " --sizes 2,3 --directions 270 --speeds 10 --iterations 1000 --out " + out.path());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = readAll(out.file("load.csv"));
-  EXPECT_EQ(csv.rfind("size,condition,verified,jumpers_verified,openings_refused,reordered,wall_s,total_cost,"
-                      "alone_total_cost,extra_cost_ratio",
+  EXPECT_EQ(csv.rfind("size,condition,verified,jumpers_verified,openings_refused,reordered,moved_jump_run_verified,wall_s,"
+                      "total_cost,alone_total_cost,extra_cost_ratio",
                       0),
             0u)
       << csv;
