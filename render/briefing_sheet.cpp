@@ -484,11 +484,17 @@ void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, cons
     cairo_new_path(cr);
     cairo_arc(cr, x, y, 3.5, 0, 2 * kPi);
     cairo_fill(cr);
+    // Beside the dot, or stacked above and below it where several canopies
+    // come in at one place; a name with no clear place is left out (its
+    // track is still drawn) rather than written over another label.
     const double w = textWidth(cr, k.name, 12, false) + 6;
-    const PageBox at = placer.place({{x + 6, y - 8, w, 16}, {x - 6 - w, y - 8, w, 16}, {x - w / 2, y + 6, w, 16},
-                                     {x - w / 2, y - 22, w, 16}});
+    std::vector<PageBox> candidates{{x + 6, y - 8, w, 16}, {x - 6 - w, y - 8, w, 16}};
+    for (double dy : {-24.0, 8.0, -40.0, 24.0, -56.0, 40.0})
+      for (double left : {x + 6, x - 6 - w}) candidates.push_back({left, y + dy, w, 16});
+    const std::optional<PageBox> at = placer.placeIfClear(candidates);
+    if (!at) continue;
     setColour(cr, {0.3, 0.3, 0.35});
-    drawTextLine(cr, at.x + 3, at.y, k.name, 12, false, w);
+    drawTextLine(cr, at->x + 3, at->y, k.name, 12, false, w);
   }
   cairo_restore(cr);
 }

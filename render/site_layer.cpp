@@ -158,9 +158,9 @@ void LabelPlacer::occupy(const PageBox& b) {
     for (int c = c0; c <= c1; ++c) cells_[static_cast<size_t>(r) * cols_ + c].boxes.push_back(boxes_.size() - 1);
 }
 
-PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
+PageBox LabelPlacer::best(const std::vector<PageBox>& candidates, double& best_penalty) {
   PageBox best;
-  double best_penalty = std::numeric_limits<double>::infinity();
+  best_penalty = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < candidates.size(); ++i) {
     const PageBox& c = candidates[i];
     double penalty = 0.5 * static_cast<double>(i);
@@ -175,7 +175,7 @@ PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
           for (size_t k : cell.boxes)
             if (seen_[k] != query_) {
               seen_[k] = query_;
-              if (c.overlaps(boxes_[k])) penalty += 1e4;
+              if (c.overlaps(boxes_[k])) penalty += kOverlapPenalty;
             }
           for (const Mark& m : cell.marks)
             if (c.contains(m.x, m.y)) penalty += 20;
@@ -186,8 +186,22 @@ PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
       best = c;
     }
   }
-  occupy(best);
   return best;
+}
+
+PageBox LabelPlacer::place(const std::vector<PageBox>& candidates) {
+  double penalty = 0;
+  const PageBox b = best(candidates, penalty);
+  occupy(b);
+  return b;
+}
+
+std::optional<PageBox> LabelPlacer::placeIfClear(const std::vector<PageBox>& candidates) {
+  double penalty = 0;
+  const PageBox b = best(candidates, penalty);
+  if (penalty >= kOverlapPenalty) return std::nullopt;
+  occupy(b);
+  return b;
 }
 
 void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& f, const Site& site) {

@@ -5,6 +5,7 @@
 
 #include <cairo.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ class LabelPlacer {
   void occupy(const PageBox& b);
   /// The best candidate (earlier ones win ties), which is then occupied.
   PageBox place(const std::vector<PageBox>& candidates);
+  /// The best candidate if it overlaps no occupied box and stays on the
+  /// map (then occupied); nullopt otherwise, for a label that can be left out.
+  std::optional<PageBox> placeIfClear(const std::vector<PageBox>& candidates);
 
  private:
   // A uniform grid of kCell-pixel cells over the map: each query looks only
@@ -51,6 +55,8 @@ class LabelPlacer {
   // small and bounded, which suits a grid better than a tree (CGAL's
   // box_intersection_d works on whole batches, not one query at a time).
   static constexpr double kCell = 32.0;
+  static constexpr double kOverlapPenalty = 1e4;  // per occupied box overlapped (off the map: 1e6)
+  PageBox best(const std::vector<PageBox>& candidates, double& best_penalty);
   struct Mark {
     double x, y;
   };

@@ -316,3 +316,21 @@ TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
     EXPECT_LT(c.r + c.g + c.b, 0.6) << "turn at " << t.start_t_s << " s";
   }
 }
+
+// Several canopies that come into the map at one place: each name takes the
+// first clear place beside or stacked above and below the others; one with
+// no clear place is left out rather than written over another label.
+TEST(LabelPlacer, PlaceIfClearTakesAClearCandidateAndRefusesOnlyWhenNoneIs) {
+  MapFrame frame;
+  frame.w = 400;
+  frame.h = 300;
+  LabelPlacer placer(frame);
+  placer.occupy({100, 100, 60, 16});
+  const std::optional<PageBox> second = placer.placeIfClear({{110, 104, 60, 16}, {100, 124, 60, 16}});
+  ASSERT_TRUE(second.has_value());
+  EXPECT_DOUBLE_EQ(second->y, 124);  // the first candidate overlaps the box placed before
+  EXPECT_FALSE(placer.placeIfClear({{105, 110, 60, 16}, {390, 10, 60, 16}}).has_value())
+      << "one overlaps both labels, the other runs off the map";
+  const PageBox forced = placer.place({{105, 110, 60, 16}});  // place() always gives one
+  EXPECT_DOUBLE_EQ(forced.x, 105);
+}
