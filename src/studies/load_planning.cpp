@@ -213,7 +213,8 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
 
   // Priority repair: a jumper the traffic left without a plan is planned
   // first in a new order, and those after keep their plans where these stay
-  // clear of it. The new order stands only if more jumpers have plans.
+  // clear of it. The new order stands only if more jumpers have plans and
+  // it loses no separation the first order kept.
   for (unsigned round = 0; round < options.repair_rounds; ++round) {
     std::vector<size_t> promoted, rest;
     for (size_t i : order) {
@@ -228,7 +229,13 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     std::vector<LoadJumperPlan> candidate =
         planInOrder(base, jumpers, reordered, out.rule, options, &out.jumpers, round + 1, progress);
     ++out.repair_rounds;
-    if (verifiedIn(candidate) <= verifiedIn(out.jumpers)) break;
+    // More plans, and no loss of separation that the order before did not
+    // have (a search does not yet check its own touchdown spot against a
+    // canopy planned before it that comes down there later).
+    const bool kept_apart = checkSeparationIndependently(loadTrackRows(candidate), out.rule).separated;
+    if (verifiedIn(candidate) <= verifiedIn(out.jumpers) ||
+        (!kept_apart && checkSeparationIndependently(loadTrackRows(out.jumpers), out.rule).separated))
+      break;
     out.jumpers = std::move(candidate);
     order = std::move(reordered);
     out.reordered = true;
