@@ -219,8 +219,8 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     std::vector<size_t> promoted, rest;
     for (size_t i : order) {
       const LoadJumperPlan& jp = out.jumpers[i];
-      const bool blocked_by_traffic = jp.plan.outcome.status == PlanStatus::kNotFound && jp.request.traffic &&
-                                      !jp.request.traffic->empty();
+      const bool blocked_by_traffic =
+          jp.plan.outcome.status == PlanStatus::kNotFound && !jp.request.traffic->empty();
       (blocked_by_traffic ? promoted : rest).push_back(i);
     }
     if (promoted.empty()) break;

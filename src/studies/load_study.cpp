@@ -44,9 +44,13 @@ LoadStudyRow studyOne(const PlanRequest& base, const LoadSpec& load, size_t size
     row.total_cost += j.plan.outcome.plan.cost;
     row.alone_total_cost += j.alone_cost.value_or(std::nan(""));
   }
-  if (row.openings_refused > 0)
-    if (const std::optional<JumpRunMove> move = clearJumpRun(part, *in.site, in.wind))
-      row.moved_jump_run_verified = planLoad(in, move->moved, options).verified();
+  const std::optional<JumpRunMove> move =
+      row.openings_refused > 0 ? clearJumpRun(part, *in.site, in.wind) : std::nullopt;
+  if (move) {
+    LoadOptions verdict_only = options;  // only the verdict is kept: no plans alone
+    verdict_only.compare_alone = false;
+    row.moved_jump_run_verified = planLoad(in, move->moved, verdict_only).verified();
+  }
   row.min_horizontal_m = row.min_distance_m = std::numeric_limits<double>::infinity();
   for (const PairSeparation& p : plan.separation.pairs) {
     row.min_horizontal_m = std::min(row.min_horizontal_m, p.min_horizontal_m);
