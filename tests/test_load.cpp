@@ -66,6 +66,25 @@ TEST(Traffic, ASequencedTouchdownFreesItsSpotAfterTheInterval) {
   EXPECT_TRUE(Traffic(rule, {TrafficTrack{"empty", {}}}).empty());
 }
 
+TEST(Traffic, ACanopyPlannedEarlierThatComesDownLaterIsKeptOffTheSpot) {
+  SeparationRule rule;  // spread: a landed canopy holds its spot to the end of the load
+  // A flies north from 0 m at 10 m/s from 300 m up, opening at t = 10: it is
+  // 30 m up at t = 64 (540 m N) and lands at t = 70, 600 m N.
+  const Traffic traffic(rule, {straightTrack("A", 10, 0, 0, 300, 10)});
+  EXPECT_NE(traffic.landingConflict(50, 600, 10, 0), nullptr);  // A lands 10 m from this spot later
+  EXPECT_NE(traffic.landingConflict(50, 580, 0, 0), nullptr);   // A passes over it 10 m up
+  EXPECT_EQ(traffic.landingConflict(50, 600, 25, 0), nullptr);  // 25 m to the side of A's line
+  EXPECT_NE(traffic.landingConflict(50, 600, 25, 10), nullptr); // unless a search's margin is added
+  EXPECT_EQ(traffic.landingConflict(50, 300, 0, 0), nullptr);   // A passes there 150 m up
+  EXPECT_EQ(traffic.landingConflict(80, 600, 0, 0), nullptr);   // A is down first: `conflict` asks that
+  EXPECT_NE(traffic.landingConflict(50, std::nan(""), 0, 0), nullptr);
+  // Sequenced: a spot held for 10 s from t = 50 is free again when A comes by.
+  rule.touchdown = SeparationRule::Touchdown::kSequence;
+  rule.touchdown_interval_s = 10;
+  EXPECT_EQ(Traffic(rule, {straightTrack("A", 10, 0, 0, 300, 10)}).landingConflict(50, 600, 0, 0), nullptr);
+  EXPECT_NE(Traffic(rule, {straightTrack("A", 10, 0, 0, 300, 10)}).landingConflict(62, 600, 0, 0), nullptr);
+}
+
 LoadTrackRows rowsOf(const TrafficTrack& k, double opening) {
   LoadTrackRows r{k.name, opening, {}};
   for (const auto& p : k.points) r.rows.push_back({p.t - opening, p.north, p.east, p.h, 0, 0});

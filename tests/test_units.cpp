@@ -16,6 +16,7 @@
 #include "planner/flight_check.h"
 #include "planner/gates.h"
 #include "planner/grid_nearest_neighbors.h"
+#include "planner/landing_planner.h"
 #include "planner/plan_types.h"
 #include "site/constraints.h"
 #include "test_util.h"
@@ -151,4 +152,39 @@ TEST(FindGates, EveryGateFliesTheLawIntoTheLandingArea) {
     EXPECT_EQ(constraints.touchdownMiss(end.north, end.east), 0.0) << i;
     for (size_t k = 1; k < flight.size(); ++k) EXPECT_TRUE(check.ok(flight[k - 1], flight[k])) << i << " at " << k;
   }
+}
+
+// A student canopy (10 m/s) in 10 kt from 180 deg at Elsinore must land on
+// heading 128 deg, along the runways; the crosswind carries its final 33 deg
+// off that, over a runway. With no gate at all the planner says so, rather
+// than "not found within the budget".
+TEST(FindGates, WhenNoFinalCanLandTheReasonNamesTheTrackAndTheRule) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.canopy.airspeed_ms = 10.0;
+  in.canopy.glide_ratio = 2.7;
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(10.0))));
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site->final_approach);
+  ConstraintSet constraints(*site);
+  FlightCheck check(constraints, sim);
+  std::string why;
+  EXPECT_TRUE(findGates(sim, check, 20.0, 15.0, 150, &why).empty());
+  EXPECT_NE(why.find("final heading 128 deg"), std::string::npos) << why;
+  EXPECT_NE(why.find("tracks 95 deg over the ground"), std::string::npos) << why;
+  EXPECT_NE(why.find("'Runway 11L/29R'"), std::string::npos) << why;
+  // The sport canopy of the same site has gates in that wind, and no reason.
+  PlanRequest sport = PlanRequest::forSite(*site);
+  CanopyModel sport_canopy(sport.canopy);
+  FlightSimulator sport_sim(sport_canopy, in.wind, site->final_approach);
+  FlightCheck sport_check(constraints, sport_sim);
+  std::string none;
+  EXPECT_FALSE(findGates(sport_sim, sport_check, 20.0, 15.0, 150, &none).empty());
+  EXPECT_TRUE(none.empty());
+
+  in.setOpening({0.0, 0.0, 1372.0, degToRad(180), 0.0});
+  in.settings.iterations = 300;
+  const PlanOutcome out = planLanding(in);
+  EXPECT_FALSE(out.verified());
+  EXPECT_NE(out.reason.find("no final into a landing area"), std::string::npos) << out.reason;
 }

@@ -40,13 +40,21 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
     if (volume) *volume = f;
     return Rule::kVolume;
   }
-  if (with_traffic && constraints_.traffic())
+  if (with_traffic && constraints_.traffic()) {
     for (const FlightSample* s : {&from, &to})
       if (const TrafficTrack* k = constraints_.trafficHit(s->t, point(*s))) {
         if (where) *where = s;
         if (other) *other = k;
         return Rule::kSeparation;
       }
+    // A canopy planned earlier may come down later, onto this one's spot.
+    if (to.state.h <= 0.0)
+      if (const TrafficTrack* k = constraints_.trafficLandingHit(to.t, to.state.north, to.state.east)) {
+        if (where) *where = &to;
+        if (other) *other = k;
+        return Rule::kLandingSeparation;
+      }
+  }
   if (to.final_approach && !from.final_approach &&
       std::abs(wrapPi(sim_.finalHeading() - to.state.heading)) > rules.handover_heading_tolerance_rad - angle_margin + 1e-12)
     return Rule::kHandoverHeading;
@@ -85,6 +93,8 @@ std::string FlightCheck::violation(const FlightSample& from, const FlightSample&
       return "enters no-fly volume " + std::to_string(volume->index) + " '" + volume->name + "'" + at(*where);
     case Rule::kSeparation:
       return "comes within the load's separation of " + other->name + at(*where);
+    case Rule::kLandingSeparation:
+      return "touches down where " + other->name + " comes down or passes low while it holds the spot" + at(*where);
     case Rule::kFinalBank:
       return "banks more than the final-approach tolerance below the final height" + at(*where);
     case Rule::kFinalHeading:

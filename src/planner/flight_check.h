@@ -29,7 +29,7 @@ class FlightCheck {
 
  private:
   enum class Rule {
-    kNone, kBank, kLowBank, kWorkspace, kVolume, kSeparation, kHandoverHeading, kFinalBank, kFinalHeading, kOutsideLanding
+    kNone, kBank, kLowBank, kWorkspace, kVolume, kSeparation, kLandingSeparation, kHandoverHeading, kFinalBank, kFinalHeading, kOutsideLanding
   };
   /// The first rule the chunk breaks, and the sample it breaks it at.
   Rule firstBroken(const FlightSample& from, const FlightSample& to, const FlightSample** where = nullptr,

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+
+#include <fmt/format.h>
 
 #include "core/units.h"
 #include "planner/verifier.h"
@@ -9,9 +12,18 @@
 namespace dzbrief {
 
 std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m,
-                            double heading_step_deg, size_t max_points) {
-  std::vector<Gate> gates;
+                            double heading_step_deg, size_t max_points, std::string* why_none) {
+  std::vector<Gate> gates, past_taken_spots;
+  // In a load, finals that come down on (or pass low over) a spot where an
+  // earlier-planned canopy lands are mostly dead ends for the search: that
+  // canopy holds the spot once down (Traffic::nearATouchdownSpot).
+  const Traffic* traffic = check.constraints().traffic();
   const double h0 = sim.rules().handover_m;
+  // Why finals handed over on the final heading failed, for why_none: the
+  // rule, without where. (Finals handed over far off it mostly fail on the
+  // turn, whatever the wind.)
+  std::map<std::string, size_t> broken;
+  double track_deg = std::nan("");       // the ground track of the final flown on the final heading
   for (const SiteFeature* lz : check.constraints().landingAreas()) {
     // Wider spacing on large areas, so that the number of candidates stays bounded.
     const double spacing = std::max(spacing_m, std::sqrt(lz->drawn.area_m2() / std::max<size_t>(max_points, 1)));
@@ -26,7 +38,11 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
       // any other hand-over point is this one moved sideways.
       const std::vector<FlightSample> probe = sim.trajectory({0.0, 0.0, h0, heading, 0.0}, {}, kVerifyStep);
       const FlightState& end = probe.back().state;
-      if (end.h > 0.0) continue;
+      if (std::abs(offset) < 1e-6) track_deg = radToDeg(std::atan2(end.east, end.north));
+      if (end.h > 0.0) {
+        if (why_none && std::abs(offset) < 1e-6) ++broken["does not come down within the flight time"];
+        continue;
+      }
       std::vector<FlightSample> moved(probe);
       for (const Point2& touchdown : points) {
         const double dn = touchdown.y() - end.north, de = touchdown.x() - end.east;
@@ -35,12 +51,36 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
           moved[i].state.north = probe[i].state.north + dn;
           moved[i].state.east = probe[i].state.east + de;
           safe = check.okIgnoringTraffic(moved[i > 0 ? i - 1 : 0], moved[i]);
+          if (!safe && why_none && std::abs(offset) < 1e-6) {
+            const std::string v = check.violation(moved[i > 0 ? i - 1 : 0], moved[i]);
+            ++broken[v.substr(0, v.find(" at t="))];
+          }
         }
-        if (safe) gates.push_back({dn, de, heading});
+        if (!safe) continue;
+        const bool onto_a_taken_spot =
+            traffic && std::any_of(moved.begin(), moved.end(), [&](const FlightSample& s) {
+              return traffic->nearATouchdownSpot(s.state.north, s.state.east, s.state.h, kSearchSeparationMarginM);
+            });
+        (onto_a_taken_spot ? past_taken_spots : gates).push_back({dn, de, heading});
       }
     }
   }
-  return gates;
+  if (gates.empty() && past_taken_spots.empty() && why_none) {
+    const auto most = std::max_element(broken.begin(), broken.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    *why_none = fmt::format(
+        "no final into a landing area: the site's final-approach law, flown from the hand-over at {:.0f} ft ({:.0f} m) "
+        "on headings within 90 deg of the final heading {:.0f} deg, comes down in no landing area without breaking a "
+        "rule",
+        metresToFeet(h0), h0, radToDeg(wrapTwoPi(sim.finalHeading())));
+    if (std::isfinite(track_deg))
+      *why_none += fmt::format(" (in this wind a final on that heading tracks {:.0f} deg over the ground)",
+                               radToDeg(wrapTwoPi(degToRad(track_deg))));
+    if (most != broken.end()) *why_none += fmt::format("; on the final heading, most often it {}", most->first);
+  }
+  // Gates only guide the search, and a spot taken later than this canopy
+  // lands is no obstacle: when every gate is near a taken spot, keep them all.
+  return gates.empty() ? past_taken_spots : gates;
 }
 
 }  // namespace dzbrief

@@ -4,6 +4,7 @@
 // the law once per heading and checking that final, moved to each candidate,
 // chunk by chunk with the verifier's rules. Gates only guide the search.
 
+#include <string>
 #include <vector>
 
 #include "planner/flight_check.h"
@@ -21,8 +22,13 @@ struct Gate {
 /// only on height, the final's displacement depends only on the heading, so
 /// one flight per heading places every candidate.
 /// The spacing widens on large areas so that each has at most about
-/// `max_points` touchdown points.
+/// `max_points` touchdown points. In a load, gates whose finals come down on
+/// or pass low over another canopy's touchdown spot are left out, unless
+/// that would leave none.
+/// When none is found and `why_none` is given, it is set to a sentence for
+/// the pilot: the final's ground track in this wind and the rule that its
+/// finals break most often.
 std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m = 20.0,
-                            double heading_step_deg = 15.0, size_t max_points = 150);
+                            double heading_step_deg = 15.0, size_t max_points = 150, std::string* why_none = nullptr);
 
 }  // namespace dzbrief

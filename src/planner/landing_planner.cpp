@@ -246,7 +246,8 @@ PlanOutcome planOnce(const PlanRequest& in) {
 
   SstOptions options;
   options.gate = in.settings.method != Method::kSst;
-  const std::vector<Gate> gates = options.gate ? findGates(sim, check) : std::vector<Gate>{};
+  std::string no_gate;
+  const std::vector<Gate> gates = options.gate ? findGates(sim, check, 20.0, 15.0, 150, &no_gate) : std::vector<Gate>{};
   options.gates = &gates;
   options.goal_bias = options.gate ? in.settings.goal_bias : 0.0;
   options.prune = options.gate && in.settings.prune;  // the paper's "sst" stays OMPL's SST as shipped
@@ -273,6 +274,8 @@ PlanOutcome planOnce(const PlanRequest& in) {
     out.reason = fmt::format("no solution within the budget: setting up the search (final-approach gates against {} "
                              "volumes) took {:.1f} s of the {:.1f} s budget; give a larger time budget",
                              constraints.volumeCount(), gates_s, in.settings.time_s);
+  else if (out.status == PlanStatus::kNotFound && !no_gate.empty())
+    out.reason = no_gate + ". The search found no plan either; this canopy may not be able to land here in this wind";
   else if (out.status == PlanStatus::kNotFound)
     out.reason = "no solution reaching the landing area was found within the budget";
   else if (out.status == PlanStatus::kRejected)

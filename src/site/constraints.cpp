@@ -32,6 +32,12 @@ const TrafficTrack* ConstraintSet::trafficHit(double t, const Point3& p) const {
                             clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0);
 }
 
+const TrafficTrack* ConstraintSet::trafficLandingHit(double t, double north, double east) const {
+  if (!traffic_) return nullptr;
+  return traffic_->landingConflict(opening_clock_s_ + t, north, east,
+                                   clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0);
+}
+
 void ConstraintSet::buildGrid() {
   if (volumes_.empty()) return;
   CGAL::Bbox_2 all = volumes_.front().feature->area.bbox();

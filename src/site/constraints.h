@@ -59,6 +59,10 @@ class ConstraintSet {
   /// (with a search's margin, kSearchSeparationMarginM, when the clearance is
   /// not 0), or nullptr.
   const TrafficTrack* trafficHit(double t, const Point3& p) const;
+  /// The track that comes too close to this canopy's touchdown spot while it
+  /// holds it, for a touchdown t s after the opening (Traffic::landingConflict,
+  /// with the same margin), or nullptr.
+  const TrafficTrack* trafficLandingHit(double t, double north, double east) const;
 
   size_t volumeCount() const { return volumes_.size(); }
   const std::vector<const SiteFeature*>& landingAreas() const { return landing_; }

@@ -55,6 +55,20 @@ class Traffic {
   /// search's margin, so that a check of the same flight at other instants
   /// finds no loss of separation); nullptr when it is clear of all.
   const TrafficTrack* conflict(double t, double north, double east, double h, double margin_m) const;
+  /// The track that comes too close to a canopy which touches down at
+  /// (north, east) at load time t_down and then holds that spot (for the
+  /// rule's ground time): one still flying then, which passes within
+  /// touchdown_spacing_m of the spot while below vertical_m, or lands within
+  /// it. `conflict` asks only about instants the asking canopy flies, so a
+  /// canopy planned earlier that comes down later needs this question too.
+  const TrafficTrack* landingConflict(double t_down, double north, double east, double margin_m) const;
+  /// Whether a canopy at (north, east), h metres up, is within the rule's
+  /// touchdown spacing (plus margin_m) of a spot where one of these canopies
+  /// comes down, while below vertical_m (plus margin_m). With touchdowns
+  /// spread a spot is held for the rest of the load, so a final that passes
+  /// that low over it can only be flown before that canopy lands; with
+  /// sequenced touchdowns the spot is freed later, and this is always false.
+  bool nearATouchdownSpot(double north, double east, double h, double margin_m) const;
 
   const SeparationRule& rule() const { return rule_; }
   const std::vector<TrafficTrack>& tracks() const { return tracks_; }
@@ -64,6 +78,7 @@ class Traffic {
   SeparationRule rule_;
   std::vector<TrafficTrack> tracks_;
   std::vector<double> first_t_, last_t_;  // per track: its opening and touchdown time
+  std::vector<size_t> first_low_;  // per track: its first point less than vertical_m + 20 m up
 };
 
 }  // namespace dzbrief

@@ -57,14 +57,17 @@ double expectedTouchdown(const LoadJumper& j) {
   return j.opening_clock_s + j.opening.h / CanopyModel(j.canopy).sinkRate(0.0);
 }
 
-// Whether a plan made earlier keeps clear of `traffic` at every sample, with
-// the search's margin: then it stands in a new planning order unchanged.
+// Whether a plan made earlier keeps clear of `traffic` at every sample and
+// on its touchdown spot, with the search's margin: then it stands in a new planning order unchanged.
 bool clearOf(const LoadJumperPlan& jp, const Traffic& traffic) {
   for (const FlightSample& s : jp.plan.outcome.plan.samples)
     if (traffic.conflict(jp.jumper.opening_clock_s + s.t, s.state.north, s.state.east, s.state.h,
                          kSearchSeparationMarginM))
       return false;
-  return true;
+  const auto& samples = jp.plan.outcome.plan.samples;
+  return samples.empty() || !traffic.landingConflict(jp.jumper.opening_clock_s + samples.back().t,
+                                                     samples.back().state.north, samples.back().state.east,
+                                                     kSearchSeparationMarginM);
 }
 
 // The jumpers of `jumpers` planned one at a time in `order` (indices into
