@@ -233,8 +233,8 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
         planInOrder(base, jumpers, reordered, out.rule, options, &out.jumpers, round + 1, progress);
     ++out.repair_rounds;
     // More plans, and no loss of separation that the order before did not
-    // have (a search does not yet check its own touchdown spot against a
-    // canopy planned before it that comes down there later).
+    // have: the searches keep the rule, but the pairwise check, which shares
+    // nothing with them, has the last word on which order stands.
     const bool kept_apart = checkSeparationIndependently(loadTrackRows(candidate), out.rule).separated;
     if (verifiedIn(candidate) <= verifiedIn(out.jumpers) ||
         (!kept_apart && checkSeparationIndependently(loadTrackRows(out.jumpers), out.rule).separated))
