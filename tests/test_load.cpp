@@ -16,6 +16,7 @@
 #include "planner/landing_planner.h"
 #include "site/site.h"
 #include "site/traffic.h"
+#include "studies/checked_plan.h"
 #include "studies/load_files.h"
 #include "studies/load_planning.h"
 #include "test_util.h"
@@ -299,9 +300,47 @@ TEST(LoadPlanner, SeparatesTwoJumpersWhoWouldCollideIfPlannedAlone) {
   EXPECT_EQ(plan.jumpers[0].landing_order + plan.jumpers[1].landing_order, 3u);
 }
 
+// The jumper's own touchdown spot against a canopy planned before it that
+// lands later: "Late" comes straight down onto the spot the jumper picks when
+// alone, 30 s after the jumper lands there. Only the search's touchdown check
+// (Traffic::landingConflict) can see it, since Late is high above the jumper
+// whenever the jumper flies. The plan with Late in the sky lands elsewhere,
+// and the independent pairwise check passes the pair.
+TEST(LoadPlanner, AJumpersTouchdownSpotIsKeptClearOfACanopyThatLandsThereLater) {
+  const auto site = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+  PlanRequest alone = PlanRequest::forSite(*site);
+  alone.settings.iterations = 3000;
+  alone.settings.threads = 1;
+  const CheckedPlan first = planAndCheck(alone, 1);
+  ASSERT_TRUE(first.outcome.verified()) << first.outcome.reason;
+  const FlightSample& down = first.outcome.plan.samples.back();
+  // Late: flying north at 1 m/s and sinking at 2 m/s, from up to 600 m, it
+  // lands on the spot at the jumper's touchdown + 30 s (on the load's clock, whose zero is
+  // the jumper's opening).
+  TrafficTrack late{"Late", {}};
+  const double t_down = down.t + 30.0;
+  for (double s = std::min(300.0, std::floor(t_down)); s >= 0; s -= 1)
+    late.points.push_back({t_down - s, down.state.north - s, down.state.east, 2 * s});
+  PlanRequest with_late = alone;
+  with_late.traffic = std::make_shared<const Traffic>(site->separation, std::vector<TrafficTrack>{late});
+  const CheckedPlan second = planAndCheck(with_late, 1);
+  ASSERT_TRUE(second.outcome.verified()) << second.outcome.reason;
+  const FlightState& spot = second.outcome.plan.samples.back().state;
+  EXPECT_GE(std::hypot(spot.north - down.state.north, spot.east - down.state.east),
+            site->separation.touchdown_spacing_m);
+  // The pairwise check, which shares nothing with the search, agrees; and it
+  // finds the alone plan's loss of separation.
+  const LoadTrackRows late_rows = rowsOf(late, 0.0);
+  EXPECT_FALSE(checkSeparationIndependently(
+                   {{"Jumper", 0.0, trackRowsOf(first.outcome.plan)}, late_rows}, site->separation).separated);
+  EXPECT_TRUE(checkSeparationIndependently(
+                  {{"Jumper", 0.0, trackRowsOf(second.outcome.plan)}, late_rows}, site->separation).separated);
+}
+
 // 4 s behind the same opening, the second jumper opens within the first's
-// separation: no plan can fix that, and the advice says what will.
-TEST(LoadPlanner, AJumperWhoOpensTooCloseIsToldTheExitDelayThatWorks) {
+// separation: no plan can fix that, and the advice says what will, exit
+// spacing or another order.
+TEST(LoadPlanner, AJumperWhoOpensTooCloseIsToldTheExitDelayThatWorksAndWhatAnotherOrderCosts) {
   const auto site = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
   PlanRequest base = PlanRequest::forSite(*site);
   base.settings.iterations = 1500;
@@ -318,6 +357,11 @@ TEST(LoadPlanner, AJumperWhoOpensTooCloseIsToldTheExitDelayThatWorks) {
   const std::string& advice = plan.jumpers[1].advice;
   EXPECT_NE(advice.find("opens within the separation of First"), std::string::npos) << advice;
   EXPECT_NE(advice.find("s more exit spacing before Second"), std::string::npos) << advice;
+  // Priority repair tried Second first; then First opens within Second's
+  // separation. The other order is stated with what it costs.
+  EXPECT_NE(advice.find("Planned earlier in the landing order, Second has a plan, but then First has none"),
+            std::string::npos)
+      << advice;
   EXPECT_EQ(plan.jumpers[1].landing_order, 0u);
 }
 

@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <map>
 #include <numeric>
+#include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/diagnostics.h"
 #include "core/units.h"
@@ -50,6 +53,12 @@ CheckedPlan planJumper(PlanRequest& request, unsigned attempts) {
                                    metresToFeet(o.h), e.what());
     return c;
   }
+}
+
+// "A", "A and B", "A, B and C".
+std::string namesInWords(const std::vector<std::string>& names) {
+  if (names.size() <= 1) return names.empty() ? std::string("no one") : names.front();
+  return fmt::format("{} and {}", fmt::join(names.begin(), names.end() - 1, ", "), names.back());
 }
 
 // The expected touchdown time: the opening plus a wings-level descent.
@@ -218,6 +227,8 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
   // first in a new order, and those after keep their plans where these stay
   // clear of it. The new order stands only if more jumpers have plans and
   // it loses no separation the first order kept.
+  std::map<size_t, std::string> order_notes;  // per jumper: what the other order, tried and not kept, would cost
+  std::set<size_t> tried_earlier;             // jumpers that priority repair planned first
   for (unsigned round = 0; round < options.repair_rounds; ++round) {
     std::vector<size_t> promoted, rest;
     for (size_t i : order) {
@@ -227,6 +238,7 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
       (blocked_by_traffic ? promoted : rest).push_back(i);
     }
     if (promoted.empty()) break;
+    tried_earlier.insert(promoted.begin(), promoted.end());
     std::vector<size_t> reordered = promoted;
     reordered.insert(reordered.end(), rest.begin(), rest.end());
     std::vector<LoadJumperPlan> candidate =
@@ -235,10 +247,28 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     // More plans, and no loss of separation that the order before did not
     // have: the searches keep the rule, but the pairwise check, which shares
     // nothing with them, has the last word on which order stands.
-    const bool kept_apart = checkSeparationIndependently(loadTrackRows(candidate), out.rule).separated;
-    if (verifiedIn(candidate) <= verifiedIn(out.jumpers) ||
-        (!kept_apart && checkSeparationIndependently(loadTrackRows(out.jumpers), out.rule).separated))
+    const SeparationVerdict apart = checkSeparationIndependently(loadTrackRows(candidate), out.rule);
+    const bool loses_separation =
+        !apart.separated && checkSeparationIndependently(loadTrackRows(out.jumpers), out.rule).separated;
+    if (verifiedIn(candidate) <= verifiedIn(out.jumpers) || loses_separation) {
+      // The other order, computed: say what it would cost.
+      std::vector<std::string> lost;
+      for (size_t j = 0; j < jumpers.size(); ++j)
+        if (out.jumpers[j].plan.outcome.verified() && !candidate[j].plan.outcome.verified())
+          lost.push_back(jumpers[j].name);
+      const auto first_loss = std::find_if(apart.pairs.begin(), apart.pairs.end(),
+                                           [](const PairSeparation& p) { return !p.separated; });
+      const std::string cost =
+          loses_separation && first_loss != apart.pairs.end()
+              ? "the pairwise check finds " + first_loss->failure
+                           : fmt::format("then {} {} none", namesInWords(lost), lost.size() == 1 ? "has" : "have");
+      for (size_t i : promoted)
+        if (candidate[i].plan.outcome.verified())
+          order_notes[i] = fmt::format(" Planned earlier in the landing order, {} has a plan, but {}; dzbrief keeps "
+                                       "the order in which more jumpers have one.",
+                                       jumpers[i].name, cost);
       break;
+    }
     out.jumpers = std::move(candidate);
     order = std::move(reordered);
     out.reordered = true;
@@ -248,7 +278,10 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
     LoadJumperPlan& jp = out.jumpers[i];
     if (jp.plan.outcome.verified()) continue;
     if (jp.plan.outcome.status != PlanStatus::kRuledOut) {
-      jp.advice = adviceFor(base, load, jp, i, options, out.repair_rounds > 0);
+      const auto note = order_notes.find(i);
+      const bool none_earlier_either = tried_earlier.count(i) && note == order_notes.end();
+      jp.advice = adviceFor(base, load, jp, i, options, none_earlier_either);
+      if (note != order_notes.end()) jp.advice += note->second;
     } else if (load.jumpers[i].opening) {
       jp.advice = jp.plan.outcome.reason + ". Give this jumper another \"opening\" in the load file.";
     } else {
