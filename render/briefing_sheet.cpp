@@ -145,10 +145,10 @@ double windBoxHeight(cairo_t* cr, const WindBoxText& text) {
   return h + 6;
 }
 
-void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, const MapFrame& f) {
+void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, const MapFrame& f, double x) {
   const WindVector w = in.wind.surface();
   const WindBoxText text = windBoxText(in, ctx);
-  const double x = f.x + 14, y = f.y + 14, box_h = windBoxHeight(cr, text);
+  const double y = f.y + 14, box_h = windBoxHeight(cr, text);
   drawOverlayBox(cr, x, y, kWindBoxW, box_h);
   double row_y = y + 118;
   if (!text.rows.empty()) {
@@ -499,12 +499,38 @@ void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, cons
   cairo_restore(cr);
 }
 
+/// The map's top row: the wind box in one corner, the north arrow in the
+/// other, and the landing note between them. The wind box goes top left
+/// unless it would hide more of the no-fly areas there than top right: a
+/// pilot must see every area they may not fly over.
+struct TopRow {
+  double wind_x = 0, arrow_x = 0, note_x = 0;
+};
+TopRow topRow(const MapFrame& f, const Site& site, double wind_h) {
+  auto east_at = [&](double px) { return f.centre_east + (px - f.x - f.w / 2) / f.px_per_m; };
+  auto north_at = [&](double py) { return f.centre_north - (py - f.y - f.h / 2) / f.px_per_m; };
+  auto hidden = [&](double x) {  // sample points of the box that lie over a no-fly area
+    const double y = f.y + 14;
+    const CGAL::Bbox_2 box(east_at(x), north_at(y + wind_h), east_at(x + kWindBoxW), north_at(y));
+    int n = 0;
+    for (const SiteFeature& feature : site.map.features) {
+      if (feature.kind != FeatureKind::kNoFly || !CGAL::do_overlap(box, feature.drawn.bbox())) continue;
+      for (double py = y; py <= y + wind_h; py += 10)
+        for (double px = x; px <= x + kWindBoxW; px += 10) n += feature.drawn.contains(north_at(py), east_at(px));
+    }
+    return n;
+  };
+  const double left = f.x + 14, right = f.x + f.w - 14 - kWindBoxW;
+  if (hidden(right) < hidden(left)) return {right, f.x + 60, f.x + 130};
+  return {left, f.x + f.w - 60, f.x + 14 + kWindBoxW + 14};
+}
+
 /// Where the landing note goes (empty when there is none): kept clear of
 /// labels, drawn over the track.
-PageBox landingNoteBox(cairo_t* cr, const MapFrame& f, const std::string& note) {
+PageBox landingNoteBox(cairo_t* cr, const MapFrame& f, const TopRow& row, const std::string& note) {
   if (note.empty()) return {0, 0, 0, 0};
-  const double x = f.x + 14 + kWindBoxW + 14, w = f.w - (kWindBoxW + 14) - 14 - 130;
-  return {x, f.y + 14, w, measureText(cr, note, 15, true, w - 20) + 16};
+  const double w = f.w - (kWindBoxW + 14) - 14 - 130;
+  return {row.note_x, f.y + 14, w, measureText(cr, note, 15, true, w - 20) + 16};
 }
 
 /// The red note over the map when the plan does not go to the main landing
@@ -566,21 +592,23 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   const double scale_y = inset ? inset_y - 40 : f.y + f.h - 44;
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
-  placer.occupy({f.x + 14, f.y + 14, kWindBoxW, windBoxHeight(cr, windBoxText(in, ctx))});
-  placer.occupy({f.x + f.w - 110, f.y + 10, 100, 90});         // north arrow
+  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
+  const TopRow row = topRow(f, site, wind_h);
+  placer.occupy({row.wind_x, f.y + 14, kWindBoxW, wind_h});
+  placer.occupy({row.arrow_x - 50, f.y + 10, 100, 90});  // north arrow
   placer.occupy({f.x + 20, scale_y - 28, f.w / 5 + 30, 60});   // scale bar
   placer.occupy({f.x + f.w - kLegendW - 14, f.y + f.h - kLegendH - 14, kLegendW, kLegendH});
   if (inset) placer.occupy({inset_x, inset_y, kInsetW, kInsetH});
   const std::string note = landingNote(o);
-  const PageBox note_box = landingNoteBox(cr, f, note);
+  const PageBox note_box = landingNoteBox(cr, f, row, note);
   if (!note.empty()) placer.occupy(note_box);
   if (ctx.others) drawOtherCanopies(cr, *ctx.others, f, placer);
   if (o.verified()) drawTrack(cr, in, o, pattern, site.decision_height_m, f, placer);
   drawFeatureLabels(cr, f, site, placer);
   cairo_restore(cr);
   drawLandingNote(cr, note_box, note);
-  drawWindBox(cr, in, ctx, f);
-  drawNorthArrow(cr, f.x + f.w - 60, f.y + 18, 54);
+  drawWindBox(cr, in, ctx, f, row.wind_x);
+  drawNorthArrow(cr, row.arrow_x, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, scale_y);
   drawLegend(cr, f, in.start.h, site.decision_height_m);
   if (inset) drawInset(cr, in, o, f, inset_x, inset_y);
@@ -793,6 +821,12 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
     drawNoPlan(cr, in, o, kPanelX, 104, kPanelW);
   }
   drawFooter(cr, in, o, ctx);
+}
+
+PageBox sheetWindBox(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+  const MapFrame f = sheetFrame(in, o);
+  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
+  return {topRow(f, *in.site, wind_h).wind_x, f.y + 14, kWindBoxW, wind_h};
 }
 
 void drawBriefingMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {

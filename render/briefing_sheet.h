@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pilot/wind_envelope.h"
+#include "render/site_layer.h"
 #include "planner/holding_area.h"
 #include "robust/robust_planner.h"
 #include "planner/landing_planner.h"
@@ -77,6 +78,10 @@ WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx);
 
 /// Where a point of the site lands on the sheet's map (for tests and overlays).
 void sheetMapPoint(const PlanRequest& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
+
+/// Where the map's wind box goes on the sheet: the top corner where it hides
+/// less of the no-fly areas (for tests).
+PageBox sheetWindBox(cairo_t* cr, const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx);
 
 /// Draws only the sheet's map (kMapPixelsW x kMapPixelsH, its top-left at 0, 0).
 constexpr int kMapPixelsW = 1090, kMapPixelsH = 1036;

@@ -334,3 +334,38 @@ TEST(LabelPlacer, PlaceIfClearTakesAClearCandidateAndRefusesOnlyWhenNoneIs) {
   const PageBox forced = placer.place({{105, 110, 60, 16}});  // place() always gives one
   EXPECT_DOUBLE_EQ(forced.x, 105);
 }
+
+// The wind box sits in a top corner of the map. Where the top-left one would
+// hide a no-fly area (Elsinore Raceway, over a student's opening 1200 m east
+// of the field in a west wind), it goes top right.
+TEST(WindBox, GoesToTheTopCornerWhereItHidesLessOfTheNoFlyAreas) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.canopy.airspeed_ms = 10.0;
+  in.canopy.glide_ratio = 2.7;
+  in.canopy.max_bank_rad = degToRad(25);
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(270), knotsToMs(10))));
+  in.setOpening({200.0, 1200.0, 1372.0, degToRad(270), 0.0});
+  in.settings.iterations = 2000;
+  in.settings.threads = 1;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  const SiteFeature* raceway = nullptr;
+  for (const SiteFeature& f : site->map.features)
+    if (f.name == "Elsinore Raceway") raceway = &f;
+  ASSERT_NE(raceway, nullptr);
+  const CGAL::Bbox_2 b = raceway->drawn.bbox();
+  double x, y;
+  sheetMapPoint(in, o, (b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2, x, y);
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+  cairo_t* cr = cairo_create(scratch);
+  const PageBox wind = sheetWindBox(cr, in, o, {"2026-12-20", "test"});
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  // The scene is the one meant: the raceway's middle is where a top-left box would be.
+  // The map's left edge is 20 px from the sheet's.
+  const PageBox top_left{20 + 14, wind.y, wind.w, wind.h};
+  ASSERT_TRUE(top_left.contains(x, y)) << x << "," << y;
+  EXPECT_FALSE(wind.contains(x, y)) << x << "," << y;
+  EXPECT_GT(wind.x, 20 + kMapPixelsW / 2);
+}
