@@ -461,32 +461,46 @@ void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   if (!ctx.load_line.empty()) drawTextLine(cr, kSheetWidth - 20 - 800, 56, ctx.load_line, 16, true, 800, Align::kRight);
 }
 
-// The load's other canopies: thin grey tracks under this one's, each named
-// where it first comes into the map (their openings are spread along the
+// The load's other canopies: thin grey tracks under this one's, each with a
+// dot where it first comes into the map (their openings are spread along the
 // jump run; their touchdowns crowd the landing area).
-void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, const MapFrame& f, LabelPlacer& placer) {
+const FlightSample* firstInView(const OtherCanopy& k, const MapFrame& f) {
+  const PageBox inner{f.x + 30, f.y + 30, f.w - 60, f.h - 60};
+  const auto in_view = std::find_if(k.samples.begin(), k.samples.end(), [&](const FlightSample& p) {
+    return inner.contains(f.px(p.state.east), f.py(p.state.north));
+  });
+  return in_view == k.samples.end() ? nullptr : &*in_view;
+}
+
+void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, const MapFrame& f) {
   cairo_save(cr);
   cairo_set_line_width(cr, 2.0);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  const PageBox inner{f.x + 30, f.y + 30, f.w - 60, f.h - 60};
+  cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
   for (const OtherCanopy& k : others) {
     if (k.samples.empty()) continue;
     cairo_new_path(cr);
-    cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
     cairo_move_to(cr, f.px(k.samples.front().state.east), f.py(k.samples.front().state.north));
     for (const FlightSample& p : k.samples) cairo_line_to(cr, f.px(p.state.east), f.py(p.state.north));
     cairo_stroke(cr);
-    const auto in_view = std::find_if(k.samples.begin(), k.samples.end(), [&](const FlightSample& p) {
-      return inner.contains(f.px(p.state.east), f.py(p.state.north));
-    });
-    if (in_view == k.samples.end()) continue;
+    if (const FlightSample* at = firstInView(k, f)) {
+      cairo_new_path(cr);
+      cairo_arc(cr, f.px(at->state.east), f.py(at->state.north), 3.5, 0, 2 * kPi);
+      cairo_fill(cr);
+    }
+  }
+  cairo_restore(cr);
+}
+
+// Their names, after this canopy's own labels and the site's: beside the
+// dot, or stacked above and below it where several canopies come in at one
+// place; a name with no clear place is left out (its track is still drawn)
+// rather than written over another label.
+void labelOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, const MapFrame& f, LabelPlacer& placer) {
+  for (const OtherCanopy& k : others) {
+    const FlightSample* in_view = firstInView(k, f);
+    if (!in_view) continue;
     const double x = f.px(in_view->state.east), y = f.py(in_view->state.north);
-    cairo_new_path(cr);
-    cairo_arc(cr, x, y, 3.5, 0, 2 * kPi);
-    cairo_fill(cr);
-    // Beside the dot, or stacked above and below it where several canopies
-    // come in at one place; a name with no clear place is left out (its
-    // track is still drawn) rather than written over another label.
     const double w = textWidth(cr, k.name, 12, false) + 6;
     std::vector<PageBox> candidates{{x + 6, y - 8, w, 16}, {x - 6 - w, y - 8, w, 16}};
     for (double dy : {-24.0, 8.0, -40.0, 24.0, -56.0, 40.0})
@@ -496,7 +510,6 @@ void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, cons
     setColour(cr, {0.3, 0.3, 0.35});
     drawTextLine(cr, at->x + 3, at->y, k.name, 12, false, w);
   }
-  cairo_restore(cr);
 }
 
 /// The map's top row: the wind box in one corner, the north arrow in the
@@ -602,9 +615,10 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   const std::string note = landingNote(o);
   const PageBox note_box = landingNoteBox(cr, f, row, note);
   if (!note.empty()) placer.occupy(note_box);
-  if (ctx.others) drawOtherCanopies(cr, *ctx.others, f, placer);
+  if (ctx.others) drawOtherCanopies(cr, *ctx.others, f);
   if (o.verified()) drawTrack(cr, in, o, pattern, site.decision_height_m, f, placer);
   drawFeatureLabels(cr, f, site, placer);
+  if (ctx.others) labelOtherCanopies(cr, *ctx.others, f, placer);
   cairo_restore(cr);
   drawLandingNote(cr, note_box, note);
   drawWindBox(cr, in, ctx, f, row.wind_x);
