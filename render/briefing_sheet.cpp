@@ -195,24 +195,36 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
 
 constexpr double kLegendW = 300, kLegendH = 204;
 
-void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h) {
+// The legend's fourth row says what else the map shows: the holding area,
+// or on a load's sheet the other canopies' tracks, or neither.
+void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h, bool holding, bool others) {
   const double w = kLegendW, h = kLegendH, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
   drawOverlayBox(cr, x, y, w, h);
-  const std::string holding = "Holding area at " + format("%.0f ft", metresToFeet(decision_h));
   struct Item {
     Rgb c;
     double alpha;
     std::string text;
-  } items[] = {{kLandingColour, 0.6, "Landing area"},
-               {kGroundVolumeColour, 0.6, "No fly from the ground"},
-               {kAloftVolumeColour, 0.6, "No fly above its floor"},
-               {{0.10, 0.45, 0.85}, 0.3, holding}};
-  for (int i = 0; i < 4; ++i) {
+  };
+  std::vector<Item> items{{kLandingColour, 0.6, "Landing area"},
+                          {kGroundVolumeColour, 0.6, "No fly from the ground"},
+                          {kAloftVolumeColour, 0.6, "No fly above its floor"}};
+  if (holding) items.push_back({{0.10, 0.45, 0.85}, 0.3, "Holding area at " + format("%.0f ft", metresToFeet(decision_h))});
+  for (size_t i = 0; i < items.size(); ++i) {
     setColour(cr, items[i].c, items[i].alpha);
     cairo_rectangle(cr, x + 12, y + 12 + i * 28, 28, 18);
     cairo_fill(cr);
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, x + 50, y + 12 + i * 28, items[i].text, 14);
+  }
+  if (others && !holding) {  // the same grey line as drawOtherCanopies
+    const double row_y = y + 12 + 3 * 28 + 9;
+    cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
+    cairo_set_line_width(cr, 2.0);
+    cairo_move_to(cr, x + 12, row_y);
+    cairo_line_to(cr, x + 40, row_y);
+    cairo_stroke(cr);
+    setColour(cr, {0.1, 0.1, 0.1});
+    drawText(cr, x + 50, y + 12 + 3 * 28, "Other canopies of the load", 14);
   }
   drawText(cr, x + 12, y + 126, "Track, by height:", 14);
   for (int i = 0; i < 240; ++i) {
@@ -624,7 +636,7 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   drawWindBox(cr, in, ctx, f, row.wind_x);
   drawNorthArrow(cr, row.arrow_x, f.y + 18, 54);
   drawScaleBar(cr, f, f.x + 34, scale_y);
-  drawLegend(cr, f, in.start.h, site.decision_height_m);
+  drawLegend(cr, f, in.start.h, site.decision_height_m, ctx.holding != nullptr, ctx.others != nullptr);
   if (inset) drawInset(cr, in, o, f, inset_x, inset_y);
 }
 
