@@ -105,6 +105,12 @@ int runBrief(const Args& args) {
 
   const Briefing briefing = planBriefing(base, std::move(conditions), jobs, printProgress);
   folder->commit(briefingFiles(briefing, date, jobs));
+  for (size_t i = 0; i < briefing.warm_start_withheld.size(); ++i)
+    if (const std::string& why = briefing.warm_start_withheld[i]; !why.empty())
+      std::fprintf(stderr,
+                   "dzbrief: internal error: %s: a cheaper plan polished from a neighbouring condition's was withheld "
+                   "(%s); the sheet shows the earlier plan, which passed both checks\n",
+                   briefing.conditions[i].name.c_str(), why.c_str());
   const size_t n = briefing.conditions.size(), verified = briefing.verifiedCount();
   std::fprintf(stderr, "dzbrief: %zu of %zu conditions verified in %.1f s; sheets in %s\n", verified, n,
                briefing.wall_s, out.c_str());

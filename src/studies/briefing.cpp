@@ -125,6 +125,7 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
         if (had.requested && had.robust && (!robust.robust || after.plan.cost >= before.plan.cost)) continue;
         CheckedPlan checked = checkOutcome(in, std::move(after));
         checked.robust = std::move(robust);
+        if (checked.checks_disagree) b.warm_start_withheld[i] = checked.outcome.reason;
         if (!checked.outcome.verified()) continue;  // kept only when both checks pass
         // The main rank: `before` either landed there or found nothing anywhere.
         checked.outcome.landing = before.landing;
@@ -176,6 +177,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   std::vector<std::thread> pool;
   for (unsigned j = 0; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  b.warm_start_withheld.assign(b.conditions.size(), "");
   warmStartFromNeighbours(b, jobs);
   b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
@@ -318,6 +320,8 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     if (!contexts[i].bracket.empty()) r["nearest_sheet_for"] = contexts[i].bracket;
     if (const WindEnvelope& e = b.envelope[i]; e.computed) r["wind_envelope"] = windEnvelopeSummary(e);
     if (const RobustReport& rr = b.plans[i].robust; rr.requested) r["robust"] = robustSummary(rr);
+    if (i < b.warm_start_withheld.size() && !b.warm_start_withheld[i].empty())
+      r["warm_start_withheld"] = b.warm_start_withheld[i];
     if (const HoldingArea& h = b.holding[i]; h.found)
       r["holding_area"] = {{"height_m", h.height_m},
                            {"heading_deg", headingDeg(h.entry.state.heading)},

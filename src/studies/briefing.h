@@ -39,6 +39,10 @@ struct Briefing {
   std::vector<CheckedPlan> plans;     ///< one per condition
   std::vector<HoldingArea> holding;   ///< one per condition (found: false without a plan)
   std::vector<WindEnvelope> envelope; ///< one per condition (computed: false without a plan)
+  /// One per condition: why the warm start withheld a cheaper plan from a
+  /// neighbour's (the two checks disagreed on it; a bug to report), or empty.
+  /// The condition keeps its earlier plan, which passed both.
+  std::vector<std::string> warm_start_withheld;
   double wall_s = 0.0;
 
   size_t verifiedCount() const;
