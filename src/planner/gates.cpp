@@ -23,7 +23,7 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
   // rule, without where. (Finals handed over far off it mostly fail on the
   // turn, whatever the wind.)
   std::map<std::string, size_t> broken;
-  double track_deg = std::nan("");       // the ground track of the final flown on the final heading
+  double track_rad = std::nan("");  // the ground track of the final flown on the final heading
   for (const SiteFeature* lz : check.constraints().landingAreas()) {
     // Wider spacing on large areas, so that the number of candidates stays bounded.
     const double spacing = std::max(spacing_m, std::sqrt(lz->drawn.area_m2() / std::max<size_t>(max_points, 1)));
@@ -38,7 +38,7 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
       // any other hand-over point is this one moved sideways.
       const std::vector<FlightSample> probe = sim.trajectory({0.0, 0.0, h0, heading, 0.0}, {}, kVerifyStep);
       const FlightState& end = probe.back().state;
-      if (std::abs(offset) < 1e-6) track_deg = radToDeg(std::atan2(end.east, end.north));
+      if (std::abs(offset) < 1e-6) track_rad = std::atan2(end.east, end.north);
       if (end.h > 0.0) {
         if (why_none && std::abs(offset) < 1e-6) ++broken["does not come down within the flight time"];
         continue;
@@ -73,9 +73,9 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
         "on headings within 90 deg of the final heading {:.0f} deg, comes down in no landing area without breaking a "
         "rule",
         metresToFeet(h0), h0, radToDeg(wrapTwoPi(sim.finalHeading())));
-    if (std::isfinite(track_deg))
+    if (std::isfinite(track_rad))
       *why_none += fmt::format(" (in this wind a final on that heading tracks {:.0f} deg over the ground)",
-                               radToDeg(wrapTwoPi(degToRad(track_deg))));
+                               radToDeg(wrapTwoPi(track_rad)));
     if (most != broken.end()) *why_none += fmt::format("; on the final heading, most often it {}", most->first);
   }
   // Gates only guide the search, and a spot taken later than this canopy
