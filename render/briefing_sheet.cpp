@@ -195,6 +195,9 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
 
 constexpr double kLegendW = 300, kLegendH = 204;
 
+// A load's other canopies: faint grey, under this canopy's own track.
+void setOtherCanopyColour(cairo_t* cr) { cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45); }
+
 // The legend's fourth row says what else the map shows: the holding area,
 // or on a load's sheet the other canopies' tracks, or neither.
 void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h, bool holding, bool others) {
@@ -216,9 +219,9 @@ void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h,
     setColour(cr, {0.1, 0.1, 0.1});
     drawText(cr, x + 50, y + 12 + i * 28, items[i].text, 14);
   }
-  if (others && !holding) {  // the same grey line as drawOtherCanopies
+  if (others && !holding) {
     const double row_y = y + 12 + 3 * 28 + 9;
-    cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
+    setOtherCanopyColour(cr);
     cairo_set_line_width(cr, 2.0);
     cairo_move_to(cr, x + 12, row_y);
     cairo_line_to(cr, x + 40, row_y);
@@ -488,7 +491,7 @@ void drawOtherCanopies(cairo_t* cr, const std::vector<OtherCanopy>& others, cons
   cairo_save(cr);
   cairo_set_line_width(cr, 2.0);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45);
+  setOtherCanopyColour(cr);
   for (const OtherCanopy& k : others) {
     if (k.samples.empty()) continue;
     cairo_new_path(cr);
