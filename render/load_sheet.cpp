@@ -195,7 +195,7 @@ void drawLandingInset(cairo_t* cr, const Site& site, const LoadSheetData& d, dou
 double drawJumperTable(cairo_t* cr, const LoadSheetData& d, double x, double y, double w) {
   setColour(cr, {0.1, 0.1, 0.1});
   y += drawText(cr, x, y, "Jumpers, in exit order", 20, true) + 6;
-  const double cols[] = {x, x + 34, x + 250, x + 390, x + 470, x + 540};
+  const double cols[] = {x, x + 34, x + 230, x + 370, x + 450, x + 515};
   const char* heads[] = {"land", "jumper", "canopy", "opens", "at", "lands"};
   for (size_t c = 0; c < 6; ++c) drawTextLine(cr, cols[c], y, heads[c], 13, true, 200);
   y += 20;
@@ -251,7 +251,9 @@ void drawLoadSheet(cairo_t* cr, const Site& site, const LoadSheetData& d) {
                            "minute; touchdowns numbered in landing order."),
                14, false, kSheetWidth - 40);
   if (!d.verified) setColour(cr, {0.8, 0.05, 0.05});
-  drawText(cr, kSheetWidth - 20, 22, d.verified ? "LOAD VERIFIED" : "LOAD NOT SEPARATED", 26, true, Align::kRight);
+  drawText(cr, kSheetWidth - 20, 22,
+           d.verified ? "LOAD VERIFIED" : d.separated ? "NOT ALL JUMPERS PLANNED" : "LOAD NOT SEPARATED", 26, true,
+           Align::kRight);
 
   const MapFrame f = loadFrame(site, d);
   cairo_save(cr);

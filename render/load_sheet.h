@@ -36,6 +36,7 @@ struct LoadSheetData {
   std::string wind;  ///< e.g. "Wind from 270° at 10 kt (5.1 m/s)"
   SeparationRule rule;
   bool verified = false;  ///< every jumper verified and every pair separated
+  bool separated = true;  ///< every pair of the plans there are kept apart
   std::string verdict;    ///< "15 of 15 verified, separated" or what failed
   /// The closest approach: words, and where (site metres); has_closest false for a load of one.
   bool has_closest = false;

@@ -187,4 +187,5 @@ TEST(FindGates, WhenNoFinalCanLandTheReasonNamesTheTrackAndTheRule) {
   const PlanOutcome out = planLanding(in);
   EXPECT_FALSE(out.verified());
   EXPECT_NE(out.reason.find("no final into a landing area"), std::string::npos) << out.reason;
+  EXPECT_TRUE(out.no_final_approach);  // so no other seed or budget is tried
 }

@@ -32,8 +32,9 @@ PlanOutcome planLandingWithRetries(PlanRequest& in, unsigned attempts) {
   for (unsigned a = 0; a < std::max(1u, attempts); ++a) {
     in.settings.seed = first + a;
     out = planLanding(in);
-    // Only a search that found nothing is worth another seed (not, e.g., too much wind).
-    if (out.status != PlanStatus::kNotFound) break;
+    // Only a search that found nothing is worth another seed (not, e.g., too
+    // much wind, or no final approach at all).
+    if (out.status != PlanStatus::kNotFound || out.no_final_approach) break;
   }
   return out;
 }
@@ -274,8 +275,10 @@ PlanOutcome planOnce(const PlanRequest& in) {
     out.reason = fmt::format("no solution within the budget: setting up the search (final-approach gates against {} "
                              "volumes) took {:.1f} s of the {:.1f} s budget; give a larger time budget",
                              constraints.volumeCount(), gates_s, in.settings.time_s);
-  else if (out.status == PlanStatus::kNotFound && !no_gate.empty())
+  else if (out.status == PlanStatus::kNotFound && !no_gate.empty()) {
+    out.no_final_approach = true;
     out.reason = no_gate + ". The search found no plan either; this canopy may not be able to land here in this wind";
+  }
   else if (out.status == PlanStatus::kNotFound)
     out.reason = "no solution reaching the landing area was found within the budget";
   else if (out.status == PlanStatus::kRejected)

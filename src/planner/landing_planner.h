@@ -37,6 +37,10 @@ struct PlanOutcome {
   /// The one test of success: a plan is shown as safe only when this holds.
   bool verified() const { return status == PlanStatus::kVerified; }
   std::string reason;  ///< why there is no safe plan
+  /// No final-approach gate at all: the site's final-approach law brings no
+  /// final down in a landing area for this canopy in this wind. Gates do not
+  /// depend on the seed, so another seed or a larger budget rarely helps.
+  bool no_final_approach = false;
   SearchResult search;
   double sst_cost = 0.0;            ///< cost of the verified SST plan before polishing
   unsigned polish_evaluations = 0;  ///< flights the smoother tried

@@ -101,9 +101,12 @@ std::vector<std::pair<std::string, std::string>> loadFiles(const LoadPlan& load,
   sheet.verdict = load.verified()
                       ? fmt::format("{} of {} jumpers verified; every pair kept apart, checked every {:.1f} s", ok, n,
                                     load.separation.step_s)
-                      : fmt::format("{} of {} jumpers verified; {} pairs lost separation. This load is not planned as "
-                                    "given: see what to change below.",
-                                    ok, n, lost);
+                      : fmt::format("{} of {} jumpers verified; {}. This load is not planned as given: see what to "
+                                    "change below.",
+                                    ok, n,
+                                    lost == 0 ? std::string("the plans there are keep every pair apart")
+                                              : fmt::format("{} {} lost separation", lost, lost == 1 ? "pair" : "pairs"));
+  sheet.separated = lost == 0;
   if (const PairSeparation* c = load.separation.closest()) {
     sheet.has_closest = true;
     sheet.closest = pairWords(load, rows, *c);

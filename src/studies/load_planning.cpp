@@ -102,7 +102,8 @@ std::vector<LoadJumperPlan> planInOrder(const PlanRequest& base, const std::vect
       jp.plan = planJumper(jp.request, options.attempts);
       // Late in a busy load the sky is crowded and the search needs longer:
       // once more, with a larger budget, before the jumper is given up on.
-      if (jp.plan.outcome.status == PlanStatus::kNotFound && options.retry_budget_factor > 1.0) {
+      if (jp.plan.outcome.status == PlanStatus::kNotFound && !jp.plan.outcome.no_final_approach &&
+          options.retry_budget_factor > 1.0) {
         PlanRequest longer = jp.request;
         longer.settings.seed = jp.request.settings.seed + options.attempts;
         longer.settings.time_s *= options.retry_budget_factor;
@@ -141,6 +142,10 @@ std::string adviceFor(const PlanRequest& base, const LoadSpec& load, const LoadJ
   std::string advice;
   if (const TrafficTrack* k = traffic.conflict(jp.jumper.opening_clock_s, o.north, o.east, o.h, 0.0)) {
     advice = fmt::format("opens within the separation of {}, who is in the air there at that moment. ", k->name);
+  } else if (jp.plan.outcome.no_final_approach) {
+    // No gate even without traffic (other canopies only filter gates): no
+    // need to plan alone to know.
+    return "no plan even alone in the sky: " + jp.plan.outcome.reason;
   } else {
     PlanRequest alone = requestFor(base, jp.jumper, nullptr);
     if (!planJumper(alone, options.attempts).outcome.verified())
