@@ -535,16 +535,14 @@ struct TopRow {
   double wind_x = 0, arrow_x = 0, note_x = 0;
 };
 TopRow topRow(const MapFrame& f, const Site& site, double wind_h) {
-  auto east_at = [&](double px) { return f.centre_east + (px - f.x - f.w / 2) / f.px_per_m; };
-  auto north_at = [&](double py) { return f.centre_north - (py - f.y - f.h / 2) / f.px_per_m; };
   auto hidden = [&](double x) {  // sample points of the box that lie over a no-fly area
     const double y = f.y + 14;
-    const CGAL::Bbox_2 box(east_at(x), north_at(y + wind_h), east_at(x + kWindBoxW), north_at(y));
+    const CGAL::Bbox_2 box(f.east(x), f.north(y + wind_h), f.east(x + kWindBoxW), f.north(y));
     int n = 0;
     for (const SiteFeature& feature : site.map.features) {
       if (feature.kind != FeatureKind::kNoFly || !CGAL::do_overlap(box, feature.drawn.bbox())) continue;
       for (double py = y; py <= y + wind_h; py += 10)
-        for (double px = x; px <= x + kWindBoxW; px += 10) n += feature.drawn.contains(north_at(py), east_at(px));
+        for (double px = x; px <= x + kWindBoxW; px += 10) n += feature.drawn.contains(f.north(py), f.east(px));
     }
     return n;
   };
@@ -591,8 +589,8 @@ void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
     cairo_stroke(cr);
   }
   // The main map's window.
-  const double e0 = main.centre_east - main.w / 2 / main.px_per_m, e1 = main.centre_east + main.w / 2 / main.px_per_m;
-  const double n0 = main.centre_north - main.h / 2 / main.px_per_m, n1 = main.centre_north + main.h / 2 / main.px_per_m;
+  const double e0 = main.east(main.x), e1 = main.east(main.x + main.w);
+  const double n0 = main.north(main.y + main.h), n1 = main.north(main.y);
   setColour(cr, {0.05, 0.3, 0.8});
   cairo_set_line_width(cr, 2);
   cairo_rectangle(cr, f.px(e0), f.py(n1), f.px(e1) - f.px(e0), f.py(n0) - f.py(n1));

@@ -25,6 +25,9 @@ struct MapFrame {
                       double east_max);
   double px(double east) const { return x + w / 2 + (east - centre_east) * px_per_m; }
   double py(double north) const { return y + h / 2 - (north - centre_north) * px_per_m; }
+  /// The inverses of px and py: the site point at a page position.
+  double east(double px) const { return centre_east + (px - x - w / 2) / px_per_m; }
+  double north(double py) const { return centre_north - (py - y - h / 2) / px_per_m; }
 };
 
 /// A rectangle on the page, pixels.

@@ -29,13 +29,13 @@ void ConstraintSet::setTraffic(const Traffic* traffic, double opening_clock_s) {
 const TrafficTrack* ConstraintSet::trafficHit(double t, const Point3& p) const {
   if (!traffic_) return nullptr;
   return traffic_->conflict(opening_clock_s_ + t, p.north, p.east, p.h,
-                            clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0);
+                            separationMargin());
 }
 
 const TrafficTrack* ConstraintSet::trafficLandingHit(double t, double north, double east) const {
   if (!traffic_) return nullptr;
   return traffic_->landingConflict(opening_clock_s_ + t, north, east,
-                                   clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0);
+                                   separationMargin());
 }
 
 void ConstraintSet::buildGrid() {

@@ -83,6 +83,8 @@ class ConstraintSet {
     std::vector<std::vector<unsigned>> cells;  // volume indices, ascending
   };
   void buildGrid();
+  // A search (a clearance) keeps the separation rule with a margin; a check does not.
+  double separationMargin() const { return clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0; }
   const Site& site_;
   double clearance_m_;
   const Traffic* traffic_ = nullptr;

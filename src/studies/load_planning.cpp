@@ -67,16 +67,15 @@ double expectedTouchdown(const LoadJumper& j) {
 }
 
 // Whether a plan made earlier keeps clear of `traffic` at every sample and
-// on its touchdown spot, with the search's margin: then it stands in a new planning order unchanged.
+// on its touchdown spot, with the search's margin: then it stands in a new
+// planning order unchanged.
 bool clearOf(const LoadJumperPlan& jp, const Traffic& traffic) {
-  for (const FlightSample& s : jp.plan.outcome.plan.samples)
-    if (traffic.conflict(jp.jumper.opening_clock_s + s.t, s.state.north, s.state.east, s.state.h,
-                         kSearchSeparationMarginM))
-      return false;
   const auto& samples = jp.plan.outcome.plan.samples;
-  return samples.empty() || !traffic.landingConflict(jp.jumper.opening_clock_s + samples.back().t,
-                                                     samples.back().state.north, samples.back().state.east,
-                                                     kSearchSeparationMarginM);
+  const double t0 = jp.jumper.opening_clock_s;
+  for (const FlightSample& s : samples)
+    if (traffic.conflict(t0 + s.t, s.state.north, s.state.east, s.state.h, kSearchSeparationMarginM)) return false;
+  return samples.empty() || !traffic.landingConflict(t0 + samples.back().t, samples.back().state.north,
+                                                     samples.back().state.east, kSearchSeparationMarginM);
 }
 
 // The jumpers of `jumpers` planned one at a time in `order` (indices into
@@ -265,13 +264,13 @@ LoadPlan planLoad(const PlanRequest& base, const LoadSpec& load, const LoadOptio
                                            [](const PairSeparation& p) { return !p.separated; });
       const std::string cost =
           loses_separation && first_loss != apart.pairs.end()
-              ? "the pairwise check finds " + first_loss->failure
-                           : fmt::format("then {} {} none", namesInWords(lost), lost.size() == 1 ? "has" : "have");
+              ? "the pairwise check finds " + first_loss->failure + "; dzbrief keeps the order that keeps every pair apart"
+              : fmt::format("then {} {} none; dzbrief keeps the order in which more jumpers have one",
+                            namesInWords(lost), lost.size() == 1 ? "has" : "have");
       for (size_t i : promoted)
         if (candidate[i].plan.outcome.verified())
-          order_notes[i] = fmt::format(" Planned earlier in the landing order, {} has a plan, but {}; dzbrief keeps "
-                                       "the order in which more jumpers have one.",
-                                       jumpers[i].name, cost);
+          order_notes[i] =
+              fmt::format(" Planned earlier in the landing order, {} has a plan, but {}.", jumpers[i].name, cost);
       break;
     }
     out.jumpers = std::move(candidate);
