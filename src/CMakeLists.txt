@@ -7,8 +7,8 @@
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
-  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp core/progress.cpp
-  LIBS nlohmann_json::nlohmann_json date::date-tz fmt::fmt)
+  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp core/progress.cpp core/parallel.cpp
+  LIBS nlohmann_json::nlohmann_json date::date-tz fmt::fmt Threads::Threads)
 target_compile_definitions(dzbrief_core PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
 
 dzbrief_module(canopy DIR ${CMAKE_CURRENT_SOURCE_DIR}/canopy

@@ -35,17 +35,19 @@ double CanopyModel::glideAngle(double bank) const {
   return std::atan(-1.0 / (std::cos(bank) * params_.glide_ratio));
 }
 
-double CanopyModel::sinkRate(double bank) const {
-  return -params_.airspeed_ms * std::sin(glideAngle(bank));
+// With k = (L/D) cos(phi), tan(gamma) = -1/k, so cos(gamma) = k / sqrt(1 + k^2)
+// and sin(gamma) = -1 / sqrt(1 + k^2): no atan, and no trig of gamma.
+BankTerms CanopyModel::atBank(double bank) const {
+  const double c = std::cos(bank), k = params_.glide_ratio * c;
+  const double r = params_.airspeed_ms / std::sqrt(1.0 + k * k);
+  return {k * r, r, kGravity / params_.airspeed_ms * std::sin(bank) / c};
 }
 
-double CanopyModel::horizontalAirspeed(double bank) const {
-  return params_.airspeed_ms * std::cos(glideAngle(bank));
-}
+double CanopyModel::sinkRate(double bank) const { return atBank(bank).sink_ms; }
 
-double CanopyModel::turnRate(double bank) const {
-  return kGravity / params_.airspeed_ms * std::tan(bank);
-}
+double CanopyModel::horizontalAirspeed(double bank) const { return atBank(bank).horizontal_ms; }
+
+double CanopyModel::turnRate(double bank) const { return atBank(bank).turn_rate; }
 
 double CanopyModel::turnRadius(double bank) const {
   double w = std::abs(turnRate(bank));
@@ -53,16 +55,16 @@ double CanopyModel::turnRadius(double bank) const {
 }
 
 FlightRates CanopyModel::rates(const FlightState& s, double bank, const WindProfile& wind) const {
-  double vh = horizontalAirspeed(bank);
-  WindVector w = wind.at(s.h);
-  return {vh * std::cos(s.heading) + w.north, vh * std::sin(s.heading) + w.east, -sinkRate(bank),
-          turnRate(bank), bank * bank};
+  const BankTerms b = atBank(bank);
+  const WindVector w = wind.at(s.h);
+  return {b.horizontal_ms * std::cos(s.heading) + w.north, b.horizontal_ms * std::sin(s.heading) + w.east,
+          -b.sink_ms, b.turn_rate, bank * bank};
 }
 
 FlightState CanopyModel::flyConstantBank(const FlightState& s, double bank, double dt,
                                          const WindProfile& wind) const {
-  double vh = horizontalAirspeed(bank);
-  double omega = turnRate(bank);
+  const BankTerms b = atBank(bank);
+  const double vh = b.horizontal_ms, omega = b.turn_rate;
   FlightState out = s;
   double turn = omega * dt;
   if (std::abs(turn) < 1e-9) {
@@ -74,7 +76,7 @@ FlightState CanopyModel::flyConstantBank(const FlightState& s, double bank, doub
     out.north += r * (std::sin(s.heading + turn) - std::sin(s.heading));
     out.east += r * (std::cos(s.heading) - std::cos(s.heading + turn));
   }
-  out.h = s.h - sinkRate(bank) * dt;
+  out.h = s.h - b.sink_ms * dt;
   out.heading = wrapPi(s.heading + turn);
   out.cost = s.cost + bank * bank * dt;
   WindVector drift = wind.driftOverLinearDescent(s.h, out.h, dt);

@@ -41,6 +41,13 @@ struct FlightRates {
   double north, east, h, heading, cost;
 };
 
+/// The speeds that depend on bank alone, found together (see CanopyModel::atBank).
+struct BankTerms {
+  double horizontal_ms;  ///< V cos(gamma)
+  double sink_ms;        ///< -V sin(gamma), positive down
+  double turn_rate;      ///< (g / V) tan(phi), rad/s
+};
+
 class CanopyModel {
  public:
   /// Throws std::invalid_argument for figures the *Problem functions refuse.
@@ -57,6 +64,9 @@ class CanopyModel {
   double horizontalAirspeed(double bank) const;
   /// Heading rate, rad/s, positive for a right turn.
   double turnRate(double bank) const;
+  /// All three at once, with one cosine, one sine and a square root: the
+  /// flight model's inner loop calls this four times per RK4 step.
+  BankTerms atBank(double bank) const;
   /// Air-relative turn radius, metres (infinite for wings level).
   double turnRadius(double bank) const;
 

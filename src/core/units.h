@@ -22,6 +22,7 @@ constexpr double msToKnots(double ms) { return ms / kMsPerKnot; }
 
 /// Wraps an angle to (-pi, pi].
 inline double wrapPi(double a) {
+  if (a > -kPi && a <= kPi) return a;  // most angles already are: the same result, without the division
   a = std::remainder(a, 2.0 * kPi);
   return a <= -kPi ? a + 2.0 * kPi : a;
 }

@@ -28,9 +28,11 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   bool reportsSortedResults() const override { return true; }
   void clear() override {
     cells_.clear();
+    all_.clear();
     size_ = 0;
   }
   void add(const T& data) override {
+    all_.emplace_back(key_(data), data);
     const Cell c = cellOf(data);
     for (int d = 0; d < 3; ++d) {
       lo_[d] = size_ == 0 ? c[d] : std::min(lo_[d], c[d]);
@@ -47,6 +49,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     if (pos == v.end()) return false;
     v.erase(pos);
     if (v.empty()) cells_.erase(it);
+    all_.erase(std::find_if(all_.begin(), all_.end(), [&](const auto& entry) { return entry.second == data; }));
     --size_;
     return true;
   }
@@ -64,6 +67,18 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     // Grow a shell of cells until k elements are known and no unvisited cell
     // can hold anything closer than the k-th.
     for (long ring = 0;; ++ring) {
+      if (shellSize(c, ring) > cells_.size()) {
+        // A sample far from the tree: the shells would look up more empty
+        // cells than there are occupied ones, so scan every element's stored
+        // key instead (a flat array: far cheaper than the lookups).
+        const auto p = key_(data);
+        found.clear();
+        for (const auto& [q, e] : all_) {
+          const double dn = q[0] - p[0], de = q[1] - p[1], dh = q[2] - p[2];
+          found.emplace_back(std::sqrt(dn * dn + de * de + dh * dh), e);
+        }
+        break;
+      }
       forShell(c, ring, [&](const std::vector<T>& cell) {
         for (const T& e : cell) found.emplace_back(this->distFun_(data, e), e);
       });
@@ -123,6 +138,19 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     const auto p = key_(data);
     return {index(p[0]), index(p[1]), index(p[2])};
   }
+  // The number of cells forShell(c, ring) looks up.
+  std::size_t shellSize(const Cell& c, long ring) const {
+    auto box = [&](long r) {
+      std::size_t n = 1;
+      for (int d = 0; d < 3; ++d) {
+        const long a = std::max(-r, lo_[d] - c[d]), b = std::min(r, hi_[d] - c[d]);
+        if (a > b) return std::size_t{0};
+        n *= static_cast<std::size_t>(b - a + 1);
+      }
+      return n;
+    };
+    return ring == 0 ? box(0) : box(ring) - box(ring - 1);
+  }
   // Visits the occupied cells at Chebyshev distance `ring` from c, limited
   // to the box of cells that ever held an element.
   template <typename F>
@@ -152,6 +180,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   Key key_;
   double cell_;
   std::unordered_map<Cell, std::vector<T>, CellHash> cells_;
+  std::vector<std::pair<std::array<double, 3>, T>> all_;  // every element with its key, in insertion order
   std::size_t size_ = 0;
   Cell lo_{}, hi_{};  // box of cells that ever held an element
 };

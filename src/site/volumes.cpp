@@ -27,12 +27,13 @@ Area::Area(std::vector<PolygonWithHoles2> parts) : parts_(std::move(parts)) {
   };
   for (const auto& part : parts_) {
     if (part.outer_boundary().size() < 3) throw std::invalid_argument("a polygon needs 3 or more vertices");
-    bbox_ = first ? part.outer_boundary().bbox() : bbox_ + part.outer_boundary().bbox();
+    part_boxes_.push_back(part.outer_boundary().bbox());
+    bbox_ = first ? part_boxes_.back() : bbox_ + part_boxes_.back();
     first = false;
     addRing(part.outer_boundary());
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) addRing(*h);
   }
-  if (edges_.size() >= kGridFromEdges) buildGrid();
+  buildGrid();
 }
 
 int Area::EdgeGrid::col(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, cols - 1); }
@@ -40,7 +41,7 @@ int Area::EdgeGrid::row(double y) const { return std::clamp(static_cast<int>(std
 
 void Area::buildGrid() {
   const double w = bbox_.xmax() - bbox_.xmin(), h = bbox_.ymax() - bbox_.ymin();
-  const int side = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(edges_.size())))), 8, 256);
+  const int side = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(edges_.size())))), 16, 256);
   grid_.cell = std::max(w, h) / side;
   if (!(grid_.cell > 0)) return;
   grid_.x0 = bbox_.xmin();
@@ -50,16 +51,24 @@ void Area::buildGrid() {
   const size_t n = static_cast<size_t>(grid_.cols) * grid_.rows;
   grid_.edges.assign(n, {});
   grid_.status.assign(n, 2);  // 2: empty, not yet classified
+  // Each edge goes into the cells it touches (not every cell of its box: a
+  // long diagonal edge's box covers the whole outline), each cell grown by a
+  // hair so that rounding in its corners cannot lose a contact.
+  const double pad = 1e-6 * grid_.cell;
   for (unsigned i = 0; i < edges_.size(); ++i) {
+    const Segment2 edge(edges_[i].a, edges_[i].b);
     const CGAL::Bbox_2& b = edges_[i].box;
     for (int r = grid_.row(b.ymin()); r <= grid_.row(b.ymax()); ++r)
       for (int c = grid_.col(b.xmin()); c <= grid_.col(b.xmax()); ++c) {
+        const double x = grid_.x0 + c * grid_.cell, y = grid_.y0 + r * grid_.cell;
+        if (!CGAL::do_intersect(edge, Kernel::Iso_rectangle_2(x - pad, y - pad, x + grid_.cell + pad, y + grid_.cell + pad)))
+          continue;
         grid_.edges[static_cast<size_t>(r) * grid_.cols + c].push_back(i);
         grid_.status[static_cast<size_t>(r) * grid_.cols + c] = -1;
       }
   }
-  // Neighbouring empty cells are on the same side of every edge: no edge's
-  // box reaches into either, so no edge passes between their centres.
+  // Neighbouring empty cells are on the same side of every edge: no edge
+  // touches either, so no edge passes between their centres.
   std::vector<size_t> stack;
   for (size_t start = 0; start < n; ++start) {
     if (grid_.status[start] != 2) continue;
@@ -101,7 +110,10 @@ bool Area::containsPoint(const Point2& p) const {
 }
 
 bool Area::containsPointExactly(const Point2& p) const {
-  for (const auto& part : parts_) {
+  for (size_t k = 0; k < parts_.size(); ++k) {
+    const CGAL::Bbox_2& box = part_boxes_[k];
+    if (p.x() < box.xmin() || p.x() > box.xmax() || p.y() < box.ymin() || p.y() > box.ymax()) continue;
+    const PolygonWithHoles2& part = parts_[k];
     bool in_outer = false;
     switch (part.outer_boundary().bounded_side(p)) {
       case CGAL::ON_BOUNDED_SIDE:
@@ -134,17 +146,17 @@ bool Area::contains(double north, double east) const { return containsPoint(Poin
 bool Area::intersects(const Point2& a, const Point2& b) const {
   CGAL::Bbox_2 box = segmentBox(a, b);
   if (!boxesOverlap(box, bbox_)) return false;
-  // Either an end lies in the area, or the segment crosses a boundary;
-  // otherwise it lies wholly outside or wholly inside one hole.
-  if (containsPoint(a) || containsPoint(b)) return true;
-  Segment2 s(a, b);
-  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::do_intersect(s, Segment2(e.a, e.b)); });
+  // Either the segment touches a boundary, or it lies wholly on one side of
+  // every edge: then one end tells whether it is inside (the edges' boxes are
+  // a cheap filter; a point-in-polygon test visits every edge).
+  const Segment2 s(a, b);
+  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::do_intersect(s, Segment2(e.a, e.b)); }) || containsPoint(a);
 }
 
 template <class Test>
 bool Area::anyEdgeIn(const CGAL::Bbox_2& box, const Test& test) const {
   auto tested = [&](const Edge& e) { return boxesOverlap(box, e.box) && test(e); };
-  if (grid_.cols > 0) {  // only the edges whose cells the box covers
+  if (grid_.cols > 0 && edges_.size() >= kEdgeListsFrom) {  // only the edges whose cells the box covers
     for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
       for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
         for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])
@@ -162,11 +174,15 @@ bool Area::withinDistance(const Point2& a, const Point2& b, double clearance_m) 
   const CGAL::Bbox_2 box(s_box.xmin() - clearance_m, s_box.ymin() - clearance_m, s_box.xmax() + clearance_m,
                          s_box.ymax() + clearance_m);
   if (!boxesOverlap(box, bbox_)) return false;
-  if (intersects(a, b)) return true;
-  // Outside (or in a hole): near only if some edge is nearer than the clearance.
   const Segment2 s(a, b);
   const double limit = clearance_m * clearance_m;
-  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::squared_distance(s, Segment2(e.a, e.b)) < limit; });
+  // Near an edge (touching one included: the computed distance of segments
+  // that touch is within rounding of 0, far below any clearance used), or
+  // else wholly inside, which one end tells. Below a micrometre, rounding
+  // could matter, so the exact test decides contact first.
+  if (limit < 1e-12 && intersects(a, b)) return true;
+  return anyEdgeIn(box, [&](const Edge& e) { return CGAL::squared_distance(s, Segment2(e.a, e.b)) < limit; }) ||
+         containsPoint(a);
 }
 
 double Area::area_m2() const {

@@ -57,11 +57,13 @@ class Area {
     Point2 a, b;
     CGAL::Bbox_2 box;
   };
-  // A uniform grid of edges over the bounding box, for outlines of many
-  // vertices. A cell that no edge's box touches lies wholly inside or wholly
-  // outside; such cells are classified by flood fill, with one exact query per
-  // connected region. Queries elsewhere use the exact tests on the cell's edges
-  // (segments) or on the whole outline (points), so every answer stays exact.
+  // A uniform grid of edges over the bounding box. A cell that no edge's box
+  // touches lies wholly inside or wholly outside; such cells are classified
+  // by flood fill, with one exact query per connected region, so most point
+  // queries cost one lookup. Queries elsewhere use the exact tests on the
+  // cell's edges (segments, for outlines of many vertices; a short outline's
+  // edges are quicker to scan whole) or on the whole outline (points), so
+  // every answer stays exact.
   struct EdgeGrid {
     double x0 = 0, y0 = 0, cell = 1;
     int cols = 0, rows = 0;
@@ -70,7 +72,7 @@ class Area {
     int col(double x) const;
     int row(double y) const;
   };
-  static constexpr size_t kGridFromEdges = 64;
+  static constexpr size_t kEdgeListsFrom = 64;
   void buildGrid();
   /// Does `test` hold for some edge whose box overlaps `box`? Uses the grid when there is one.
   template <class Test>
@@ -79,6 +81,7 @@ class Area {
   bool containsPointExactly(const Point2& p) const;
 
   std::vector<PolygonWithHoles2> parts_;
+  std::vector<CGAL::Bbox_2> part_boxes_;  // each part's outer boundary's
   std::vector<Edge> edges_;  // every outer and hole edge
   CGAL::Bbox_2 bbox_;
   EdgeGrid grid_;  // empty (cols == 0) for small outlines

@@ -1,12 +1,10 @@
 #include "studies/briefing.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -14,6 +12,7 @@
 
 #include "core/diagnostics.h"
 #include "core/json_reader.h"
+#include "core/parallel.h"
 #include "core/time.h"
 #include "core/units.h"
 #include "output/plan_files.h"
@@ -108,40 +107,33 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
     }
   }
   const std::vector<std::vector<int>> ranks = landingAreaGroups(b.requests.front().site->map.features);
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < n;) {
-      if (starts[i].empty()) continue;
-      try {
-        PlanRequest in = b.requests[i];
-        if (ranks.size() > 1) in.landing_areas = ranks.front();  // the main rank, as planAndCheck tried first
-        const PlanOutcome& before = b.plans[i].outcome;
-        PlanOutcome after = polishFrom(in, before, starts[i]);
-        if (!after.verified() || (before.verified() && after.plan.cost >= before.plan.cost)) continue;
-        // A cheaper plan for the forecast is made robust in turn (when asked),
-        // and never replaces a robust plan unless it is robust as well.
-        RobustReport robust = makeRobust(in, after);
-        const RobustReport& had = b.plans[i].robust;
-        if (had.requested && had.robust && (!robust.robust || after.plan.cost >= before.plan.cost)) continue;
-        CheckedPlan checked = checkOutcome(in, std::move(after));
-        checked.robust = std::move(robust);
-        if (checked.checks_disagree) b.warm_start_withheld[i] = checked.outcome.reason;
-        if (!checked.outcome.verified()) continue;  // kept only when both checks pass
-        // The main rank: `before` either landed there or found nothing anywhere.
-        checked.outcome.landing = before.landing;
-        checked.outcome.landing.passed_over.clear();
-        b.plans[i] = std::move(checked);
-        b.holding[i] = holdingArea(in, b.plans[i].outcome);
-        b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
-      } catch (const InputError&) {
-        // The first pass already reported this condition's bad input.
-      }
+  forEachIndex(n, jobs, [&](size_t i) {
+    if (starts[i].empty()) return;
+    try {
+      PlanRequest in = b.requests[i];
+      if (ranks.size() > 1) in.landing_areas = ranks.front();  // the main rank, as planAndCheck tried first
+      const PlanOutcome& before = b.plans[i].outcome;
+      PlanOutcome after = polishFrom(in, before, starts[i]);
+      if (!after.verified() || (before.verified() && after.plan.cost >= before.plan.cost)) return;
+      // A cheaper plan for the forecast is made robust in turn (when asked),
+      // and never replaces a robust plan unless it is robust as well.
+      RobustReport robust = makeRobust(in, after);
+      const RobustReport& had = b.plans[i].robust;
+      if (had.requested && had.robust && (!robust.robust || after.plan.cost >= before.plan.cost)) return;
+      CheckedPlan checked = checkOutcome(in, std::move(after));
+      checked.robust = std::move(robust);
+      if (checked.checks_disagree) b.warm_start_withheld[i] = checked.outcome.reason;
+      if (!checked.outcome.verified()) return;  // kept only when both checks pass
+      // The main rank: `before` either landed there or found nothing anywhere.
+      checked.outcome.landing = before.landing;
+      checked.outcome.landing.passed_over.clear();
+      b.plans[i] = std::move(checked);
+      b.holding[i] = holdingArea(in, b.plans[i].outcome);
+      b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
+    } catch (const InputError&) {
+      // The first pass already reported this condition's bad input.
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned j = 1; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
 }
 
 }  // namespace
@@ -156,27 +148,21 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   b.holding.resize(n);
   b.envelope.resize(n);
   for (size_t i = 0; i < n; ++i) b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
-  std::atomic<size_t> next{0};
   size_t done = 0;
   std::mutex progress_mutex;
   const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (size_t i; (i = next++) < n;) {
-      try {
-        b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
-        b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
-        b.envelope[i] = windEnvelope(b.requests[i], b.plans[i].outcome);
-      } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
-        b.plans[i] = CheckedPlan{};
-        b.plans[i].outcome.reason = e.what();
-      }
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      if (progress) progress(++done, n, b.conditions[i], b.plans[i]);
+  forEachIndex(n, jobs, [&](size_t i) {
+    try {
+      b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
+      b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
+      b.envelope[i] = windEnvelope(b.requests[i], b.plans[i].outcome);
+    } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
+      b.plans[i] = CheckedPlan{};
+      b.plans[i].outcome.reason = e.what();
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (progress) progress(++done, n, b.conditions[i], b.plans[i]);
+  });
   b.warm_start_withheld.assign(b.conditions.size(), "");
   warmStartFromNeighbours(b, jobs);
   b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -280,30 +266,39 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     const WindCondition& w = b.conditions[i].wind;
     contexts[i] = {w.valid_utc ? dateInZone(*w.valid_utc, site.time_zone) : date, DZBRIEF_VERSION, &w, site.time_zone,
                    &b.plans[i].independent, &b.holding[i], bracketText(b.conditions, i), &b.envelope[i],
-                   &b.plans[i].robust};
+                   &b.plans[i].robust, /*others=*/nullptr, /*load_line=*/""};
   }
   auto drawSheet = [&](cairo_t* cr, size_t i) {
     drawBriefingSheet(cr, b.requests[i], b.plans[i].outcome, contexts[i]);
   };
-  // The sheets' PNGs, `jobs` at a time (Pango gives each thread its own font
-  // map); the PDF's pages must be drawn in order, one after another.
+  const size_t verified = b.verifiedCount();
+  // The PDF, the index and each sheet's PNG, `jobs` at a time (Pango gives
+  // each thread its own font map). The PDF's pages must be drawn in order,
+  // one after another, so it is one task, and the first to start.
+  std::string pdf_bytes, index_png;
   std::vector<std::string> pngs(n);
-  std::atomic<size_t> next{0};
-  auto renderSheets = [&] {
-    for (size_t i; (i = next++) < n;) pngs[i] = renderPng(kSheetWidth, kSheetHeight, [&](cairo_t* cr) { drawSheet(cr, i); });
-  };
-  std::vector<std::thread> pool;
-  for (unsigned j = 1; j < std::min<size_t>(std::max(1u, jobs), n); ++j) pool.emplace_back(renderSheets);
-  renderSheets();
-  for (auto& t : pool) t.join();
+  forEachIndex(n + 2, jobs, [&](size_t task) {
+    if (task == 0) {
+      PdfDocument pdf(842, 595, kSheetWidth, site.name + " landing patterns", contexts.front().date);
+      for (size_t i = 0; i < n; ++i) pdf.addPage([&](cairo_t* cr) { drawSheet(cr, i); }, b.conditions[i].name);
+      pdf_bytes = pdf.finish();
+    } else if (task == 1) {
+      index_png = renderIndexPng(
+          fmt::format("{} \u2014 {}: {} of {} conditions have a verified plan", site.name, contexts.front().date,
+                      verified, n),
+          indexCells(b.conditions, b.plans),
+          [&](cairo_t* cr, size_t i) { drawBriefingMap(cr, b.requests[i], b.plans[i].outcome, contexts[i]); });
+    } else {
+      const size_t i = task - 2;
+      pngs[i] = renderPng(kSheetWidth, kSheetHeight, [&](cairo_t* cr) { drawSheet(cr, i); });
+    }
+  });
 
   std::vector<std::pair<std::string, std::string>> files;
-  PdfDocument pdf(842, 595, kSheetWidth, site.name + " landing patterns", contexts.front().date);
   nlohmann::json results = nlohmann::json::array();
   for (size_t i = 0; i < n; ++i) {
     const std::string& name = b.conditions[i].name;
     const PlanOutcome& o = b.plans[i].outcome;
-    auto draw = [&](cairo_t* cr) { drawSheet(cr, i); };
     files.emplace_back(name + ".png", std::move(pngs[i]));
     if (o.verified()) {
       const UtcTime opening = openingTime(b.conditions[i].wind, site, contexts[i].date);
@@ -311,7 +306,6 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
       files.emplace_back(name + ".gpx", planGpx(b.requests[i], o.plan, site.name + " " + name, opening));
       files.emplace_back(name + "-flysight.csv", planFlySightCsv(o.plan, site, opening));
     }
-    pdf.addPage(draw, name);
     nlohmann::json r = planSummary(b.requests[i], o, b.conditions[i].wind, b.plans[i].independent);
     r.erase("schedule");
     r["condition"] = name;
@@ -333,13 +327,8 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
                            {"time_s", h.time_s}};
     results.push_back(r);
   }
-  const size_t verified = b.verifiedCount();
-  files.emplace_back("index.png",
-                     renderIndexPng(fmt::format("{} \u2014 {}: {} of {} conditions have a verified plan", site.name,
-                                                contexts.front().date, verified, n),
-                                    indexCells(b.conditions, b.plans),
-                                    [&](cairo_t* cr, size_t i) { drawBriefingMap(cr, b.requests[i], b.plans[i].outcome, contexts[i]); }));
-  files.emplace_back("briefing.pdf", pdf.finish());
+  files.emplace_back("index.png", std::move(index_png));
+  files.emplace_back("briefing.pdf", std::move(pdf_bytes));
   const nlohmann::json summary = {{"dzbrief_version", DZBRIEF_VERSION},
                                   {"summary_version", kSummaryVersion},
                                   {"site", site.file},
