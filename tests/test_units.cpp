@@ -1,17 +1,20 @@
 // Unit tests of pieces that decide correctness and determinism but had none:
 // the nearest-neighbour grid (against brute force), AtomicFileSet's failure
-// path, JsonObject, and the final-approach gates.
+// path, JsonObject, forEachIndex, and the final-approach gates.
 
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 
 #include "core/diagnostics.h"
 #include "core/file_io.h"
 #include "core/json_reader.h"
+#include "core/parallel.h"
 #include "core/units.h"
 #include "planner/flight_check.h"
 #include "planner/gates.h"
@@ -85,6 +88,59 @@ TEST(GridNearestNeighbors, AgreesWithBruteForceIncludingTiesAndCellBoundaries) {
   nn.nearestK(queries_from + 201, 12, a);
   again.nearestK(queries_from + 201, 12, b);
   EXPECT_EQ(a, b);
+}
+
+TEST(GridNearestNeighbors, AQueryFarFromEveryElementScansTheStoredKeysAndStillAgrees) {
+  // Two clusters at opposite corners of a wide box, queried from the empty
+  // middle: the shells there hold more cells than are occupied, so the grid
+  // scans its stored keys instead (as SST's samples far from the tree do).
+  constexpr double kCell = 20.0;
+  Cloud cloud;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> spread(-60, 60), middle(-400, 400);
+  for (int i = 0; i < 300; ++i) {
+    const double corner = i % 2 ? 2000 : -2000;
+    cloud.points.push_back({corner + spread(rng), corner + spread(rng), corner / 10 + spread(rng) / 4});
+  }
+  const int queries_from = static_cast<int>(cloud.points.size());
+  for (int i = 0; i < 30; ++i) cloud.points.push_back({middle(rng), middle(rng), middle(rng) / 4});
+  GridNearestNeighbors<int> nn([&](const int& i) { return cloud.points[i]; }, kCell);
+  nn.setDistanceFunction([&](const int& a, const int& b) { return cloud.dist(a, b); });
+  for (int i = 0; i < queries_from; ++i) nn.add(i);
+  ASSERT_TRUE(nn.remove(17));  // a removed element is gone from the scan too
+  for (int q = queries_from; q < static_cast<int>(cloud.points.size()); ++q) {
+    std::vector<double> brute;
+    for (int i = 0; i < queries_from; ++i)
+      if (i != 17) brute.push_back(cloud.dist(q, i));
+    std::sort(brute.begin(), brute.end());
+    std::vector<int> k;
+    nn.nearestK(q, 5, k);
+    ASSERT_EQ(k.size(), 5u);
+    for (size_t j = 0; j < 5; ++j) {
+      EXPECT_DOUBLE_EQ(cloud.dist(q, k[j]), brute[j]) << q << " #" << j;
+      EXPECT_NE(k[j], 17);
+    }
+  }
+}
+
+TEST(ForEachIndex, RunsEveryIndexOnceAndRethrowsTheLowestIndexsError) {
+  for (unsigned jobs : {0u, 1u, 2u, 5u}) {
+    std::vector<std::atomic<int>> runs(37);
+    forEachIndex(runs.size(), jobs, [&](size_t i) { ++runs[i]; });
+    for (size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i], 1) << "jobs " << jobs << " index " << i;
+  }
+  forEachIndex(0, 2, [](size_t) { FAIL() << "no index to run"; });
+  std::atomic<int> finished{0};
+  try {
+    forEachIndex(20, 3, [&](size_t i) {
+      if (i == 13 || i == 7) throw std::runtime_error("index " + std::to_string(i));
+      ++finished;
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "index 7");
+  }
+  EXPECT_EQ(finished, 18);  // the others still ran: nothing is left half done
 }
 
 TEST(AtomicFileSet, AFailedWriteLeavesNothingAndRemovesItsTemporaries) {

@@ -49,7 +49,8 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     if (pos == v.end()) return false;
     v.erase(pos);
     if (v.empty()) cells_.erase(it);
-    all_.erase(std::find_if(all_.begin(), all_.end(), [&](const auto& entry) { return entry.second == data; }));
+    const auto entry = std::find_if(all_.begin(), all_.end(), [&](const auto& e) { return e.second == data; });
+    if (entry != all_.end()) all_.erase(entry);
     --size_;
     return true;
   }

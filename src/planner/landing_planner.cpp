@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <exception>
 #include <functional>
 #include <limits>
 #include <optional>
 
 #include <fmt/format.h>
-#include <thread>
 
 #include "core/diagnostics.h"
+#include "core/parallel.h"
 #include "core/units.h"
 #include "planner/gates.h"
 #include "planner/smoother.h"
@@ -315,24 +314,14 @@ PlanOutcome planLanding(const PlanRequest& in) {
   const unsigned threads = std::clamp(in.settings.threads, 1u, 64u);
   if (threads == 1) return planOnce(in);
   std::vector<PlanOutcome> outcomes(threads);
-  std::vector<std::exception_ptr> errors(threads);
-  auto run = [&](unsigned i) {
-    try {
-      PlanRequest mine = in;
-      mine.settings.threads = 1;
-      mine.settings.seed = in.settings.seed + i * kSeedStride;
-      outcomes[i] = planOnce(mine);
-    } catch (...) {
-      errors[i] = std::current_exception();
-    }
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(run, i);
-  run(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);  // bad input fails every search alike
+  // Bad input fails every search alike, and is rethrown.
+  forEachIndex(threads, threads, [&](size_t i) {
+    PlanRequest mine = in;
+    mine.settings.threads = 1;
+    mine.settings.seed = in.settings.seed + static_cast<unsigned>(i) * kSeedStride;
+    outcomes[i] = planOnce(mine);
+  });
   size_t best = 0;  // the first search's outcome, unless another verified a cheaper plan
   for (size_t i = 1; i < outcomes.size(); ++i)
     if (outcomes[i].verified() && (!outcomes[best].verified() || outcomes[i].plan.cost < outcomes[best].plan.cost))

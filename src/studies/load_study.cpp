@@ -2,13 +2,11 @@
 
 #include <sys/resource.h>
 
-#include <atomic>
-#include <exception>
 #include <cmath>
-#include <thread>
 
 #include <fmt/format.h>
 
+#include "core/parallel.h"
 #include "studies/load_planning.h"
 
 namespace dzbrief {
@@ -68,21 +66,7 @@ LoadStudyResult runLoadStudy(const PlanRequest& base, const LoadSpec& load, cons
   LoadStudyResult r;
   for (size_t size : sizes) {
     std::vector<LoadStudyRow> rows(conditions.size());
-    std::vector<std::exception_ptr> errors(conditions.size());
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-      for (size_t i; (i = next++) < conditions.size();) try {
-          rows[i] = studyOne(base, load, size, conditions[i]);
-        } catch (...) {  // rethrown on the calling thread, below
-          errors[i] = std::current_exception();
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned j = 1; j < std::min<size_t>(std::max(1u, jobs), conditions.size()); ++j) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
+    forEachIndex(conditions.size(), jobs, [&](size_t i) { rows[i] = studyOne(base, load, size, conditions[i]); });
     r.rows.insert(r.rows.end(), rows.begin(), rows.end());
     r.peak_rss_mib.push_back(peakRssMiB());
   }

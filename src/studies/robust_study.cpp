@@ -1,10 +1,9 @@
 #include "studies/robust_study.h"
 
-#include <atomic>
-#include <thread>
 
 #include <fmt/format.h>
 
+#include "core/parallel.h"
 #include "robust/robust_planner.h"
 
 namespace dzbrief {
@@ -54,14 +53,8 @@ RobustStudyResult runRobustStudy(const PlanRequest& base, const std::vector<Brie
                                  const RobustStudy& study) {
   RobustStudyResult r;
   r.rows.resize(conditions.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < conditions.size();) r.rows[i] = studyCondition(base, conditions[i], study);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned j = 1; j < std::min<size_t>(std::max(1u, study.jobs), conditions.size()); ++j) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  forEachIndex(conditions.size(), study.jobs,
+               [&](size_t i) { r.rows[i] = studyCondition(base, conditions[i], study); });
 
   r.csv = "condition,nominal_cost,nominal_s";
   for (const RobustSpec& b : study.boxes) r.csv += fmt::format(",survives_{:g}kt_{:g}deg", b.speed_kt, b.direction_deg);
