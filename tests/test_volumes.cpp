@@ -183,3 +183,44 @@ TEST(Area, ManyVertexOutlinesAnswerAsCgalDoes) {
   EXPECT_GT(inside, 5000u);
   EXPECT_GT(crossing, 20u);
 }
+
+TEST(Area, ThinDiagonalOutlinesOfFewVerticesAnswerAsCgalDoes) {
+  // A runway drawn as 4 vertices at 128 deg, and the same runway buffered
+  // (36 vertices): one long edge's box covers the whole outline, which is
+  // where a grid of edge boxes would classify nothing. Points, segments and
+  // segments within a clearance, against CGAL on the raw polygon.
+  Polygon2 runway;
+  const double c = std::cos(0.66), s = std::sin(0.66);
+  for (auto [along, across] : {std::pair{-800.0, -15.0}, {800.0, -15.0}, {800.0, 15.0}, {-800.0, 15.0}})
+    runway.push_back(Point2(along * c - across * s, along * s + across * c));
+  const Area raw({PolygonWithHoles2(runway)});
+  for (const Area& area : {raw, bufferArea(raw, 20.0)}) {
+    const Polygon2& ring = area.parts().front().outer_boundary();
+    auto exactContains = [&](const Point2& p) { return ring.bounded_side(p) != CGAL::ON_UNBOUNDED_SIDE; };
+    auto exactDistance2 = [&](const Point2& a, const Point2& b) {
+      const Segment2 seg(a, b);
+      double best = std::numeric_limits<double>::infinity();
+      for (auto e = ring.edges_begin(); e != ring.edges_end(); ++e) {
+        if (CGAL::do_intersect(seg, *e)) return 0.0;
+        best = std::min(best, CGAL::squared_distance(seg, *e));
+      }
+      return exactContains(a) ? 0.0 : best;
+    };
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> pos(-700, 700), step(-15, 15);
+    size_t inside = 0, near = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Point2 p(pos(rng), pos(rng)), q(p.x() + step(rng), p.y() + step(rng));
+      const bool in = exactContains(p);
+      ASSERT_EQ(area.contains(p.y(), p.x()), in) << ring.size() << " vertices, " << p;
+      inside += in;
+      const double d2 = exactDistance2(p, q);
+      ASSERT_EQ(area.intersects(p, q), d2 == 0.0) << ring.size() << " vertices, " << p << " -> " << q;
+      ASSERT_EQ(area.withinDistance(p, q, 10.0), d2 < 100.0) << ring.size() << " vertices, " << p << " -> " << q;
+      near += d2 > 0.0 && d2 < 100.0;
+    }
+    for (auto v = ring.vertices_begin(); v != ring.vertices_end(); ++v) EXPECT_TRUE(area.contains(v->y(), v->x())) << *v;
+    EXPECT_GT(inside, 300u) << ring.size();
+    EXPECT_GT(near, 100u) << ring.size();
+  }
+}
