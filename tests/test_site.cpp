@@ -339,9 +339,12 @@ TEST(ConstraintIndex, AgreesWithAScanOfEveryVolume) {
   dir.write("map.geojson", collection(features));
   auto site = loadSiteOrThrow(dir.write("site.json", siteJson()));
   ConstraintSet index(*site);
+  std::vector<std::pair<PrismVolume, const SiteFeature*>> volumes;  // built once: an Area is costly to copy
+  for (const auto& f : site->map.features)
+    if (f.kind == FeatureKind::kNoFly) volumes.emplace_back(PrismVolume(f.area, f.band), &f);
   auto scan = [&](const Point3& a, const Point3& b) -> const SiteFeature* {
-    for (const auto& f : site->map.features)
-      if (f.kind == FeatureKind::kNoFly && PrismVolume(f.area, f.band).intersectsSegment(a, b)) return &f;
+    for (const auto& [volume, f] : volumes)
+      if (volume.intersectsSegment(a, b)) return f;
     return nullptr;
   };
   std::mt19937 rng(7);
