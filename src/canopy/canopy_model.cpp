@@ -50,8 +50,8 @@ double CanopyModel::horizontalAirspeed(double bank) const { return atBank(bank).
 double CanopyModel::turnRate(double bank) const { return atBank(bank).turn_rate; }
 
 double CanopyModel::turnRadius(double bank) const {
-  double w = std::abs(turnRate(bank));
-  return w == 0.0 ? std::numeric_limits<double>::infinity() : horizontalAirspeed(bank) / w;
+  const BankTerms b = atBank(bank);
+  return b.turn_rate == 0.0 ? std::numeric_limits<double>::infinity() : b.horizontal_ms / std::abs(b.turn_rate);
 }
 
 FlightRates CanopyModel::rates(const FlightState& s, double bank, const WindProfile& wind) const {

@@ -29,17 +29,15 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   void clear() override {
     cells_.clear();
     all_.clear();
-    size_ = 0;
   }
   void add(const T& data) override {
-    all_.emplace_back(key_(data), data);
     const Cell c = cellOf(data);
     for (int d = 0; d < 3; ++d) {
-      lo_[d] = size_ == 0 ? c[d] : std::min(lo_[d], c[d]);
-      hi_[d] = size_ == 0 ? c[d] : std::max(hi_[d], c[d]);
+      lo_[d] = all_.empty() ? c[d] : std::min(lo_[d], c[d]);
+      hi_[d] = all_.empty() ? c[d] : std::max(hi_[d], c[d]);
     }
+    all_.emplace_back(key_(data), data);
     cells_[c].push_back(data);
-    ++size_;
   }
   bool remove(const T& data) override {
     auto it = cells_.find(cellOf(data));
@@ -51,7 +49,6 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     if (v.empty()) cells_.erase(it);
     const auto entry = std::find_if(all_.begin(), all_.end(), [&](const auto& e) { return e.second == data; });
     if (entry != all_.end()) all_.erase(entry);
-    --size_;
     return true;
   }
   T nearest(const T& data) const override {
@@ -62,7 +59,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   }
   void nearestK(const T& data, std::size_t k, std::vector<T>& nbh) const override {
     nbh.clear();
-    if (k == 0 || size_ == 0) return;
+    if (k == 0 || all_.empty()) return;
     const Cell c = cellOf(data);
     std::vector<std::pair<double, T>> found;
     // Grow a shell of cells until k elements are known and no unvisited cell
@@ -89,7 +86,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
         // Anything in ring r+1 or beyond is at least r * cell away.
         if (kk == k && found[kk - 1].first <= ring * cell_) break;
       }
-      if (found.size() == size_) break;
+      if (found.size() == all_.size()) break;
     }
     std::size_t kk = std::min(k, found.size());
     std::partial_sort(found.begin(), found.begin() + kk, found.end(), byDistance);
@@ -117,10 +114,10 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     std::sort(found.begin(), found.end(), byDistance);
     for (auto& f : found) nbh.push_back(f.second);
   }
-  std::size_t size() const override { return size_; }
+  std::size_t size() const override { return all_.size(); }
   void list(std::vector<T>& data) const override {
     data.clear();
-    data.reserve(size_);
+    data.reserve(all_.size());
     for (const auto& [cell, items] : cells_) data.insert(data.end(), items.begin(), items.end());
   }
 
@@ -182,7 +179,6 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   double cell_;
   std::unordered_map<Cell, std::vector<T>, CellHash> cells_;
   std::vector<std::pair<std::array<double, 3>, T>> all_;  // every element with its key, in insertion order
-  std::size_t size_ = 0;
   Cell lo_{}, hi_{};  // box of cells that ever held an element
 };
 

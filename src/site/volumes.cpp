@@ -49,7 +49,10 @@ void Area::buildGrid() {
   grid_.cols = std::max(1, static_cast<int>(std::ceil(w / grid_.cell)));
   grid_.rows = std::max(1, static_cast<int>(std::ceil(h / grid_.cell)));
   const size_t n = static_cast<size_t>(grid_.cols) * grid_.rows;
-  grid_.edges.assign(n, {});
+  // A short outline's edges are quicker to scan whole than through the cells'
+  // lists, so it keeps none: its grid only classifies the empty cells.
+  const bool lists = edges_.size() >= kEdgeListsFrom;
+  if (lists) grid_.edges.assign(n, {});
   grid_.status.assign(n, 2);  // 2: empty, not yet classified
   // Each edge goes into the cells it touches (not every cell of its box: a
   // long diagonal edge's box covers the whole outline), each cell grown by a
@@ -63,7 +66,7 @@ void Area::buildGrid() {
         const double x = grid_.x0 + c * grid_.cell, y = grid_.y0 + r * grid_.cell;
         if (!CGAL::do_intersect(edge, Kernel::Iso_rectangle_2(x - pad, y - pad, x + grid_.cell + pad, y + grid_.cell + pad)))
           continue;
-        grid_.edges[static_cast<size_t>(r) * grid_.cols + c].push_back(i);
+        if (lists) grid_.edges[static_cast<size_t>(r) * grid_.cols + c].push_back(i);
         grid_.status[static_cast<size_t>(r) * grid_.cols + c] = -1;
       }
   }
@@ -156,7 +159,7 @@ bool Area::intersects(const Point2& a, const Point2& b) const {
 template <class Test>
 bool Area::anyEdgeIn(const CGAL::Bbox_2& box, const Test& test) const {
   auto tested = [&](const Edge& e) { return boxesOverlap(box, e.box) && test(e); };
-  if (grid_.cols > 0 && edges_.size() >= kEdgeListsFrom) {  // only the edges whose cells the box covers
+  if (!grid_.edges.empty()) {  // only the edges whose cells the box covers
     for (int r = grid_.row(box.ymin()); r <= grid_.row(box.ymax()); ++r)
       for (int c = grid_.col(box.xmin()); c <= grid_.col(box.xmax()); ++c)
         for (unsigned i : grid_.edges[static_cast<size_t>(r) * grid_.cols + c])

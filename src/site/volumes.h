@@ -57,24 +57,23 @@ class Area {
     Point2 a, b;
     CGAL::Bbox_2 box;
   };
-  // A uniform grid of edges over the bounding box. A cell that no edge's box
-  // touches lies wholly inside or wholly outside; such cells are classified
-  // by flood fill, with one exact query per connected region, so most point
-  // queries cost one lookup. Queries elsewhere use the exact tests on the
-  // cell's edges (segments, for outlines of many vertices; a short outline's
-  // edges are quicker to scan whole) or on the whole outline (points), so
-  // every answer stays exact.
+  // A uniform grid over the bounding box. A cell that no edge touches lies
+  // wholly inside or wholly outside; such cells are classified by flood fill,
+  // with one exact query per connected region, so most point queries cost
+  // one lookup. Queries elsewhere use the exact tests on the cell's edges
+  // (segments; only outlines of many vertices keep per-cell lists) or on the
+  // whole outline (points), so every answer stays exact.
   struct EdgeGrid {
     double x0 = 0, y0 = 0, cell = 1;
     int cols = 0, rows = 0;
-    std::vector<std::vector<unsigned>> edges;  // per cell
+    std::vector<std::vector<unsigned>> edges;  // per cell; empty below kEdgeListsFrom edges
     std::vector<signed char> status;           // per cell: -1 has edges, 0 outside, 1 inside
     int col(double x) const;
     int row(double y) const;
   };
   static constexpr size_t kEdgeListsFrom = 64;
   void buildGrid();
-  /// Does `test` hold for some edge whose box overlaps `box`? Uses the grid when there is one.
+  /// Does `test` hold for some edge whose box overlaps `box`? Uses the cells' edge lists when there are any.
   template <class Test>
   bool anyEdgeIn(const CGAL::Bbox_2& box, const Test& test) const;
   bool containsPoint(const Point2& p) const;
@@ -84,7 +83,7 @@ class Area {
   std::vector<CGAL::Bbox_2> part_boxes_;  // each part's outer boundary's
   std::vector<Edge> edges_;  // every outer and hole edge
   CGAL::Bbox_2 bbox_;
-  EdgeGrid grid_;  // empty (cols == 0) for small outlines
+  EdgeGrid grid_;  // empty (cols == 0) for an outline of no width and no height
 };
 
 /// An Area extruded over an AltitudeBand.
