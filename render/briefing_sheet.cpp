@@ -767,6 +767,13 @@ void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
       text += "\n<b>Wind envelope</b>  " + escapeMarkup(ctx.envelope->words());
     else  // no margin for a wind off the forecast: in red
       warnings += std::string(warnings.empty() ? "" : "\n") + "Wind envelope: " + ctx.envelope->words();
+    // Winds that change with height: a failure is a warning, in red.
+    if (!ctx.envelope->stresses.empty()) {
+      if (ctx.envelope->stressesSafe())
+        text += "\n" + escapeMarkup(ctx.envelope->stressWords());
+      else
+        warnings += std::string(warnings.empty() ? "" : "\n") + ctx.envelope->stressWords();
+    }
   }
   if (ctx.robust && ctx.robust->requested) {
     if (ctx.robust->robust)

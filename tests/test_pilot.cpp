@@ -134,6 +134,49 @@ TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {
   EXPECT_TRUE(perturbedWind(p, 0.0, -20.0).at(0).isCalm());  // never below calm
 }
 
+// Golden values, to 1e-9 m/s: the shear's offset is linear in height, and
+// held above its top; a gust multiplies only the wind below its height.
+TEST(WindEnvelope, ShearAndGustChangeTheSpeedWithHeightAndKeepTheDirection) {
+  const WindProfile constant(WindVector::fromDirection(degToRad(270), 5.0));
+  const WindProfile sheared = shearedWind(constant, 2.0, 1000.0);
+  const double heights[] = {0.0, 250.0, 500.0, 975.0, 1000.0, 2000.0};
+  const double speeds[] = {3.0, 4.0, 5.0, 6.9, 7.0, 7.0};
+  for (size_t i = 0; i < std::size(heights); ++i) {
+    EXPECT_NEAR(sheared.at(heights[i]).speed(), speeds[i], 1e-9) << heights[i];
+    EXPECT_NEAR(headingDeg(sheared.at(heights[i]).fromRad()), 270.0, 1e-9) << heights[i];
+  }
+  // The reverse: stronger at the ground, and never below calm aloft.
+  EXPECT_NEAR(shearedWind(constant, -6.0, 1000.0).at(0.0).speed(), 11.0, 1e-9);
+  EXPECT_TRUE(shearedWind(constant, -6.0, 1000.0).at(1000.0).isCalm());
+
+  // A profile that turns with height keeps each level's direction.
+  const WindProfile turning({{0.0, WindVector::fromDirection(degToRad(270), 4.0)},
+                             {600.0, WindVector::fromDirection(degToRad(300), 8.0)}});
+  const WindProfile gusted = gustedWind(turning, 1.5, 160.0);
+  EXPECT_NEAR(gusted.at(0.0).speed(), 6.0, 1e-9);
+  EXPECT_NEAR(gusted.at(160.0).speed(), 1.5 * turning.at(160.0).speed(), 1e-9);
+  EXPECT_NEAR(headingDeg(gusted.at(160.0).fromRad()), headingDeg(turning.at(160.0).fromRad()), 1e-9);
+  for (const double h : {170.0, 300.0, 600.0, 900.0}) {
+    EXPECT_NEAR(gusted.at(h).north, turning.at(h).north, 1e-9) << h;
+    EXPECT_NEAR(gusted.at(h).east, turning.at(h).east, 1e-9) << h;
+  }
+}
+
+// A gust far beyond the default's is flown, fails, and is named in red words.
+TEST_F(PaperSamplePlan, AStrongGustOnFinalIsFlownAndItsFailureNamed) {
+  EnvelopeGrid grid;
+  grid.levels = 0;  // the forecast alone, then the stresses
+  grid.gust_factor = 4.0;
+  const WindEnvelope env = windEnvelope(in_, outcome_, grid);
+  ASSERT_EQ(env.stresses.size(), 4u);
+  EXPECT_EQ(env.flights, 1u + 4u);
+  EXPECT_FALSE(env.stressesSafe());
+  const StressFlight& gust = env.stresses[2];
+  EXPECT_NE(gust.what.find("gust"), std::string::npos) << gust.what;
+  EXPECT_FALSE(gust.safe);
+  EXPECT_EQ(env.stressWords().rfind("Not safe in ", 0), 0u) << env.stressWords();
+}
+
 TEST_F(PaperSamplePlan, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
   const WindEnvelope env = windEnvelope(in_, outcome_);
   ASSERT_TRUE(env.computed);
@@ -144,8 +187,10 @@ TEST_F(PaperSamplePlan, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
     EXPECT_FALSE(env.words().empty());
   } else {
     EXPECT_EQ(env.level, 3);
-    EXPECT_EQ(env.flights, 49u);
+    EXPECT_EQ(env.flights, 49u + 4u);  // the box's 7 x 7, then the shears, the gust and the lull
   }
+  ASSERT_EQ(env.stresses.size(), 4u);
+  EXPECT_FALSE(env.stressWords().empty());
   EXPECT_NE(env.words().find("pilot model"), std::string::npos) << env.words();
   // A plan is re-judged in each wind: the same plan in a much stronger wind fails.
   PlanRequest strong = in_;

@@ -272,6 +272,12 @@ json windEnvelopeSummary(const WindEnvelope& e) {
     failure = {{"rule", safetyRuleName(e.failure.rule)},
                {"detail", e.failure.describe()},
                {"wind", {{"from_deg", e.failure_from_deg}, {"speed_kt", e.failure_speed_kt}}}};
+  json stresses = json::array();
+  for (const StressFlight& s : e.stresses)
+    stresses.push_back({{"what", s.what},
+                        {"safe", s.safe},
+                        {"rule", s.safe ? json(nullptr) : json(safetyRuleName(s.failure.rule))},
+                        {"detail", s.safe ? json(nullptr) : json(s.failure.describe())}});
   return {{"from_deg", e.level >= 0 ? json::array({e.fromLo(), e.fromHi()}) : json(nullptr)},
           {"speed_kt", e.level >= 0 ? json::array({e.speedLo(), e.speedHi()}) : json(nullptr)},
           {"level", e.level},
@@ -281,7 +287,9 @@ json windEnvelopeSummary(const WindEnvelope& e) {
           {"time_s", e.time_s},
           {"pilot_model", "follows the track (src/pilot/pilot_model.h)"},
           {"first_failure", failure},
-          {"words", e.words()}};
+          {"stresses", stresses},
+          {"words", e.words()},
+          {"stress_words", e.stressWords()}};
 }
 
 json robustSummary(const RobustReport& r) {

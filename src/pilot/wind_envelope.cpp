@@ -1,5 +1,6 @@
 #include "pilot/wind_envelope.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -20,6 +21,59 @@ WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offse
   std::vector<WindLevel> levels = wind.levels();
   for (WindLevel& l : levels) l.wind = perturb(l.wind);
   return WindProfile(levels);
+}
+
+namespace {
+
+/// The profile at the given heights and at its own levels, each level's
+/// speed changed by `change(height, speed)` (never below calm).
+template <typename Change>
+WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Change change) {
+  for (const WindLevel& l : wind.levels()) heights.push_back(l.height_m);
+  std::sort(heights.begin(), heights.end());
+  heights.erase(std::unique(heights.begin(), heights.end(), [](double a, double b) { return std::abs(a - b) < 0.5; }),
+                heights.end());
+  std::vector<WindLevel> levels;
+  for (const double h : heights) {
+    const WindVector w = wind.at(h);
+    const double speed = std::max(0.0, change(h, w.speed()));
+    // A calm level has no direction to keep: the surface's, else north.
+    const WindVector dir = w.isCalm() ? wind.surface() : w;
+    levels.push_back({h, speed <= kCalmWindMs ? WindVector{} : WindVector::fromDirection(dir.fromRad(), speed)});
+  }
+  return WindProfile(levels);
+}
+
+}  // namespace
+
+WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m) {
+  // Levels every 50 m: the offset is linear in height, the profile between
+  // its levels is linear in the wind vector, and these are not the same.
+  std::vector<double> heights;
+  for (double h = 0.0; h < top_m; h += 50.0) heights.push_back(h);
+  heights.push_back(top_m);
+  return respeeded(wind, heights, [&](double h, double speed) {
+    return speed + shear_ms * (2.0 * std::min(h, top_m) / top_m - 1.0);
+  });
+}
+
+WindProfile gustedWind(const WindProfile& wind, double factor, double below_m) {
+  constexpr double kTransitionM = 10.0;
+  return respeeded(wind, {0.0, below_m, below_m + kTransitionM},
+                   [&](double h, double speed) { return h <= below_m ? speed * factor : speed; });
+}
+
+bool WindEnvelope::stressesSafe() const {
+  return std::all_of(stresses.begin(), stresses.end(), [](const StressFlight& s) { return s.safe; });
+}
+
+std::string WindEnvelope::stressWords() const {
+  if (stresses.empty()) return "";
+  for (const StressFlight& s : stresses)
+    if (!s.safe) return fmt::format("Not safe in {}: {}.", s.what, ruleWords(s.failure));
+  return fmt::format("Also safe in a shear of \u00b1{:.0f} kt ({:.1f} m/s) between the opening and the ground, and "
+                     "with the wind below the hand-over {:.1f} or {:.2f} times the forecast's.",
+                     shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor);
 }
 
 double WindEnvelope::fromLo() const { return std::fmod(from_deg - std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
@@ -100,6 +154,30 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
           env.level = k - 1;
         }
       }
+  // Winds that change with height: a shear each way over the whole descent,
+  // a gust and a lull below the hand-over.
+  const double top_m = o.plan.samples.front().state.h;
+  const double handover_m = in.site->final_approach.handover_m;
+  env.shear_kt = grid.shear_kt;
+  env.gust_factor = grid.gust_factor;
+  const std::string shear = fmt::format("{:.0f} kt ({:.1f} m/s)", grid.shear_kt, knotsToMs(grid.shear_kt));
+  const std::string below = fmt::format("the wind below the hand-over ({:.0f} ft)", metresToFeet(handover_m));
+  const std::pair<std::string, WindProfile> stresses[] = {
+      {"a wind " + shear + " stronger at the opening and as much weaker at the ground",
+       shearedWind(in.wind, knotsToMs(grid.shear_kt), top_m)},
+      {"a wind " + shear + " weaker at the opening and as much stronger at the ground",
+       shearedWind(in.wind, -knotsToMs(grid.shear_kt), top_m)},
+      {fmt::format("a gust: {} {:.1f} times as strong", below, grid.gust_factor),
+       gustedWind(in.wind, grid.gust_factor, handover_m)},
+      {fmt::format("a lull: {} {:.2f} times as strong", below, 1.0 / grid.gust_factor),
+       gustedWind(in.wind, 1.0 / grid.gust_factor, handover_m)}};
+  for (const auto& [what, wind] : stresses) {
+    ++env.flights;
+    const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
+    StressFlight s{what, v.verified, {SafetyRule::kModel, 0, 0, 0, 0, {}}};
+    if (!v.verified && v.failure) s.failure = *v.failure;
+    env.stresses.push_back(std::move(s));
+  }
   env.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return env;
 }

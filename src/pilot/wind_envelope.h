@@ -3,7 +3,10 @@
 // the plan's track under a grid of winds off the forecast, and the
 // independent check (verify/) judges every flight by the site's rules. The
 // envelope is the largest box of that grid, centred on the forecast, inside
-// which every flight is safe.
+// which every flight is safe. Beyond the box, which turns and offsets the
+// whole profile alike, four flights try winds that change with height: a
+// shear each way between the opening and the ground, and a gust and a lull
+// below the hand-over.
 
 #include <string>
 
@@ -19,6 +22,19 @@ struct EnvelopeGrid {
   double speed_step_kt = 2.0;
   double direction_step_deg = 10.0;
   int levels = 3;
+  /// Shear: the wind this much stronger at the opening and weaker at the
+  /// ground, linearly between, and the reverse.
+  double shear_kt = 4.0;
+  /// Gust and lull: the wind below the hand-over this many times the
+  /// forecast's, and one over it.
+  double gust_factor = 1.5;
+};
+
+/// One flight under a wind that changes with height off the forecast.
+struct StressFlight {
+  std::string what;  ///< "a shear: 4 kt (2.1 m/s) more wind at the opening, 4 kt less at the ground"
+  bool safe = true;
+  SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
 };
 
 struct WindEnvelope {
@@ -35,6 +51,10 @@ struct WindEnvelope {
   bool failed = false;
   double failure_from_deg = 0, failure_speed_kt = 0;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
+  /// The shear, gust and lull flights (after the box's), and their sizes.
+  std::vector<StressFlight> stresses;
+  double shear_kt = 0, gust_factor = 0;
+  bool stressesSafe() const;
   /// [lo, hi] of the safe box.
   double fromLo() const;
   double fromHi() const;
@@ -42,6 +62,8 @@ struct WindEnvelope {
   double speedHi() const;
   /// "Safe for winds 250-290° at 6-14 kt (pilot model, 49 flights); beyond: ..."
   std::string words() const;
+  /// "Also safe in a shear of ±4 kt ..." or "Not safe in a gust: ...".
+  std::string stressWords() const;
 };
 
 /// Flies the grid for a verified plan (an envelope with computed false otherwise).
@@ -58,5 +80,14 @@ IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<Fli
 /// A profile turned by `turn_rad` (the direction winds come from grows) and
 /// with `offset_ms` added to every level's speed (never below calm).
 WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms);
+
+/// A profile whose speed is `shear_ms` stronger at `top_m` and as much
+/// weaker at the ground, the offset linear in height between (and beyond
+/// top_m, held), never below calm; directions are the profile's.
+WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m);
+
+/// A profile `factor` times as strong below `below_m`, as it is from
+/// `below_m` + 10 m up.
+WindProfile gustedWind(const WindProfile& wind, double factor, double below_m);
 
 }  // namespace dzbrief
