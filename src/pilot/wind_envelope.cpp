@@ -37,7 +37,8 @@ WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Chan
   for (const double h : heights) {
     const WindVector w = wind.at(h);
     const double speed = std::max(0.0, change(h, w.speed()));
-    // A calm level has no direction to keep: the surface's, else north.
+    // A calm level has no direction of its own: it takes the surface's
+    // (north when that is calm too).
     const WindVector dir = w.isCalm() ? wind.surface() : w;
     levels.push_back({h, speed <= kCalmWindMs ? WindVector{} : WindVector::fromDirection(dir.fromRad(), speed)});
   }
@@ -162,14 +163,15 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   env.gust_factor = grid.gust_factor;
   const std::string shear = fmt::format("{:.0f} kt ({:.1f} m/s)", grid.shear_kt, knotsToMs(grid.shear_kt));
   const std::string below = fmt::format("the wind below the hand-over ({:.0f} ft)", metresToFeet(handover_m));
+  // Each `what` follows "Not safe in ": it names the wind without a colon.
   const std::pair<std::string, WindProfile> stresses[] = {
       {"a wind " + shear + " stronger at the opening and as much weaker at the ground",
        shearedWind(in.wind, knotsToMs(grid.shear_kt), top_m)},
       {"a wind " + shear + " weaker at the opening and as much stronger at the ground",
        shearedWind(in.wind, -knotsToMs(grid.shear_kt), top_m)},
-      {fmt::format("a gust: {} {:.1f} times as strong", below, grid.gust_factor),
+      {fmt::format("a gust to {:.1f} times {}", grid.gust_factor, below),
        gustedWind(in.wind, grid.gust_factor, handover_m)},
-      {fmt::format("a lull: {} {:.2f} times as strong", below, 1.0 / grid.gust_factor),
+      {fmt::format("a lull to {:.2f} times {}", 1.0 / grid.gust_factor, below),
        gustedWind(in.wind, 1.0 / grid.gust_factor, handover_m)}};
   for (const auto& [what, wind] : stresses) {
     ++env.flights;

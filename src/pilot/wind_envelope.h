@@ -32,7 +32,7 @@ struct EnvelopeGrid {
 
 /// One flight under a wind that changes with height off the forecast.
 struct StressFlight {
-  std::string what;  ///< "a shear: 4 kt (2.1 m/s) more wind at the opening, 4 kt less at the ground"
+  std::string what;  ///< "a wind 4 kt (2.1 m/s) stronger at the opening and as much weaker at the ground"
   bool safe = true;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
 };
