@@ -11,22 +11,16 @@
 
 namespace dzbrief {
 
-WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms) {
-  auto perturb = [&](const WindVector& w) {
-    const double speed = std::max(0.0, w.speed() + offset_ms);
-    if (speed <= kCalmWindMs) return WindVector{};
-    return WindVector::fromDirection(w.fromRad() + turn_rad, speed);
-  };
-  if (wind.isConstant()) return WindProfile(perturb(wind.surface()));
-  std::vector<WindLevel> levels = wind.levels();
-  for (WindLevel& l : levels) l.wind = perturb(l.wind);
-  return WindProfile(levels);
-}
-
 namespace {
 
+/// A wind from `from_rad` at `speed_ms`; calm at or below kCalmWindMs (a
+/// change of speed may take a level down to nothing, never below).
+WindVector windAt(double from_rad, double speed_ms) {
+  return speed_ms <= kCalmWindMs ? WindVector{} : WindVector::fromDirection(from_rad, speed_ms);
+}
+
 /// The profile at the given heights and at its own levels, each level's
-/// speed changed by `change(height, speed)` (never below calm).
+/// speed changed by `change(height, speed)`.
 template <typename Change>
 WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Change change) {
   for (const WindLevel& l : wind.levels()) heights.push_back(l.height_m);
@@ -36,16 +30,23 @@ WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Chan
   std::vector<WindLevel> levels;
   for (const double h : heights) {
     const WindVector w = wind.at(h);
-    const double speed = std::max(0.0, change(h, w.speed()));
     // A calm level has no direction of its own: it takes the surface's
     // (north when that is calm too).
     const WindVector dir = w.isCalm() ? wind.surface() : w;
-    levels.push_back({h, speed <= kCalmWindMs ? WindVector{} : WindVector::fromDirection(dir.fromRad(), speed)});
+    levels.push_back({h, windAt(dir.fromRad(), change(h, w.speed()))});
   }
   return WindProfile(levels);
 }
 
 }  // namespace
+
+WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms) {
+  auto perturb = [&](const WindVector& w) { return windAt(w.fromRad() + turn_rad, w.speed() + offset_ms); };
+  if (wind.isConstant()) return WindProfile(perturb(wind.surface()));
+  std::vector<WindLevel> levels = wind.levels();
+  for (WindLevel& l : levels) l.wind = perturb(l.wind);
+  return WindProfile(levels);
+}
 
 WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m) {
   // Levels every 50 m: the offset is linear in height, the profile between
