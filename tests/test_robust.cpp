@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/units.h"
+#include "pilot/wind_envelope.h"
 #include "planner/landing_planner.h"
 #include "robust/robust_planner.h"
 #include "site/site.h"
@@ -113,6 +114,25 @@ TEST_F(ElsinoreRobust, WithoutARobustPlanTheForecastsPlanStaysMarkedNotRobust) {
   EXPECT_EQ(report.verdict.flights + report.verdict.left_out, 81u);
   EXPECT_EQ(report.words().rfind("NOT ROBUST", 0), 0u) << report.words();
   EXPECT_NE(report.words().find("left out"), std::string::npos) << report.words();
+}
+
+// The wind envelope judges a plan in the same winds as the robust check: in
+// 3 kt from 215 deg the site's rules land on 128 deg, not on the 308 deg this
+// plan flies, so that wind is left out and said to be, not counted as this
+// plan's failure (it was: "2 kt or 10 deg off it already fails").
+TEST_F(ElsinoreRobust, TheEnvelopeLeavesOutTheWindsInWhichTheSiteLandsTheOtherWay) {
+  wind(225, 5);
+  const double final_rad = site_->final_approach.finalHeading(in_.wind.surface());
+  auto from = [](double deg, double kt) { return WindProfile(WindVector::fromDirection(degToRad(deg), knotsToMs(kt))); };
+  EXPECT_TRUE(landsOnFinal(*site_, in_.wind, final_rad));
+  EXPECT_FALSE(landsOnFinal(*site_, from(215, 3), final_rad));
+  EXPECT_FALSE(landsOnFinal(*site_, from(225, 5), wrapTwoPi(final_rad + kPi)));
+  const PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const WindEnvelope env = windEnvelope(in_, outcome);
+  EXPECT_GT(env.left_out, 0u);
+  EXPECT_NE(env.words().find("winds of the grid are left out"), std::string::npos) << env.words();
+  if (env.failed) EXPECT_TRUE(landsOnFinal(*site_, from(env.failure_from_deg, env.failure_speed_kt), final_rad));
 }
 
 TEST_F(ElsinoreRobust, TheSearchIsDeterministicForASeed) {

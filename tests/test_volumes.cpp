@@ -77,6 +77,21 @@ TEST(PrismVolume, BandIsHalfOpenForPoints) {
   EXPECT_TRUE(ground.contains({0, 0, 1e6}));  // unlimited ceiling
 }
 
+// The depth the smoother grades a flight inside a volume by: metres to the
+// nearest edge (a hole's rim included) plus metres to the way out vertically.
+TEST(PrismVolume, DepthIsTheWayOutSidewaysPlusTheWayOutVertically) {
+  const PrismVolume ground_up(squareArea(100), AltitudeBand{0.0, 300.0});
+  EXPECT_NEAR(ground_up.depth({0, 0, 100}), 100 + 200, 1e-9);  // a ground-up band: out only over the ceiling
+  EXPECT_NEAR(ground_up.depth({90, -20, 290}), 10 + 10, 1e-9);
+  EXPECT_EQ(ground_up.depth({0, 0, 300}), 0.0);   // the ceiling is outside (half-open band)
+  EXPECT_EQ(ground_up.depth({0, 150, 100}), 0.0);  // beside it
+  const PrismVolume aloft(squareArea(100), AltitudeBand{300.0, 600.0});
+  EXPECT_NEAR(aloft.depth({0, 50, 350}), 50 + 50, 1e-9);  // nearer the floor than the ceiling
+  const PrismVolume unlimited(squareWithHole(100, 20), AltitudeBand{});
+  EXPECT_NEAR(unlimited.depth({0, 50, 5000}), 30, 1e-9);  // no way out above: only sideways, here into the hole
+  EXPECT_EQ(unlimited.depth({0, 0, 100}), 0.0);            // in the hole
+}
+
 TEST(PrismVolume, SegmentClippingACornerBetweenTwoSamplesIsCaught) {
   PrismVolume v(squareArea(200), AltitudeBand{150, 300});
   // Both ends outside the square; the chord cuts its north-east corner.

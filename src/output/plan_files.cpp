@@ -275,7 +275,8 @@ json windEnvelopeSummary(const WindEnvelope& e) {
   json stresses = json::array();
   for (const StressFlight& s : e.stresses)
     stresses.push_back({{"what", s.what},
-                        {"safe", s.safe},
+                        {"safe", s.left_out ? json(nullptr) : json(s.safe)},
+                        {"left_out", s.left_out},
                         {"rule", s.safe ? json(nullptr) : json(safetyRuleName(s.failure.rule))},
                         {"detail", s.safe ? json(nullptr) : json(s.failure.describe())}});
   return {{"from_deg", e.level >= 0 ? json::array({e.fromLo(), e.fromHi()}) : json(nullptr)},
@@ -284,6 +285,7 @@ json windEnvelopeSummary(const WindEnvelope& e) {
           {"speed_step_kt", e.speed_step_kt},
           {"direction_step_deg", e.direction_step_deg},
           {"flights", e.flights},
+          {"winds_left_out", e.left_out},
           {"time_s", e.time_s},
           {"pilot_model", "follows the track (src/pilot/pilot_model.h)"},
           {"first_failure", failure},

@@ -65,17 +65,31 @@ WindProfile gustedWind(const WindProfile& wind, double factor, double below_m) {
                    [&](double h, double speed) { return h <= below_m ? speed * factor : speed; });
 }
 
+bool landsOnFinal(const Site& site, const WindProfile& w, double final_rad) {
+  if (site.final_approach.landing_headings_rad.empty()) return true;
+  const WindVector surface = w.surface();
+  if (std::abs(wrapPi(site.final_approach.finalHeading(surface) - final_rad)) > 1e-9) return false;
+  if (surface.isCalm()) return true;
+  const WindOnFinal on_final = windOnFinal(final_rad, surface.fromRad(), surface.speed());
+  return !on_final.tailwind && on_final.crosswind_ms <= site.landing_rules.max_crosswind_ms;
+}
+
 bool WindEnvelope::stressesSafe() const {
   return std::all_of(stresses.begin(), stresses.end(), [](const StressFlight& s) { return s.safe; });
 }
 
 std::string WindEnvelope::stressWords() const {
   if (stresses.empty()) return "";
+  std::string other_direction;
   for (const StressFlight& s : stresses)
-    if (!s.safe) return fmt::format("Not safe in {}: {}.", s.what, ruleWords(s.failure));
+    if (s.left_out)
+      other_direction += fmt::format(" In {} the site's rules land on another direction: that sheet's plan covers it.",
+                                     s.what);
+  for (const StressFlight& s : stresses)
+    if (!s.safe) return fmt::format("Not safe in {}: {}.{}", s.what, ruleWords(s.failure), other_direction);
   return fmt::format("Also safe in a shear of \u00b1{:.0f} kt ({:.1f} m/s) between the opening and the ground, and "
-                     "with the wind below the hand-over {:.1f} or {:.2f} times the forecast's.",
-                     shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor);
+                     "with the wind below the hand-over {:.1f} or {:.2f} times the forecast's.{}",
+                     shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor, other_direction);
 }
 
 double WindEnvelope::fromLo() const { return std::fmod(from_deg - std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
@@ -106,15 +120,23 @@ std::string WindEnvelope::words() const {
   std::string beyond;
   if (failed)
     beyond = fmt::format("; at {:03.0f}\u00b0 {:.0f} kt {}", failure_from_deg, failure_speed_kt, ruleWords(failure));
+  // As the robust check says it (RobustReport::words).
+  const std::string others =
+      left_out == 0 ? ""
+                    : fmt::format(" {} winds of the grid are left out: in them the site's rules land on another "
+                                  "direction or not at all (see the other sheets).",
+                                  left_out);
   if (level < 0)
-    return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.", beyond);
+    return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.{}", beyond,
+                       others);
   if (level == 0)
     return fmt::format("Safe only for the planned wind (pilot model following the track): {:.0f} kt or {:.0f}\u00b0 off "
-                       "it already fails{}.",
-                       speed_step_kt, direction_step_deg, beyond);
+                       "it already fails{}.{}",
+                       speed_step_kt, direction_step_deg, beyond, others);
   return fmt::format("Safe for winds from {:03.0f}\u2013{:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt (pilot model following the "
-                     "track, {} flights){}.",
-                     fromLo(), fromHi(), speedLo(), speedHi(), flights, failed ? beyond : "; the whole grid is safe");
+                     "track, {} flights){}.{}",
+                     fromLo(), fromHi(), speedLo(), speedHi(), flights, failed ? beyond : "; the whole grid is safe",
+                     others);
 }
 
 IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind) {
@@ -137,6 +159,7 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   env.speed_kt = msToKnots(surface.speed());
   env.speed_step_kt = grid.speed_step_kt;
   env.direction_step_deg = grid.direction_step_deg;
+  const double final_rad = in.site->final_approach.finalHeading(surface);
   // Each flight's result, by level (the larger of its two offsets, in steps).
   env.level = grid.levels;
   for (int k = 0; k <= grid.levels && env.level >= k; ++k)
@@ -145,6 +168,10 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
         if (std::max(std::abs(i), std::abs(j)) != k) continue;  // the ring of level k
         const WindProfile wind =
             perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
+        if (k > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
+          ++env.left_out;
+          continue;
+        }
         ++env.flights;
         const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
         if (!v.verified && v.failure && !env.failed) {
@@ -175,9 +202,13 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
       {fmt::format("a lull to {:.2f} times {}", 1.0 / grid.gust_factor, below),
        gustedWind(in.wind, 1.0 / grid.gust_factor, handover_m)}};
   for (const auto& [what, wind] : stresses) {
+    if (!landsOnFinal(*in.site, wind, final_rad)) {
+      env.stresses.push_back({what, true, true, {SafetyRule::kModel, 0, 0, 0, 0, {}}});
+      continue;
+    }
     ++env.flights;
     const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
-    StressFlight s{what, v.verified, {SafetyRule::kModel, 0, 0, 0, 0, {}}};
+    StressFlight s{what, v.verified, false, {SafetyRule::kModel, 0, 0, 0, 0, {}}};
     if (!v.verified && v.failure) s.failure = *v.failure;
     env.stresses.push_back(std::move(s));
   }

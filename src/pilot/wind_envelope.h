@@ -34,6 +34,9 @@ struct EnvelopeGrid {
 struct StressFlight {
   std::string what;  ///< "a wind 4 kt (2.1 m/s) stronger at the opening and as much weaker at the ground"
   bool safe = true;
+  /// Not flown: in this wind the site's rules land on another direction
+  /// (see landsOnFinal), which another sheet's plan covers.
+  bool left_out = false;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
 };
 
@@ -45,6 +48,10 @@ struct WindEnvelope {
   double from_deg = 0, speed_kt = 0;  ///< the forecast's surface wind
   double speed_step_kt = 0, direction_step_deg = 0;
   size_t flights = 0;
+  /// Winds of the grid not flown: in them the site's rules land on another
+  /// direction or not at all (see landsOnFinal). They are neither safe nor
+  /// failures of this plan, as in the robust check.
+  size_t left_out = 0;
   double time_s = 0;
   /// The first unsafe flight outside the envelope (nearest the forecast),
   /// if any: its wind and what it broke.
@@ -68,6 +75,14 @@ struct WindEnvelope {
 
 /// Flies the grid for a verified plan (an envelope with computed false otherwise).
 WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& outcome, const EnvelopeGrid& grid = {});
+
+/// Whether the site's rules land in wind `w` on the final heading
+/// `final_rad`: it is the site's allowed direction nearest into the wind,
+/// with no tailwind and a crosswind within the site's limit. A site without
+/// landing directions of its own lands into whatever wind the pilot finds.
+/// A plan is judged only in the winds it lands on: in the others, another
+/// direction's plan (another sheet) is flown.
+bool landsOnFinal(const Site& site, const WindProfile& w, double final_rad);
 
 /// What breaking a rule means for the pilot: "it touches down outside the landing area's margin".
 std::string ruleWords(const SafetyViolation& v);

@@ -1,5 +1,6 @@
 #include "planner/flight_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -55,9 +56,7 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
         return Rule::kLandingSeparation;
       }
   }
-  if (to.final_approach && !from.final_approach &&
-      std::abs(wrapPi(sim_.finalHeading() - to.state.heading)) > rules.handover_heading_tolerance_rad - angle_margin + 1e-12)
-    return Rule::kHandoverHeading;
+  if (to.final_approach && !from.final_approach && handoverHeadingExcess(to) > 0.0) return Rule::kHandoverHeading;
   for (const FlightSample* s : {&from, &to}) {
     if (s->state.h >= rules.final_m) continue;
     if (where) *where = s;
@@ -69,6 +68,12 @@ FlightCheck::Rule FlightCheck::firstBroken(const FlightSample& from, const Fligh
   if (to.state.h <= 0.0 && constraints_.touchdownMiss(to.state.north, to.state.east) > 0.0)
     return Rule::kOutsideLanding;
   return Rule::kNone;
+}
+
+double FlightCheck::handoverHeadingExcess(const FlightSample& to) const {
+  const double angle_margin = constraints_.clearance() > 0.0 ? kSearchAngleMarginRad : 0.0;
+  const double allowed = sim_.rules().handover_heading_tolerance_rad - angle_margin + 1e-12;
+  return std::max(std::abs(wrapPi(sim_.finalHeading() - to.state.heading)) - allowed, 0.0);
 }
 
 std::string FlightCheck::violation(const FlightSample& from, const FlightSample& to) const {

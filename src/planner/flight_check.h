@@ -25,6 +25,11 @@ class FlightCheck {
     return firstBroken(from, to, nullptr, nullptr, nullptr, false) == Rule::kNone;
   }
 
+  /// How far, in radians, the heading at the hand-over (the sample `to` of
+  /// the chunk that reaches it) is beyond the angle the hand-over rule
+  /// allows; 0 within it. The smoother grades unsafe flights by it.
+  double handoverHeadingExcess(const FlightSample& to) const;
+
   const ConstraintSet& constraints() const { return constraints_; }
 
  private:

@@ -186,6 +186,10 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
     polisher.fromStructuredStart(k);
     incumbent.offerRound(polisher);
   }
+  for (size_t i = 0; i < polisher.stuckStarts() && !polisher.outOfBudget(); ++i) {
+    polisher.fromStuckStart(i);
+    incumbent.offerRound(polisher);
+  }
   // Every solution SST finds is verified as it is found, so that a longer
   // search has met every plan a shorter one met. The smoother runs one round
   // after each whole SST round: from SST's newest plan, else a restart.

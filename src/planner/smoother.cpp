@@ -100,21 +100,30 @@ struct Score {
 };
 
 // Flies the whole schedule to touchdown, collecting the time spent breaking
-// rules and the miss distance, so that unsafe candidates are graded too.
+// rules, the miss distance and the hand-over's heading error beyond the rule
+// (`heading_weight` per degree against a metre of miss: the chunk that
+// reaches the hand-over is short, and its time says nothing of how far off
+// the heading is), so that unsafe candidates are graded too. With
+// depth_weight > 0, also how deep inside no-fly volumes each rule-breaking
+// chunk ends, at that weight per metre.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
-            const BankSchedule& schedule, double step_s) {
+            const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
-  double bad_time = 0.0;
+  double bad_time = 0.0, bad_depth = 0.0, heading_excess = 0.0;
   FlightSample last;
   FlightEnd end = sim.fly(start, schedule, step_s, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
     if (b.final_approach && !a.final_approach) {
+      heading_excess = check.handoverHeadingExcess(b);
       out.handover_heading = b.state.heading;
       out.handover_north = b.state.north;
       out.handover_east = b.state.east;
     }
-    if (!check.ok(a, b)) bad_time += std::max(b.t - a.t, 0.01);
+    if (!check.ok(a, b)) {
+      bad_time += std::max(b.t - a.t, 0.01);
+      if (depth_weight > 0) bad_depth += check.constraints().volumeDepth({b.state.north, b.state.east, b.state.h});
+    }
     return b.t < 3600.0;
   });
   double miss = end == FlightEnd::kTouchdown
@@ -123,7 +132,7 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   out.cost = last.state.cost;
   out.north = last.state.north;
   out.east = last.state.east;
-  out.penalty = bad_time + miss / 10.0;
+  out.penalty = bad_time + (miss + heading_weight * radToDeg(heading_excess) + depth_weight * bad_depth) / 10.0;
   out.safe = bad_time == 0.0 && miss == 0.0 && end == FlightEnd::kTouchdown;
   return out;
 }
@@ -162,6 +171,8 @@ class Polisher::Impl {
 
   size_t structuredStarts() const { return patterns_.size(); }
   void fromStructuredStart(size_t k);
+  size_t stuckStarts() const { return stuck_.size(); }
+  void fromStuckStart(size_t i);
   void from(const BankSchedule& initial);
   void restart();
   const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
@@ -239,6 +250,12 @@ class Polisher::Impl {
     BankSchedule schedule;
     double cost = 0.0;
   } best_;
+  /// The score's weights of the hand-over heading error and the depth in
+  /// no-fly volumes: none but in a stuck start's round (fromStuckStart).
+  struct {
+    double heading = 0.0, depth = 0.0;
+  } grading_;
+  std::vector<std::vector<double>> stuck_;  ///< the fine knots where structured starts ended unsafe
   unsigned evaluations_ = 0;
   unsigned round_end_ = 0;  ///< the round stops at this many evaluations
   unsigned restarts_ = 0;
@@ -252,7 +269,7 @@ class Polisher::Impl {
 Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<double>& x) {
   ++evaluations_;
   BankSchedule s = param.schedule(x);
-  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
+  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth);
   if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
     best_.found = true;
     best_.cost = sc.cost;
@@ -384,7 +401,21 @@ double Polisher::Impl::straightGlideHorizon() const {
 void Polisher::Impl::fromStructuredStart(size_t k) {
   beginRound();
   auto [x, sc] = descend(coarse_, patterns_.at(k), share(0.4));
-  descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
+  auto [fine, fine_score] = descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
+  if (!fine_score.safe) stuck_.push_back(std::move(fine));
+}
+
+void Polisher::Impl::fromStuckStart(size_t i) {
+  // The flat grading's plateaus: inside a no-fly volume the time spent there
+  // is flat under small moves (a track across a strip spends as long in it
+  // wherever it crosses), and the chunk that reaches the hand-over is short
+  // whatever the heading error. This round grades how deep and how far off
+  // too. Only a stuck start gets it, after every start has had its first
+  // round, so that the first rounds are what they would be without it.
+  beginRound();
+  grading_ = {p_.handover_heading_weight, p_.depth_weight};
+  descend(knots_, stuck_.at(i), share(1.0));
+  grading_ = {};
 }
 
 void Polisher::Impl::from(const BankSchedule& initial) {
@@ -399,7 +430,7 @@ void Polisher::Impl::from(const BankSchedule& initial) {
 }
 
 const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
-  const Score sc = score(search_sim_, check_, start_, s, p_.search_step_s);
+  const Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, 0.0, 0.0);
   const Gate* aim = nullptr;
   double best_d = 1e300;
   for (const Gate& g : *options_.gates) {
@@ -435,6 +466,8 @@ Polisher::Polisher(const FlightSimulator& sim, const FlightCheck& check, const F
 Polisher::~Polisher() = default;
 size_t Polisher::structuredStarts() const { return impl_->structuredStarts(); }
 void Polisher::fromStructuredStart(size_t k) { impl_->fromStructuredStart(k); }
+size_t Polisher::stuckStarts() const { return impl_->stuckStarts(); }
+void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
 void Polisher::restart() { impl_->restart(); }
 const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }

@@ -51,6 +51,13 @@ struct SmoothParams {
   double sigma_grow = 1.5;    ///< after a successful move (the 1/5 rule)
   double sigma_shrink = 0.92; ///< after a failed one
   double restart_noise_deg = 3.0;  ///< knot noise of the restarts around the best schedule
+  /// A structured start that ends unsafe gets a second round (see
+  /// Polisher::fromStuckStart) that also grades the hand-over's heading
+  /// error beyond the rule, at this weight per degree against a metre of
+  /// touchdown miss, ...
+  double handover_heading_weight = 1.0;
+  /// ... and how deep in no-fly volumes the flight is, per metre.
+  double depth_weight = 0.3;
 };
 
 struct SmoothOptions {
@@ -94,6 +101,12 @@ class Polisher {
   size_t structuredStarts() const;
   /// A round from structured start k (k < structuredStarts()).
   void fromStructuredStart(size_t k);
+  /// The structured starts whose round ended unsafe, so far.
+  size_t stuckStarts() const;
+  /// A second round from where stuck start i (i < stuckStarts()) ended,
+  /// grading unsafe flights also by how far off the hand-over heading and
+  /// how deep in no-fly volumes they are (the first grading is flat there).
+  void fromStuckStart(size_t i);
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
   /// A round of restarts around the best schedule so far.

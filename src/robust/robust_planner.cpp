@@ -27,21 +27,6 @@ double surfaceFromDeg(const WindProfile& w) {
   return s.isCalm() ? 0.0 : headingDeg(s.fromRad());
 }
 
-// Whether the site's rules land in wind `w` on the final heading `final_rad`
-// (one of the site's landing directions): it is the allowed direction
-// nearest into the wind, with no tailwind and a crosswind within the
-// site's limit.
-bool landsOn(const Site& site, const WindProfile& w, double final_rad) {
-  // Without landing directions of its own, a site lands into whatever wind
-  // the pilot finds: every wind of the box is that pattern's.
-  if (site.final_approach.landing_headings_rad.empty()) return true;
-  const WindVector surface = w.surface();
-  if (std::abs(wrapPi(site.final_approach.finalHeading(surface) - final_rad)) > 1e-9) return false;
-  if (surface.isCalm()) return true;
-  const WindOnFinal on_final = windOnFinal(final_rad, surface.fromRad(), surface.speed());
-  return !on_final.tailwind && on_final.crosswind_ms <= site.landing_rules.max_crosswind_ms;
-}
-
 /// The winds of a (2n+1)^2 grid over the box, nearest the forecast first
 /// (by ring), the forecast itself first of all; `left_out` counts the
 /// winds in which the site's rules would not land on the forecast's final
@@ -57,7 +42,7 @@ std::vector<WindProfile> windBox(const Site& site, const WindProfile& forecast, 
       for (int j = -k; j <= k; ++j) {
         if (std::max(std::abs(i), std::abs(j)) != k) continue;
         WindProfile w = perturbedWind(forecast, degToRad(spec.direction_deg * j / n), knotsToMs(spec.speed_kt * i / n));
-        if (landsOn(site, w, final_rad))
+        if (landsOnFinal(site, w, final_rad))
           out.push_back(std::move(w));
         else if (left_out)
           ++*left_out;

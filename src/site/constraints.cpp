@@ -86,6 +86,12 @@ const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) co
   return best < volumes_.size() ? volumes_[best].feature : nullptr;
 }
 
+double ConstraintSet::volumeDepth(const Point3& p) const {
+  double deepest = 0.0;
+  for (const auto& v : volumes_) deepest = std::max(deepest, v.prism.depth(p));
+  return deepest;
+}
+
 bool ConstraintSet::insideWorkspace(const Point3& p) const {
   return site_.workspace.contains(p.north, p.east, p.h);
 }

@@ -31,6 +31,10 @@ class ConstraintSet {
   /// The no-fly feature the straight segment a-b touches (or comes within
   /// the clearance and the site's volume_clearance_m of), or nullptr.
   const SiteFeature* volumeHit(const Point3& a, const Point3& b) const;
+  /// The largest PrismVolume::depth of the point in a no-fly volume, 0
+  /// outside every one: how far it is from getting out (the smoother grades
+  /// unsafe flights by it, so that a small move out shows).
+  double volumeDepth(const Point3& p) const;
   bool insideWorkspace(const Point3& p) const;
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;

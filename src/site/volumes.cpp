@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace dzbrief {
@@ -146,6 +147,13 @@ bool Area::containsPointExactly(const Point2& p) const {
 
 bool Area::contains(double north, double east) const { return containsPoint(Point2(east, north)); }
 
+double Area::distanceToEdge(const Point2& p) const {
+  // A scan: only the smoother's grading of a flight inside a volume asks.
+  double best = std::numeric_limits<double>::infinity();
+  for (const Edge& e : edges_) best = std::min(best, CGAL::squared_distance(p, Kernel::Segment_2(e.a, e.b)));
+  return std::sqrt(best);
+}
+
 bool Area::intersects(const Point2& a, const Point2& b) const {
   CGAL::Bbox_2 box = segmentBox(a, b);
   if (!boxesOverlap(box, bbox_)) return false;
@@ -253,6 +261,14 @@ bool PrismVolume::nearSegment(const Point3& a, const Point3& b, double clearance
   Point2 p0(a.east + (b.east - a.east) * t0, a.north + (b.north - a.north) * t0);
   Point2 p1(a.east + (b.east - a.east) * t1, a.north + (b.north - a.north) * t1);
   return area_.withinDistance(p0, p1, clearance_m);
+}
+
+double PrismVolume::depth(const Point3& p) const {
+  if (!contains(p)) return 0.0;
+  const double up = band_.unlimited() ? 0.0 : band_.ceiling_m - p.h;
+  const double down = band_.floor_m > 0.0 ? p.h - band_.floor_m : std::numeric_limits<double>::infinity();
+  const double vertical = std::min(up, down);
+  return area_.distanceToEdge(Point2(p.east, p.north)) + (std::isfinite(vertical) ? vertical : 0.0);
 }
 
 }  // namespace dzbrief

@@ -47,6 +47,8 @@ class Area {
   /// Does the closed segment come within `clearance_m` of the area (touching
   /// it included)? With 0, the same as intersects().
   bool withinDistance(const Point2& a, const Point2& b, double clearance_m) const;
+  /// Distance from the point to the nearest edge (outer or hole), metres.
+  double distanceToEdge(const Point2& p) const;
   const std::vector<PolygonWithHoles2>& parts() const { return parts_; }
   const CGAL::Bbox_2& bbox() const { return bbox_; }
   double area_m2() const;
@@ -97,6 +99,10 @@ class PrismVolume {
   bool intersectsSegment(const Point3& a, const Point3& b) const;
   /// The same test against the volume grown by `clearance_m` sideways, up and down.
   bool nearSegment(const Point3& a, const Point3& b, double clearance_m) const;
+  /// How far a point inside is from leaving: the distance to the outline's
+  /// nearest edge plus the height to the band's ceiling (or to its floor,
+  /// when that is nearer and above the ground); 0 outside.
+  double depth(const Point3& p) const;
 
   const Area& area() const { return area_; }
   const AltitudeBand& band() const { return band_; }
