@@ -38,10 +38,12 @@ Rgb altitudeColour(double fraction) {
 
 /// The main map: the pattern and the landing areas it may use, with a
 /// margin, at no less than kMinMapSpanM across; without a plan, the whole
-/// site. A long runway or road then no longer shrinks the pattern.
+/// site. A long runway or road then no longer shrinks the pattern. The
+/// pattern keeps below the wind box, `wind_box_h` tall (a forecast's table
+/// of levels makes it taller than the corners' usual inset).
 constexpr double kMinMapSpanM = 600.0;
 
-MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
+MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o, double wind_box_h) {
   double ext[4];
   if (!o.verified()) {
     siteExtent(*in.site, ext);
@@ -78,12 +80,15 @@ MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o) {
   // fitted to a rectangle inset from the map, then widened back about the
   // same centre and scale.
   constexpr double kInsetX = 220, kInsetY = 140;
-  MapFrame f = MapFrame::fit(kMapX + kInsetX, kMapY + kInsetY, kMapW - 2 * kInsetX, kMapH - 2 * kInsetY, ext[0], ext[1],
+  const double top = std::max(kInsetY, 14 + wind_box_h + 14);
+  MapFrame f = MapFrame::fit(kMapX + kInsetX, kMapY + top, kMapW - 2 * kInsetX, kMapH - top - kInsetY, ext[0], ext[1],
                              ext[2], ext[3]);
   f.x = kMapX;
   f.y = kMapY;
   f.w = kMapW;
   f.h = kMapH;
+  // The widened map's centre is the fitted rectangle's, which a tall wind box moves down.
+  f.centre_north += (top - kInsetY) / 2 / f.px_per_m;
   return f;
 }
 
@@ -449,8 +454,14 @@ std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& o) {
   return text;
 }
 
-void sheetMapPoint(const PlanRequest& in, const PlanOutcome& o, double north, double east, double& x, double& y) {
-  MapFrame f = sheetFrame(in, o);
+void sheetMapPoint(const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx, double north, double east,
+                   double& x, double& y) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+  cairo_t* cr = cairo_create(scratch);
+  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  MapFrame f = sheetFrame(in, o, wind_h);
   x = f.px(east);
   y = f.py(north);
 }
@@ -606,7 +617,8 @@ void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
 void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const PatternDescription& pattern,
              const SheetContext& ctx) {
   const Site& site = *in.site;
-  const MapFrame f = sheetFrame(in, o);
+  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
+  const MapFrame f = sheetFrame(in, o, wind_h);
   cairo_save(cr);
   cairo_rectangle(cr, f.x, f.y, f.w, f.h);
   cairo_clip(cr);
@@ -618,7 +630,6 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   const double scale_y = inset ? inset_y - 40 : f.y + f.h - 44;
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
-  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
   const TopRow row = topRow(f, site, wind_h);
   placer.occupy({row.wind_x, f.y + 14, kWindBoxW, wind_h});
   placer.occupy({row.arrow_x - 50, f.y + 10, 100, 90});  // north arrow
@@ -858,8 +869,8 @@ void drawBriefingSheet(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o,
 }
 
 PageBox sheetWindBox(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
-  const MapFrame f = sheetFrame(in, o);
   const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
+  const MapFrame f = sheetFrame(in, o, wind_h);
   return {topRow(f, *in.site, wind_h).wind_x, f.y + 14, kWindBoxW, wind_h};
 }
 

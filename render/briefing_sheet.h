@@ -76,8 +76,10 @@ struct WindBoxText {
 };
 WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx);
 
-/// Where a point of the site lands on the sheet's map (for tests and overlays).
-void sheetMapPoint(const PlanRequest& in, const PlanOutcome& outcome, double north, double east, double& x, double& y);
+/// Where a point of the site lands on the sheet's map (for tests and
+/// overlays), drawn with `ctx` (the wind box's size moves the map).
+void sheetMapPoint(const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx, double north, double east,
+                   double& x, double& y);
 
 /// Where the map's wind box goes on the sheet: the top corner where it hides
 /// less of the no-fly areas (for tests).

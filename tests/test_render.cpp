@@ -7,6 +7,7 @@
 #include <cairo.h>
 #include <pango/pango.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -135,7 +136,7 @@ TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
     }
   ASSERT_GT(best_gap, 30.0);
   double x, y;
-  sheetMapPoint(in_, o, bn, be, x, y);
+  sheetMapPoint(in_, o, {"2026-12-12", "test"}, bn, be, x, y);
   Rgb c = img.at(static_cast<int>(x), static_cast<int>(y));
   EXPECT_GT(c.g, c.r) << x << "," << y;  // landing-area green over the no-fly band
   EXPECT_GT(c.g, c.b);
@@ -146,7 +147,7 @@ TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
   for (size_t i = o.plan.samples.size() / 10; i < o.plan.samples.size(); i += o.plan.samples.size() / 10) {
     const auto& st = o.plan.samples[i].state;
     double tx, ty;
-    sheetMapPoint(in_, o, st.north, st.east, tx, ty);
+    sheetMapPoint(in_, o, {"2026-12-12", "test"}, st.north, st.east, tx, ty);
     const Rgb t = img.at(static_cast<int>(std::lround(tx)), static_cast<int>(std::lround(ty)));
     coloured += std::max({t.r, t.g, t.b}) - std::min({t.r, t.g, t.b}) > 0.3;
     ++sampled;
@@ -285,6 +286,41 @@ TEST(WindBox, ListsTheDescentsLevelsLowestFirstAndNamesTheSurfaceOnlyWhenItIsOne
   EXPECT_NE(box.rows[0].find("     0 ft     0 m"), std::string::npos) << box.rows[0];
 }
 
+// A forecast's wind box lists every level of the descent, and is taller than
+// the corner the map kept clear for it: on Open-Meteo's 15 Dec 12:00 sheet
+// it hid the track's opening and its 3000 ft mark. The map now keeps the
+// whole track below it.
+TEST(WindBox, ATallForecastBoxHidesNoPartOfTheTrack) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  WindSourceOptions options;
+  options.field_elevation_m = site->field_elevation_m;
+  options.time_zone = site->time_zone;
+  const auto winds = loadWinds(sourcePath("tests/data/winds/open-meteo-full.json"), options);
+  const auto noon = std::find_if(winds.begin(), winds.end(),
+                                 [](const WindCondition& w) { return w.label == "open-meteo-2026-12-15-1200"; });
+  ASSERT_NE(noon, winds.end());
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.setWind(noon->wind);
+  in.settings.iterations = 2000;
+  in.settings.threads = 1;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  const SheetContext ctx{"2026-12-15", "test", &*noon, site->time_zone};
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+  cairo_t* cr = cairo_create(scratch);
+  const PageBox box = sheetWindBox(cr, in, o, ctx);
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  EXPECT_GT(box.h, 200.0);  // the table of levels
+  size_t hidden = 0;
+  for (const FlightSample& s : o.plan.samples) {
+    double x, y;
+    sheetMapPoint(in, o, ctx, s.state.north, s.state.east, x, y);
+    hidden += box.contains(x, y);
+  }
+  EXPECT_EQ(hidden, 0u) << "of " << o.plan.samples.size() << " samples";
+}
+
 TEST(Png, RecordsItsResolution) {
   const std::string png = renderPng(20, 10, [](cairo_t*) {});
   const size_t at = png.find("pHYs");
@@ -310,7 +346,7 @@ TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
   Image img(sheet(o));
   for (const Turn& t : p.turns) {
     double x, y;
-    sheetMapPoint(in_, o, t.start_north_m, t.start_east_m, x, y);
+    sheetMapPoint(in_, o, {"2026-12-12", "test"}, t.start_north_m, t.start_east_m, x, y);
     // The disc is near-black with a white number: look a few pixels off its centre.
     const Rgb c = img.at(static_cast<int>(x) - 7, static_cast<int>(y));
     EXPECT_LT(c.r + c.g + c.b, 0.6) << "turn at " << t.start_t_s << " s";
@@ -356,7 +392,7 @@ TEST(WindBox, GoesToTheTopCornerWhereItHidesLessOfTheNoFlyAreas) {
   ASSERT_NE(raceway, nullptr);
   const CGAL::Bbox_2 b = raceway->drawn.bbox();
   double x, y;
-  sheetMapPoint(in, o, (b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2, x, y);
+  sheetMapPoint(in, o, {"2026-12-20", "test"}, (b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2, x, y);
   cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
   cairo_t* cr = cairo_create(scratch);
   const PageBox wind = sheetWindBox(cr, in, o, {"2026-12-20", "test"});
