@@ -180,6 +180,67 @@ TEST(CliRobust, BriefSaysWhetherEachPlanIsRobustAndABadSpecIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(bad.path() + "/p/summary.json"));
 }
 
+// --robust forecast: the box is what the forecast itself spreads over.
+// Golden boxes; each part rounds up (1 kt, 5 deg) and stops at the spec's limits.
+TEST(ForecastSpread, GustsADirectionRangeAndNearbyForecastsWidenTheBox) {
+  auto from = [](double deg, double kt) { return WindProfile(WindVector::fromDirection(degToRad(deg), knotsToMs(kt))); };
+  const WindProfile forecast = from(270, 10);
+  RobustSpec none = forecastSpread(forecast, {}, {});
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(none.from_forecast && none.resolved);
+  SurfaceWindSpread gusts;
+  gusts.gust_ms = knotsToMs(14);
+  RobustSpec g = forecastSpread(forecast, gusts, {});
+  EXPECT_DOUBLE_EQ(g.speed_kt, 4.0);
+  EXPECT_DOUBLE_EQ(g.direction_deg, 0.0);
+  SurfaceWindSpread range;
+  range.from_range_rad = std::make_pair(degToRad(250), degToRad(300));
+  EXPECT_DOUBLE_EQ(forecastSpread(forecast, range, {}).direction_deg, 30.0);  // the wider side
+  const RobustSpec near = forecastSpread(forecast, gusts, {from(280, 12), from(255, 7.8)});
+  EXPECT_DOUBLE_EQ(near.speed_kt, 4.0);        // the gust's 4 kt over the neighbours' 2 and 2.2
+  EXPECT_DOUBLE_EQ(near.direction_deg, 15.0);  // 255 deg, 15 off
+  EXPECT_DOUBLE_EQ(forecastSpread(forecast, {}, {from(281, 12.2)}).speed_kt, 3.0);  // 2.2 kt rounds up
+  EXPECT_DOUBLE_EQ(forecastSpread(forecast, {}, {from(281, 12.2)}).direction_deg, 15.0);  // 11 deg rounds up
+  EXPECT_DOUBLE_EQ(forecastSpread(forecast, {}, {from(90, 45)}).speed_kt, 20.0);  // held to the limits
+  EXPECT_DOUBLE_EQ(forecastSpread(forecast, {}, {from(90, 45)}).direction_deg, 90.0);
+  EXPECT_DOUBLE_EQ(forecastSpread(WindProfile(WindVector{}), {}, {from(90, 3)}).direction_deg, 0.0);  // calm: no direction to turn
+  EXPECT_NE(near.words().find("(the forecast's spread)"), std::string::npos) << near.words();
+  const RobustSpec pending = parseRobustSpec("forecast");
+  EXPECT_TRUE(pending.pending());
+  EXPECT_FALSE(pending.empty());
+  EXPECT_EQ(pending.text(), "forecast");
+}
+
+// Through brief: two forecast hours, each boxed by its own gusts and the
+// other hour; and a what-if grid, which has no forecast, is refused.
+TEST(CliRobust, BriefTakesTheBoxFromTheForecastsSpread) {
+  const std::string site = sourcePath("sites/elsinore.json");
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief --site " + site + " --iterations 1500 --robust forecast --winds " +
+                               sourcePath("tests/data/winds/open-meteo-full.json") +
+                               " --from 2026-12-15T11:00 --to 2026-12-15T12:00 --out " + out.path());
+  ASSERT_LE(r.status, 1) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  ASSERT_EQ(s["conditions"].size(), 2u);
+  size_t boxed = 0;
+  for (const auto& c : s["conditions"]) {
+    if (c["status"] != "verified") continue;
+    ASSERT_TRUE(c.contains("robust")) << c.dump();
+    EXPECT_TRUE(c["robust"]["from_forecast"].get<bool>());
+    EXPECT_GE(c["robust"]["speed_kt"].get<double>(), 1.0) << c["robust"].dump();  // the gusts (14 kt at noon over 9)
+    EXPECT_NE(c["robust"]["words"].get<std::string>().find("forecast's spread"), std::string::npos);
+    ++boxed;
+  }
+  EXPECT_GT(boxed, 0u);
+
+  ScratchDir what_if;
+  CommandResult e = runDzbrief("brief --site " + site + " --robust forecast --wind-grid 270:270:45@5kt --out " +
+                               what_if.path() + "/b");
+  EXPECT_EQ(e.status, 2) << e.err;
+  EXPECT_NE(e.err.find("--robust forecast"), std::string::npos) << e.err;
+  EXPECT_FALSE(std::filesystem::exists(what_if.path() + "/b/summary.json"));
+}
+
 TEST(CliRobust, BenchRobustWritesOneRowPerCondition) {
   ScratchDir out;
   CommandResult r = runDzbrief("bench --robust --site " + sourcePath("sites/elsinore.json") +

@@ -282,7 +282,9 @@ int runRobustBench(const std::string& site_path, const Args& args) {
   auto site = loadSiteForCommand(site_path);
   RobustStudy study;
   if (auto v = args.get("spec")) study.spec = namingFlag("--spec", [&] { return parseRobustSpec(*v); });
-  if (study.spec.empty()) throw InputError("--spec: give a box to plan for, e.g. 4kt,20deg");
+  if (study.spec.empty() || study.spec.pending())
+    throw InputError("--spec: give a box to plan for, e.g. 4kt,20deg (the bench's winds are what-ifs, with no "
+                     "forecast spread)");
   study.jobs = std::max(1u, std::thread::hardware_concurrency());
   const PlanRequest base = benchRequest(*site, args);
   const std::vector<BriefingCondition> grid = gridFromFlags(args);

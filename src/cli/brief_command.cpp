@@ -102,6 +102,9 @@ int runBrief(const Args& args) {
   // One search per condition by default (not the core count), so that the
   // same brief gives the same sheets on every machine.
   if (!args.has("threads")) base.settings.threads = 1;
+  if (winds.empty() && base.settings.robust.pending() && args.has("robust"))
+    throw InputError("--robust forecast: a grid of what-if winds has no forecast to take a spread from; give --winds "
+                     "or --forecast, or a box such as --robust 4kt,20deg");
 
   const Briefing briefing = planBriefing(base, std::move(conditions), jobs, printProgress);
   folder->commit(briefingFiles(briefing, date, jobs));

@@ -56,7 +56,9 @@ void declarePlannerFlags(CLI::App& app) {
            "Plan for a box of winds around the forecast, e.g. 4kt,20deg for\n"
            "\u00b14 kt and \u00b120\u00b0: the cheapest plan that the pilot model, following\n"
            "the track, flies safely in every wind of it; when none is found, the\n"
-           "forecast's plan marked NOT ROBUST. none: the forecast alone (default:\n"
+           "forecast's plan marked NOT ROBUST. forecast: the forecast's own\n"
+           "spread (its gusts, a METAR's direction range and, in a brief, the\n"
+           "forecasts within 90 min of it). none: the forecast alone (default:\n"
            "the site's planner.robust, else none)",
            kPlanning);
 }

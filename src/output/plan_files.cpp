@@ -301,6 +301,7 @@ json robustSummary(const RobustReport& r) {
                {"detail", r.verdict.failure.describe()},
                {"wind", {{"from_deg", r.verdict.failure_from_deg}, {"speed_kt", r.verdict.failure_speed_kt}}}};
   return {{"spec", r.spec.text()},
+          {"from_forecast", r.spec.from_forecast},
           {"speed_kt", r.spec.speed_kt},
           {"direction_deg", r.spec.direction_deg},
           {"robust", r.robust},

@@ -31,21 +31,28 @@ std::optional<Method> methodNamed(const std::string& name) {
 std::string methodNames() { return "sst-smooth, sst-gate or sst"; }
 
 std::string RobustSpec::text() const {
+  if (pending()) return "forecast";
   if (empty()) return "";
   return fmt::format("{:g}kt,{:g}deg", speed_kt, direction_deg);
 }
 
 std::string RobustSpec::words() const {
+  if (pending()) return "the forecast's spread";
   const std::string speed = fmt::format("\u00b1{:g} kt ({:.1f} m/s)", speed_kt, knotsToMs(speed_kt));
   const std::string direction = fmt::format("\u00b1{:g}\u00b0", direction_deg);
-  if (direction_deg <= 0.0) return speed;
-  if (speed_kt <= 0.0) return direction;
-  return speed + " and " + direction;
+  const std::string origin = from_forecast ? " (the forecast's spread)" : "";
+  if (direction_deg <= 0.0) return speed + origin;
+  if (speed_kt <= 0.0) return direction + origin;
+  return speed + " and " + direction + origin;
 }
 
 RobustSpec parseRobustSpec(const std::string& text) {
   RobustSpec spec;
   if (text == "none" || text == "0") return spec;
+  if (text == "forecast") {
+    spec.from_forecast = true;
+    return spec;
+  }
   // Two short tokens with units: a regular expression says it more plainly than a hand-written scanner.
   static const std::regex part(R"(\s*([0-9]+(?:\.[0-9]+)?)\s*(kt|deg)\s*)");
   bool speed = false, direction = false;
@@ -56,7 +63,7 @@ RobustSpec parseRobustSpec(const std::string& text) {
     std::smatch m;
     if (!std::regex_match(piece, m, part))
       throw InputError(fmt::format("\"{}\": expected a speed and a direction spread such as \"4kt,20deg\" "
-                                   "(±4 kt, ±20°), either alone, or \"none\"",
+                                   "(±4 kt, ±20°), either alone, \"forecast\" (its own spread) or \"none\"",
                                    text));
     const double v = std::stod(m[1]);
     bool& seen = m[2] == "kt" ? speed : direction;

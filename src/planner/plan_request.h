@@ -40,14 +40,21 @@ std::string methodNames();
 struct RobustSpec {
   double speed_kt = 0.0;
   double direction_deg = 0.0;
-  bool empty() const { return speed_kt <= 0.0 && direction_deg <= 0.0; }
-  /// "4kt,20deg"; "" when empty.
+  /// "forecast": the box is the forecast's own spread (see
+  /// forecastSpread in robust/robust_planner.h), found for each condition;
+  /// `resolved` once the speed and direction are that spread.
+  bool from_forecast = false;
+  bool resolved = false;
+  bool pending() const { return from_forecast && !resolved; }
+  bool empty() const { return !pending() && speed_kt <= 0.0 && direction_deg <= 0.0; }
+  /// "4kt,20deg"; "forecast" while pending; "" when empty.
   std::string text() const;
-  /// "±4 kt (2.1 m/s) and ±20°".
+  /// "±4 kt (2.1 m/s) and ±20°", with "(the forecast's spread)" when it is.
   std::string words() const;
 };
-/// Parses "4kt,20deg" (either order; either part alone; "none" or "0" for
-/// empty). Throws InputError that says what is wrong and shows the form.
+/// Parses "4kt,20deg" (either order; either part alone; "forecast" for the
+/// forecast's own spread; "none" or "0" for empty). Throws InputError that
+/// says what is wrong and shows the form.
 RobustSpec parseRobustSpec(const std::string& text);
 
 /// The planner's configuration. A site file's "planner" section sets the

@@ -77,6 +77,10 @@ struct SmoothOptions {
 ///   structured starts  a straight glide, both S-turns and both slow loops
 ///                      on widely spaced knots (coarsePatterns), each refined
 ///                      on the fine knots;
+///   stuck starts       a second round from where each structured start that
+///                      ended unsafe stopped, its flights graded also by the
+///                      hand-over's heading error and the depth in no-fly
+///                      volumes (fromStuckStart);
 ///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
 ///                      own pieces first, then on the fine knots;
 ///   restart            noise around the best schedule so far, alternately

@@ -184,9 +184,37 @@ std::string RobustReport::words() const {
                      spec.words(), why, left_out);
 }
 
+RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spread,
+                          const std::vector<WindProfile>& others) {
+  const WindVector surface = wind.surface();
+  double speed_kt = 0.0, direction_deg = 0.0;
+  if (spread.gust_ms > surface.speed()) speed_kt = msToKnots(spread.gust_ms - surface.speed());
+  if (spread.any_direction) speed_kt = std::max(speed_kt, msToKnots(spread.variable_speed_ms - surface.speed()));
+  auto widen = [&](double from_rad) {
+    if (!surface.isCalm()) direction_deg = std::max(direction_deg, std::abs(radToDeg(wrapPi(from_rad - surface.fromRad()))));
+  };
+  if (spread.from_range_rad) {
+    widen(spread.from_range_rad->first);
+    widen(spread.from_range_rad->second);
+  }
+  for (const WindProfile& other : others) {
+    const WindVector w = other.surface();
+    speed_kt = std::max(speed_kt, std::abs(msToKnots(w.speed() - surface.speed())));
+    if (!w.isCalm()) widen(w.fromRad());
+  }
+  RobustSpec spec;
+  spec.from_forecast = spec.resolved = true;
+  // Rounded up, so that the box covers the spread; 1e-6 keeps a whole
+  // number whole after the unit conversions.
+  spec.speed_kt = std::min(20.0, std::ceil(speed_kt - 1e-6));
+  spec.direction_deg = std::min(90.0, 5.0 * std::ceil(direction_deg / 5.0 - 1e-6));
+  return spec;
+}
+
 RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   RobustReport report;
   report.spec = in.settings.robust;
+  if (report.spec.pending()) report.spec = forecastSpread(in.wind, in.surface_spread, {});
   if (report.spec.empty() || !outcome.verified()) return report;
   report.requested = true;
   const auto t0 = std::chrono::steady_clock::now();

@@ -69,11 +69,24 @@ struct RobustReport {
 constexpr int kRobustSearchSteps = 2;
 constexpr int kRobustAcceptSteps = 4;
 
+/// The box a forecast itself spreads over (`--robust forecast`): its
+/// surface gusts above the mean, the direction range it reports (METAR
+/// dddVddd), and how far the surface winds of `others` (the same day's
+/// forecasts within kForecastSpreadWindowS of it: the hours either side,
+/// other models' for the same hour) are from its own; each rounded up (to
+/// 1 kt and 5 deg) and held to parseRobustSpec's limits. Resolved, and marked
+/// as from the forecast; empty when there is no spread at all.
+RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spread,
+                          const std::vector<WindProfile>& others);
+constexpr double kForecastSpreadWindowS = 90 * 60;
+
 /// Replaces a verified `outcome`'s plan by the cheapest robust plan found for
 /// in.settings.robust, when the nominal plan is not robust already. The
 /// search is seeded by in.settings.seed and limited to
 /// in.settings.robust_evaluations flights, so it is deterministic. Without
-/// a verified plan, or with an empty spec, the outcome is left alone.
+/// a verified plan, or with an empty spec, the outcome is left alone. A
+/// pending "forecast" spec becomes forecastSpread of the request's own wind
+/// (its gusts and direction range; a brief fills in the neighbouring hours).
 RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome);
 
 }  // namespace dzbrief

@@ -18,6 +18,7 @@
 #include "output/plan_files.h"
 #include "render/briefing_sheet.h"
 #include "render/canvas.h"
+#include "robust/robust_planner.h"
 #include "site/site_map.h"
 
 namespace dzbrief {
@@ -138,6 +139,18 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
 
 }  // namespace
 
+std::vector<WindProfile> forecastNeighbours(const std::vector<BriefingCondition>& conditions, size_t i) {
+  std::vector<WindProfile> out;
+  const std::optional<UtcTime>& at = conditions[i].wind.valid_utc;
+  if (!at) return out;
+  for (size_t j = 0; j < conditions.size(); ++j) {
+    const std::optional<UtcTime>& other = conditions[j].wind.valid_utc;
+    if (j != i && other && std::abs(std::chrono::duration<double>(*other - *at).count()) <= kForecastSpreadWindowS)
+      out.push_back(conditions[j].wind.wind);
+  }
+  return out;
+}
+
 Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> conditions, unsigned jobs,
                       const BriefingProgress& progress) {
   Briefing b;
@@ -147,7 +160,12 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   b.plans.resize(n);
   b.holding.resize(n);
   b.envelope.resize(n);
-  for (size_t i = 0; i < n; ++i) b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
+  for (size_t i = 0; i < n; ++i) {
+    b.requests[i].setWind(b.conditions[i].wind.wind, b.conditions[i].wind.spread);
+    RobustSpec& robust = b.requests[i].settings.robust;
+    if (robust.pending()) robust = forecastSpread(b.conditions[i].wind.wind, b.conditions[i].wind.spread,
+                                                  forecastNeighbours(b.conditions, i));
+  }
   size_t done = 0;
   std::mutex progress_mutex;
   const auto t0 = std::chrono::steady_clock::now();

@@ -33,6 +33,11 @@ std::vector<BriefingCondition> windGridConditions(const std::vector<double>& fro
 /// The forecast's conditions, named by their labels (made unique with -2, -3).
 std::vector<BriefingCondition> forecastConditions(const std::vector<WindCondition>& winds);
 
+/// The surface winds of the other conditions valid within
+/// kForecastSpreadWindowS of condition i's time (none without one): what
+/// `--robust forecast` spreads over, with the condition's own gusts.
+std::vector<WindProfile> forecastNeighbours(const std::vector<BriefingCondition>& conditions, size_t i);
+
 struct Briefing {
   std::vector<BriefingCondition> conditions;
   std::vector<PlanRequest> requests;  ///< one per condition
