@@ -69,7 +69,7 @@ TEST(Pattern, ABoxPatternIsDownwindBaseFinalWithTwoLeftTurns) {
   EXPECT_EQ(p.legs[0].name, "downwind");
   EXPECT_EQ(p.legs[1].name, "base");
   EXPECT_EQ(p.legs[2].name, "final");
-  EXPECT_EQ(p.words().rfind("Left-hand pattern: downwind from 2953 ft (900 m) on 180\u00b0, base from", 0), 0u) << p.words();
+  EXPECT_EQ(p.words().rfind("Left-hand pattern: downwind from 2953 ft (900 m) on a 180\u00b0 track, base from", 0), 0u) << p.words();
 }
 
 TEST(Pattern, AnSTurnIsTwoTurnsAndAFlatSpotMidTurnIsOne) {

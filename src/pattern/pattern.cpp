@@ -139,8 +139,10 @@ PatternDescription describePattern(const std::vector<FlightSample>& s, double la
 }
 
 std::string PatternDescription::words() const {
+  // "track": over the ground, which differs from the heading by the crab
+  // (the sheet's final heading is the canopy's).
   auto legWords = [](const Leg& l) {
-    return fmt::format("{} from {} on {:03.0f}\u00b0", l.name, heightWords(l.start_h_m), headingDeg(l.track_rad));
+    return fmt::format("{} from {} on a {:03.0f}\u00b0 track", l.name, heightWords(l.start_h_m), headingDeg(l.track_rad));
   };
   if (standard) {
     const size_t n = legs.size();
