@@ -73,11 +73,12 @@ RobustSpec parseRobustSpec(const std::string& text) {
     if (comma == std::string::npos) break;
     from = comma + 1;
   }
-  if (spec.speed_kt > 20.0)
-    throw InputError(fmt::format("\"{}\": a speed spread of {:g} kt is more than 20 kt; no pattern is flown that way", text,
-                                 spec.speed_kt));
-  if (spec.direction_deg > 90.0)
-    throw InputError(fmt::format("\"{}\": a direction spread of {:g} deg is more than 90 deg", text, spec.direction_deg));
+  if (spec.speed_kt > kMaxRobustSpeedKt)
+    throw InputError(fmt::format("\"{}\": a speed spread of {:g} kt is more than {:g} kt; no pattern is flown that way",
+                                 text, spec.speed_kt, kMaxRobustSpeedKt));
+  if (spec.direction_deg > kMaxRobustDirectionDeg)
+    throw InputError(fmt::format("\"{}\": a direction spread of {:g} deg is more than {:g} deg", text, spec.direction_deg,
+                                 kMaxRobustDirectionDeg));
   return spec;
 }
 

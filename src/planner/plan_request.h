@@ -52,6 +52,9 @@ struct RobustSpec {
   /// "±4 kt (2.1 m/s) and ±20°", with "(the forecast's spread)" when it is.
   std::string words() const;
 };
+/// The largest box parseRobustSpec accepts (and forecastSpread makes).
+constexpr double kMaxRobustSpeedKt = 20.0;
+constexpr double kMaxRobustDirectionDeg = 90.0;
 /// Parses "4kt,20deg" (either order; either part alone; "forecast" for the
 /// forecast's own spread; "none" or "0" for empty). Throws InputError that
 /// says what is wrong and shows the form.

@@ -206,8 +206,8 @@ RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spre
   spec.from_forecast = spec.resolved = true;
   // Rounded up, so that the box covers the spread; 1e-6 keeps a whole
   // number whole after the unit conversions.
-  spec.speed_kt = std::min(20.0, std::ceil(speed_kt - 1e-6));
-  spec.direction_deg = std::min(90.0, 5.0 * std::ceil(direction_deg / 5.0 - 1e-6));
+  spec.speed_kt = std::min(kMaxRobustSpeedKt, std::ceil(speed_kt - 1e-6));
+  spec.direction_deg = std::min(kMaxRobustDirectionDeg, 5.0 * std::ceil(direction_deg / 5.0 - 1e-6));
   return spec;
 }
 
