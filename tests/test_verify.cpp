@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "core/units.h"
 #include "output/plan_files.h"
@@ -34,10 +36,12 @@ struct Planned {
   std::vector<TrackRow> rows;
 };
 
-Planned plan(const std::string& site_file, unsigned seed = 1) {
+/// The site's own wind, unless `wind` is given.
+Planned plan(const std::string& site_file, unsigned seed = 1, std::optional<WindVector> wind = std::nullopt) {
   Planned p;
   p.site = loadSiteOrThrow(sourcePath(site_file));
   p.in = PlanRequest::forSite(*p.site);
+  if (wind) p.in.wind = WindProfile(*wind);
   p.in.settings.seed = seed;
   p.in.settings.iterations = 2000;
   p.in.settings.polish_evaluations = 800;
@@ -176,23 +180,44 @@ TEST(IndependentCheck, CatchesATouchdownMoved1mInsideTheMargin) {
   EXPECT_EQ(end.failure->rule, SafetyRule::kTouchdown) << end.failure->describe();
 }
 
-TEST(IndependentCheck, CatchesABandShiftedBy2m) {
-  // The plan grazes its constraints, keeping the search's 1 m clearance;
-  // against a site whose volume is 2 m bigger (band and outline) it must
-  // fail, on that volume.
-  Planned p = plan("sites/paper-sample.json");
-  IndependentVerdict ok = check(p, p.rows);
+// A plan that passes near a volume: at Elsinore in 10 kt from 090 it passes
+// some 20 m from the Elsinore Raceway. (The paper sample's best plans no
+// longer go near its band.)
+Planned planNearAVolume() {
+  return plan("sites/elsinore.json", 1, WindVector::fromDirection(degToRad(90), knotsToMs(10)));
+}
+
+TEST(IndependentCheck, CatchesAVolumeGrownAMetrePastItsClearance) {
+  // The clearance the check reports is the horizontal distance from the
+  // volume's outline to the track within its band. Grown by a metre more,
+  // the volume must catch the track, on that volume; grown by a metre less,
+  // not: the check is exact to well within a metre, on both sides.
+  Planned p = planNearAVolume();
+  const IndependentVerdict ok = check(p, p.rows);
   ASSERT_TRUE(ok.verified);
-  Site& site = *p.site;
-  for (auto& f : site.map.features)
-    if (f.kind == FeatureKind::kNoFly) {
-      f.band.floor_m -= 2.0;
-      f.band.ceiling_m += 2.0;
-      f.area = bufferArea(f.area, 2.0);
-    }
-  IndependentVerdict v = check(p, p.rows);
-  ASSERT_FALSE(v.verified) << "clearance was " << ok.min_clearance_m.begin()->second << " m";
-  EXPECT_EQ(v.failure->rule, SafetyRule::kVolume) << v.failure->describe();
+  ASSERT_FALSE(ok.min_clearance_m.empty());
+  const auto nearest = std::min_element(ok.min_clearance_m.begin(), ok.min_clearance_m.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  const double clearance = nearest->second;
+  ASSERT_LT(clearance, 50.0) << nearest->first;
+  SiteFeature* volume = nullptr;
+  for (auto& f : p.site->map.features)
+    if (f.kind == FeatureKind::kNoFly && std::to_string(f.index) + " " + f.name == nearest->first) volume = &f;
+  ASSERT_NE(volume, nullptr) << nearest->first;
+  const Area drawn = volume->area;
+
+  volume->area = bufferArea(drawn, clearance + 1.0);
+  const IndependentVerdict caught = check(p, p.rows);
+  ASSERT_FALSE(caught.verified) << nearest->first << " grown by " << clearance + 1.0 << " m";
+  EXPECT_EQ(caught.failure->rule, SafetyRule::kVolume) << caught.failure->describe();
+  EXPECT_NE(caught.failure->detail.find(volume->name), std::string::npos) << caught.failure->detail;
+
+  if (clearance > 1.0) {
+    volume->area = bufferArea(drawn, clearance - 1.0);
+    const IndependentVerdict missed = check(p, p.rows);
+    EXPECT_TRUE(missed.verified) << nearest->first << " grown by " << clearance - 1.0 << " m: "
+                                 << missed.failure->describe();
+  }
 }
 
 TEST(IndependentCheck, CatchesACrosswindAboveTheSitesLimit) {
@@ -285,12 +310,12 @@ TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
   EXPECT_NE(r.err.find("the header has no \"east_m\" column"), std::string::npos) << r.err;
 }
 
-// #18: a site's volume_clearance_m. The paper sample's plan grazes a volume
-// (the search keeps 1 m); with a 30 m clearance the independent check
-// refuses that same track, naming the clearance, and the planner keeps 30 m
-// from every volume it passes within the volume's band.
+// #18: a site's volume_clearance_m. With a 30 m clearance the independent
+// check refuses the track of a plan that passes nearer, naming the
+// clearance, and the planner keeps 30 m from every volume it passes within
+// the volume's band.
 TEST(IndependentCheck, ASitesVolumeClearanceIsKeptByThePlannerAndCheckedIndependently) {
-  Planned p = plan("sites/paper-sample.json");
+  Planned p = planNearAVolume();
   IndependentVerdict ok = check(p, p.rows);
   ASSERT_TRUE(ok.verified);
   double closest = 1e9;

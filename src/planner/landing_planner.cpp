@@ -158,9 +158,13 @@ class Incumbent {
   std::function<double()> clock_s_;
 };
 
+/// Smoother restarts after the structured starts, before SST's first round (see searchAndPolish).
+constexpr int kRestartsBeforeSst = 2;
+
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
-// structured start; then, in turn, SST grows its tree by
+// structured start (and a second from each that ended unsafe), then two
+// restarts around the best; then, in turn, SST grows its tree by
 // settings.sst_round_iterations and the smoother runs one round, from SST's
 // plan when it improved, else around the best so far. No round's work
 // depends on the budget left, so a larger budget (iterations or time) runs
@@ -188,6 +192,16 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   }
   for (size_t i = 0; i < polisher.stuckStarts() && !polisher.outOfBudget(); ++i) {
     polisher.fromStuckStart(i);
+    incumbent.offerRound(polisher);
+  }
+  // A descent stops where its Gauss-Newton steps and small random moves
+  // stall, a few percent above the optimum nearby (on the paper sample 0.389
+  // against 0.356; continuing from there without noise stalls at once). The
+  // restarts' noise knocks it off, so two of them run before SST takes its
+  // first round: on the paper sample that takes the median plan at 0.5 s
+  // from 9% above the best known to 2%.
+  for (int r = 0; r < kRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
+    polisher.restart();
     incumbent.offerRound(polisher);
   }
   // Every solution SST finds is verified as it is found, so that a longer
