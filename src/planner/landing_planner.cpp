@@ -223,7 +223,8 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   unsigned sst_left = cfg.iterations;
   while (by_iterations ? sst_left > 0 : !outOfTime()) {
     const unsigned chunk = by_iterations ? std::min(sst_left, cfg.sst_round_iterations) : cfg.sst_round_iterations;
-    const SearchResult& r = sst.run(chunk, by_iterations ? 0.0 : timeLeft(), onSstSolution);
+    // A timed round stops at the deadline (1e-9: 0 would mean no limit).
+    const SearchResult& r = sst.run(chunk, by_iterations ? 0.0 : std::max(timeLeft(), 1e-9), onSstSolution);
     if (!options.prune && r.found && r.cost < searched_best) onSstSolution(r.schedule, r.cost);  // no hook
     if (r.found) searched_best = std::min(searched_best, r.cost);
     BankSchedule kept = std::move(out.search.schedule);  // SST's totals, the incumbent's schedule

@@ -523,9 +523,10 @@ const SearchResult& SstSearch::run(unsigned iterations, double time_s,
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(time_s));
-  ob::PlannerTerminationCondition ptc([&polls, iterations, deadline] {
+  const bool timed = iterations == 0 || time_s > 0;
+  ob::PlannerTerminationCondition ptc([&polls, iterations, timed, deadline] {
     ++polls;
-    return iterations > 0 ? polls > iterations : std::chrono::steady_clock::now() >= deadline;
+    return (iterations > 0 && polls > iterations) || (timed && std::chrono::steady_clock::now() >= deadline);
   });
   impl_->pdef->clearSolutionPaths();  // each solve adds the best path again
   ob::PlannerStatus status = impl_->planner->solve(ptc);
@@ -553,7 +554,8 @@ const SearchResult& SstSearch::run(unsigned iterations, double time_s,
 SearchResult runSst(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
                     const SstOptions& options) {
   SstSearch search(in, sim, check, options);
-  return search.run(in.settings.iterations, in.settings.time_s);
+  // An iteration budget alone, so that it gives the same plan on every machine.
+  return search.run(in.settings.iterations, in.settings.iterations > 0 ? 0.0 : in.settings.time_s);
 }
 
 }  // namespace dzbrief

@@ -43,7 +43,8 @@ class SstSearch {
   SstSearch(const SstSearch&) = delete;
   SstSearch& operator=(const SstSearch&) = delete;
   /// Grows the tree for `iterations` more iterations (0: no limit) or
-  /// `time_s` seconds, whichever comes first, and returns the best solution
+  /// `time_s` seconds (0: no limit, unless `iterations` is 0 too), whichever
+  /// comes first, and returns the best solution
   /// so far with the totals so far. With pruning (SstOptions::prune),
   /// `on_solution` (if set) is called with each better solution, its
   /// schedule and cost, the moment the tree finds it.
