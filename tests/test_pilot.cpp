@@ -10,6 +10,8 @@
 #include "pilot/pilot_model.h"
 #include "pilot/wind_envelope.h"
 #include "planner/landing_planner.h"
+#include "site/site.h"
+#include "verify/independent_check.h"
 #include "paper_sample.h"
 #include "test_util.h"
 
@@ -123,6 +125,37 @@ TEST(Pilot, OnFinalACrosswindIsCorrectedWithinTheHeadingTolerance) {
   EXPECT_LT(td_corrected, 0.75 * td_held);
   for (const FlightSample& f : corrected)
     if (f.final_approach) EXPECT_LE(std::abs(wrapPi(f.state.heading)), degToRad(8.5)) << f.t;  // 8 deg and the lag
+}
+
+// A pilot's track re-flies within centimetres (the independent check's
+// model rule, 0.5 m): handing over 50 deg off the final heading, the
+// pilot's bank catches up with the law's command at a rate that changes
+// from row to row. Read as steps, such rows drifted 0.5 m from their
+// re-flight in the planned wind (prairie-strip, 090 deg at 5 kt, seed 5),
+// and the envelope called the plan unsafe in its own wind.
+TEST(Pilot, ATrackWhoseBankCatchesUpWithTheLawReFliesWithinCentimetres) {
+  const std::unique_ptr<Site> site = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+  const PlanRequest in = PlanRequest::forSite(*site);
+  const CanopyModel canopy(in.canopy);
+  const FinalApproachRules& rules = site->final_approach;
+  const WindProfile calm(WindVector{});
+  FlightSimulator calm_sim(canopy, calm, rules);
+  const auto plan = calm_sim.trajectory({0, 0, 600, 0, 0}, {{0, 0, 600}}, 0.1);  // straight north
+  const double final_heading = degToRad(50.0);
+  const auto flown = flyLikeAPilot(plan, canopy, calm, rules, final_heading);
+  std::vector<TrackRow> rows;
+  double fastest_change = 0.0;  // deg/s
+  for (size_t i = 0; i < flown.size(); ++i) {
+    const FlightSample& f = flown[i];
+    rows.push_back({f.t, f.state.north, f.state.east, f.state.h, f.state.heading, f.bank});
+    if (i > 0) fastest_change = std::max(fastest_change, radToDeg(std::abs(f.bank - flown[i - 1].bank)) / (f.t - flown[i - 1].t));
+  }
+  ASSERT_GT(fastest_change, 5.0) << "the law's turn onto the final";
+  EXPECT_LE(fastest_change, PilotParams{}.max_roll_rate_deg_s + 1e-6);
+  // On the final heading, turned by at most the 8 deg correction towards the plan's track.
+  EXPECT_LE(std::abs(radToDeg(wrapPi(flown.back().state.heading - final_heading))), 8.0 + 0.1);
+  const IndependentVerdict v = checkTrackIndependently(*site, in.canopy, calm, rows);
+  EXPECT_LT(v.max_track_deviation_m, 0.01);  // 0.06 m with those rows read as steps
 }
 
 TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {

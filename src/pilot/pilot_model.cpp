@@ -92,7 +92,10 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
     command = std::clamp(command, -max_bank, max_bank);
     out.push_back(cur);
     double dt = p.step_s;
-    const double next_bank = std::clamp(cur.bank + (command - cur.bank) * std::min(1.0, dt / p.reaction_s), -max_bank, max_bank);
+    const double max_roll = degToRad(p.max_roll_rate_deg_s) * dt;
+    const double next_bank =
+        std::clamp(cur.bank + std::clamp((command - cur.bank) * std::min(1.0, dt / p.reaction_s), -max_roll, max_roll),
+                   -max_bank, max_bank);
     FlightState next = rk4(canopy, wind, cur.state, cur.bank, next_bank, dt, p.rk4_step_s);
     double bank_after = next_bank;
     if (next.h < 0.0) {  // stop at the ground

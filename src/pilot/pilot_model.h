@@ -17,7 +17,11 @@
 //   tolerance) towards the plan's own final ground track: a pilot keeps
 //   the target ahead rather than drift off it in a crosswind. On the plan
 //   the correction is nil.
-// - The bank follows the command with a first-order lag of `reaction_s`.
+// - The bank follows the command with a first-order lag of `reaction_s`,
+//   and rolls no faster than `max_roll_rate_deg_s`: a canopy answers the
+//   toggles over a second or more. (Below the independent check's
+//   kStepRateDegS too, so that it re-flies the pilot's rows as the ramps
+//   they are.)
 // The canopy is the paper's model (canopy/CanopyModel), integrated by RK4.
 
 #include <vector>
@@ -32,6 +36,7 @@ struct PilotParams {
   double lookahead_s = 6.0;   ///< how far ahead along the track the pilot steers to, in seconds of glide
   double heading_gain = 1.2;  ///< rad of bank commanded per rad of heading error
   double reaction_s = 1.0;    ///< time constant of the bank's lag behind the command
+  double max_roll_rate_deg_s = 15.0;  ///< fastest change of bank
   double step_s = 0.1;        ///< the pilot's decision step, and the spacing of the samples
   double rk4_step_s = 0.05;   ///< largest RK4 step within one (the robust search, which only ranks, coarsens it)
   double final_correction_deg = 8.0;           ///< largest turn off the final heading, towards the plan's final track

@@ -46,9 +46,11 @@ State axpy(const State& s, const State& k, double dt) {
 
 // Whether the bank steps at row i + 1 (rather than ramping from row i): a
 // change faster than kStepRateDegS, or one whose rate neither neighbouring
-// interval shares. A ramp spans many rows at one rate (a smooth schedule's
-// pieces, the final-approach law); a step is a lone change between rows
-// that hold their bank, however small it is.
+// interval shares nor lies between. A ramp spans many rows at one rate (a
+// smooth schedule's pieces) or at a rate that varies smoothly (the
+// final-approach law, a pilot's bank catching up with a command); a step is
+// a lone change, however small it is: between rows that hold their bank, or
+// where one law takes over from another (the hand-over).
 std::vector<bool> bankSteps(const std::vector<TrackRow>& track) {
   const size_t n = track.size();
   std::vector<double> rate(n > 0 ? n - 1 : 0);
@@ -58,11 +60,18 @@ std::vector<bool> bankSteps(const std::vector<TrackRow>& track) {
   auto same = [&](size_t i, size_t j) {
     return std::abs(rate[i] - rate[j]) <= std::max(kSameRateAbs, kSameRateRel * std::abs(rate[i]));
   };
+  auto changes = [&](size_t i) { return track[i + 1].bank != track[i].bank; };
+  auto between = [&](size_t i) {  // both neighbours change, and rate[i] lies between their rates
+    const double lo = std::min(rate[i - 1], rate[i + 1]), hi = std::max(rate[i - 1], rate[i + 1]);
+    return changes(i - 1) && changes(i + 1) && rate[i] >= lo - kSameRateAbs && rate[i] <= hi + kSameRateAbs;
+  };
   std::vector<bool> step(rate.size(), false);
   for (size_t i = 0; i < rate.size(); ++i) {
-    if (track[i + 1].bank == track[i].bank) continue;
+    if (!changes(i)) continue;
+    const bool before = i > 0, after = i + 1 < rate.size();
     const bool ramp = std::abs(rate[i]) <= kStepRateDegS * kPiHere / 180.0 &&
-                      ((i > 0 && same(i, i - 1)) || (i + 1 < rate.size() && same(i, i + 1)));
+                      ((before && same(i, i - 1)) || (after && same(i, i + 1)) ||
+                       (before && after && between(i)));
     step[i] = !ramp;
   }
   return step;

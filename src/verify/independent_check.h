@@ -8,9 +8,10 @@
 //
 // The input is a track in the plan.csv contract: time, position, heading and
 // bank. bank_deg is the bank from that instant on. Between two rows the bank
-// ramps when the change is part of a ramp (a neighbouring interval changes at
-// nearly the same rate, and no faster than kStepRateDegS); any other change
-// is a step at the later row.
+// ramps when the change is part of a ramp (no faster than kStepRateDegS, and
+// a neighbouring interval changes at nearly the same rate, or the two
+// neighbours change at rates either side of it); any other change is a step
+// at the later row.
 
 #include <map>
 #include <optional>
