@@ -18,6 +18,13 @@ namespace dzbrief {
 
 namespace {
 
+// The search keeps 2 m more from every volume than the planner's search
+// does: it flies a grid half as fine as acceptance's, and a track that
+// grazes a volume in the search's winds enters it in a wind between them
+// (Elsinore 225 deg/10 kt: safe in all 25 winds of the search, into the
+// Corydon Rd power line at 220 deg/12 kt).
+constexpr double kRobustSearchClearanceM = kSearchClearanceM + 2.0;
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -226,7 +233,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
     return report;
   }
 
-  const ConstraintSet constraints(*in.site, kSearchClearanceM, in.landing_areas);
+  const ConstraintSet constraints(*in.site, kRobustSearchClearanceM, in.landing_areas);
   // Two phases: the box's corners and edge midpoints until a candidate
   // breaks nothing in them, then the finer grid (three times the flights),
   // so that what the search calls safe is close to what acceptance asks.

@@ -9,7 +9,8 @@
 //   search   a (1+1) evolution strategy on the plan's bank knots, from the
 //            nominal plan; each candidate is flown in the forecast and by the
 //            pilot model in the box's corners and edge midpoints, all checked
-//            by the planner's rules (FlightCheck), coarsely;
+//            by the planner's rules (FlightCheck, 2 m further from every
+//            volume than the planner keeps), coarsely;
 //   accept   the newest candidate that breaks nothing there is verified
 //            densely in the forecast (the planner's verifier) and flown by
 //            the pilot model in every wind of a grid twice as fine as the
