@@ -241,6 +241,35 @@ TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
   EXPECT_NE(r.err.find("[2/2]"), std::string::npos);  // progress on stderr
 }
 
+// #16: a condition whose plan a round from a neighbour's made cheaper says
+// so after the progress lines (which gave the first pass's cost), and in
+// summary.json. At Elsinore in 5 kt from 180 the first pass finds a costly
+// plan (2.48 at seed 1, 2000 iterations); 135 and 225 give a cheaper start.
+TEST(CliBrief, AConditionPolishedFromANeighboursPlanSaysSo) {
+  ScratchDir out;
+  const CommandResult r = runDzbrief("brief --site " + sourcePath("sites/elsinore.json") + " --out " + out.path() +
+                                     " --wind-grid 135:225:45@5kt --iterations 2000 --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
+  auto cost = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3f", v);
+    return std::string(text);
+  };
+  bool any = false;
+  for (const auto& c : s["conditions"]) {
+    if (!c.contains("warm_started_from_cost")) continue;
+    any = true;
+    const std::string name = c["condition"].get<std::string>();
+    EXPECT_LT(c["cost"].get<double>(), c["warm_started_from_cost"].get<double>()) << name;
+    EXPECT_NE(r.err.find("dzbrief: " + name + ": cost " + cost(c["cost"].get<double>()) + " (was " +
+                         cost(c["warm_started_from_cost"].get<double>()) + "), polished from a neighbouring condition's plan"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_TRUE(any) << "no condition was warm-started: pick another grid\n" << r.err;
+}
+
 TEST(CliBrief, FailingConditionsGetASheetAndExitOne) {
   ScratchDir out;
   CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() +

@@ -108,6 +108,11 @@ int runBrief(const Args& args) {
 
   const Briefing briefing = planBriefing(base, std::move(conditions), jobs, printProgress);
   folder->commit(briefingFiles(briefing, date, jobs));
+  // The progress lines gave the first pass's costs; say which sheets show a cheaper plan than that.
+  for (size_t i = 0; i < briefing.warm_started_from_cost.size(); ++i)
+    if (const auto& first = briefing.warm_started_from_cost[i])
+      progress(fmt::format("{}: cost {:.3f} (was {:.3f}), polished from a neighbouring condition's plan",
+                           briefing.conditions[i].name, briefing.plans[i].outcome.plan.cost, *first));
   for (size_t i = 0; i < briefing.warm_start_withheld.size(); ++i)
     if (const std::string& why = briefing.warm_start_withheld[i]; !why.empty())
       std::fprintf(stderr,

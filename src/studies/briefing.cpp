@@ -128,6 +128,7 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
       // The main rank: `before` either landed there or found nothing anywhere.
       checked.outcome.landing = before.landing;
       checked.outcome.landing.passed_over.clear();
+      if (before.verified()) b.warm_started_from_cost[i] = before.plan.cost;
       b.plans[i] = std::move(checked);
       b.holding[i] = holdingArea(in, b.plans[i].outcome);
       b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
@@ -182,6 +183,7 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
     if (progress) progress(++done, n, b.conditions[i], b.plans[i]);
   });
   b.warm_start_withheld.assign(b.conditions.size(), "");
+  b.warm_started_from_cost.assign(b.conditions.size(), std::nullopt);
   warmStartFromNeighbours(b, jobs);
   b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
@@ -334,6 +336,8 @@ std::vector<std::pair<std::string, std::string>> briefingFiles(const Briefing& b
     if (const RobustReport& rr = b.plans[i].robust; rr.requested) r["robust"] = robustSummary(rr);
     if (i < b.warm_start_withheld.size() && !b.warm_start_withheld[i].empty())
       r["warm_start_withheld"] = b.warm_start_withheld[i];
+    if (i < b.warm_started_from_cost.size() && b.warm_started_from_cost[i])
+      r["warm_started_from_cost"] = *b.warm_started_from_cost[i];
     if (const HoldingArea& h = b.holding[i]; h.found)
       r["holding_area"] = {{"height_m", h.height_m},
                            {"heading_deg", headingDeg(h.entry.state.heading)},

@@ -4,6 +4,7 @@
 // the PDF, KML/GPX per verified plan and summary.json).
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,10 @@ struct Briefing {
   /// neighbour's (the two checks disagreed on it; a bug to report), or empty.
   /// The condition keeps its earlier plan, which passed both.
   std::vector<std::string> warm_start_withheld;
+  /// One per condition: the cost of the first pass's plan when a round
+  /// from a neighbour's plan replaced it by a cheaper one (the sheet's),
+  /// or none (and none when the first pass found no plan).
+  std::vector<std::optional<double>> warm_started_from_cost;
   double wall_s = 0.0;
 
   size_t verifiedCount() const;
