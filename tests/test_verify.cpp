@@ -202,7 +202,7 @@ TEST(IndependentCheck, CatchesAVolumeGrownAMetrePastItsClearance) {
   ASSERT_LT(clearance, 50.0) << nearest->first;
   SiteFeature* volume = nullptr;
   for (auto& f : p.site->map.features)
-    if (f.kind == FeatureKind::kNoFly && std::to_string(f.index) + " " + f.name == nearest->first) volume = &f;
+    if (f.kind == FeatureKind::kNoFly && clearanceKey(f) == nearest->first) volume = &f;
   ASSERT_NE(volume, nullptr) << nearest->first;
   const Area drawn = volume->area;
 

@@ -258,7 +258,7 @@ class Checker {
           inside_band.addGeometry(&line);
           pieces.emplace_back(i, *s);
         }
-      const std::string key = std::to_string(f.index) + " " + f.name;
+      const std::string key = clearanceKey(f);
       if (pieces.empty()) continue;  // never within the volume's band
       const std::unique_ptr<OGRGeometry> exact = toOgr(f.area);
       // The verdict: GEOS's prepared (indexed) test of each piece, grown by
@@ -382,6 +382,8 @@ std::string SafetyViolation::describe() const {
                      safetyRuleName(rule), t_s, std::abs(north_m), north_m < 0 ? "S" : "N", std::abs(east_m),
                      east_m < 0 ? "W" : "E", h_m / 0.3048, h_m, detail.empty() ? "" : ": " + detail);
 }
+
+std::string clearanceKey(const SiteFeature& volume) { return std::to_string(volume.index) + " " + volume.name; }
 
 IndependentVerdict checkTrackIndependently(const Site& site, const CanopyParams& canopy, const WindProfile& wind,
                                            const std::vector<TrackRow>& track) {

@@ -58,12 +58,15 @@ struct SafetyViolation {
   std::string describe() const;
 };
 
+/// A volume's key in IndependentVerdict::min_clearance_m (and summary.json): "<index> <name>".
+std::string clearanceKey(const SiteFeature& volume);
+
 struct IndependentVerdict {
   bool verified = false;
   double step_s = 0;            ///< RK4 step of the re-flight
   std::optional<SafetyViolation> failure;  ///< the first broken rule, in time
   /// Smallest horizontal distance from the flight, while within each volume's
-  /// band, to the volume (0 if it enters); keyed "<index> <name>".
+  /// band, to the volume (0 if it enters); keyed by clearanceKey.
   std::map<std::string, double> min_clearance_m;
   /// How far the touchdown lies inside the drawn edge of its landing area;
   /// none when it lies in none.
