@@ -243,12 +243,13 @@ TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
 
 // #16: a condition whose plan a round from a neighbour's made cheaper says
 // so after the progress lines (which gave the first pass's cost), and in
-// summary.json. At Elsinore in 5 kt from 180 the first pass finds a costly
-// plan (2.48 at seed 1, 2000 iterations); 135 and 225 give a cheaper start.
+// summary.json. At Elsinore in 5 kt from 180 the first pass ends a little
+// costlier (0.755 at seed 4, 2000 iterations) than a round from the plan
+// for 135 or 225.
 TEST(CliBrief, AConditionPolishedFromANeighboursPlanSaysSo) {
   ScratchDir out;
   const CommandResult r = runDzbrief("brief --site " + sourcePath("sites/elsinore.json") + " --out " + out.path() +
-                                     " --wind-grid 135:225:45@5kt --iterations 2000 --jobs 2");
+                                     " --wind-grid 135:225:45@5kt --iterations 2000 --seed 4 --jobs 2");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
   auto cost = [](double v) {

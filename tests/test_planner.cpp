@@ -232,9 +232,10 @@ TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
   EXPECT_GT(shorter.size(), 1u) << "the longest run should improve on its first plan";
 }
 
-// Issue #16: nearby winds give nearby plans. At 180 deg 5 kt Elsinore's
-// search ends in a costly basin within this budget; a round from the plan
-// for 180 deg 10 kt finds a cheaper verified one, and a start that cannot
+// Issue #16: nearby winds give nearby plans. A costly verified plan for
+// Elsinore at 180 deg 5 kt (sst-gate's, unpolished: whatever the smoother
+// finds on its own, this one stays costly) polished from the plan for
+// 180 deg 10 kt becomes a cheaper verified one, and a start that cannot
 // help leaves the plan as it was.
 TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
@@ -247,7 +248,10 @@ TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
     return in;
   };
   const PlanRequest here = request(180, 5);
-  const PlanOutcome own = planLanding(here);
+  PlanRequest unpolished = here;
+  unpolished.settings.method = Method::kSstGate;
+  unpolished.settings.iterations = 10000;  // its first solution comes after 5000
+  const PlanOutcome own = planLanding(unpolished);
   const PlanOutcome neighbour = planLanding(request(180, 10));
   ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
   const PlanOutcome warm = polishFrom(here, own, {neighbour.search.schedule});
@@ -260,6 +264,30 @@ TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   const PlanOutcome same = polishFrom(here, warm, {{{degToRad(25), degToRad(25), 300.0}}});
   EXPECT_EQ(same.plan.cost, warm.plan.cost);
   EXPECT_EQ(same.search.schedule.size(), warm.search.schedule.size());
+}
+
+// Issue #16: where the cheap plans hand over just short of a strip the
+// final must clear. Prairie Strip 090 deg 5 kt: the slow loops end with a
+// final across Runway 18/36, and aimed at the area's centre their descent
+// stayed across it (1.00 at seed 1, against 0.476 best known); aimed to
+// land long, they reach the loop basin. Elsinore 180 deg 5 kt: the stuck
+// loop that ends nearly safe needed more rounds (2.48, against 0.596).
+TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
+  struct Case {
+    const char* site;
+    double from_deg, best_known;
+  };
+  for (const Case c : {Case{"sites/prairie-strip.json", 90, 0.476}, Case{"sites/elsinore.json", 180, 0.596}}) {
+    auto site = loadSiteOrThrow(sourcePath(c.site));
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(c.from_deg), knotsToMs(5))));
+    in.settings.threads = 1;
+    in.settings.seed = 1;
+    in.settings.iterations = 2000;
+    const PlanOutcome o = planLanding(in);
+    ASSERT_TRUE(o.verified()) << c.site << ": " << o.reason;
+    EXPECT_LT(o.plan.cost, 1.35 * c.best_known) << c.site;  // 1.10 and 1.26 when recorded
+  }
 }
 
 TEST(PrairieStrip, TheExampleSitePlans) {

@@ -158,17 +158,21 @@ class Incumbent {
   std::function<double()> clock_s_;
 };
 
-/// Smoother restarts after the structured starts, before SST's first round (see searchAndPolish).
+/// Further rounds for the most promising stuck start, then smoother
+/// restarts, after the structured starts and before SST's first round (see
+/// searchAndPolish).
+constexpr int kStuckContinuations = 2;
 constexpr int kRestartsBeforeSst = 2;
 
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
-// structured start (and a second from each that ended unsafe), then two
-// restarts around the best; then, in turn, SST grows its tree by
-// settings.sst_round_iterations and the smoother runs one round, from SST's
-// plan when it improved, else around the best so far. No round's work
-// depends on the budget left, so a larger budget (iterations or time) runs
-// the same rounds and more, and its plan is never costlier.
+// structured start (and a second from each that ended unsafe, and two more
+// for the most promising of those), then two restarts around the best;
+// then, in turn, SST grows its tree by settings.sst_round_iterations and
+// the smoother runs one round, from SST's plan when it improved, else
+// around the best so far. No round's work depends on the budget left, so a
+// larger budget (iterations or time) runs the same rounds and more, and its
+// plan is never costlier.
 void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const FlightCheck& check,
                      const SstOptions& options, std::chrono::steady_clock::time_point t_start, PlanOutcome& out) {
   const PlannerSettings& cfg = in.settings;
@@ -192,6 +196,12 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   }
   for (size_t i = 0; i < polisher.stuckStarts() && !polisher.outOfBudget(); ++i) {
     polisher.fromStuckStart(i);
+    incumbent.offerRound(polisher);
+  }
+  for (int c = 0; c < kStuckContinuations && !polisher.outOfBudget(); ++c) {
+    const std::optional<size_t> i = polisher.mostPromisingStuckStart();
+    if (!i) break;
+    polisher.fromStuckStart(*i);
     incumbent.offerRound(polisher);
   }
   // A descent stops where its Gauss-Newton steps and small random moves

@@ -159,7 +159,8 @@ class Polisher::Impl {
         max_bank_(sim.canopy().maxBank() * 0.999),
         rng_(0x5EEDull * 1000003ull + options.seed),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_s))),
-        target_(check.constraints().landingTargetNear(0.0, 0.0)) {
+        target_(check.constraints().landingTargetNear(0.0, 0.0)),
+        long_target_(landLongTarget()) {
     horizon_ = straightGlideHorizon();
     // Knots up to the hand-over and a little beyond.
     n_ = static_cast<size_t>(std::ceil((horizon_ + 4 * p_.knot_spacing_s) / p_.knot_spacing_s)) + 1;
@@ -172,6 +173,7 @@ class Polisher::Impl {
   size_t structuredStarts() const { return patterns_.size(); }
   void fromStructuredStart(size_t k);
   size_t stuckStarts() const { return stuck_.size(); }
+  std::optional<size_t> mostPromisingStuckStart() const;
   void fromStuckStart(size_t i);
   void from(const BankSchedule& initial);
   void restart();
@@ -231,6 +233,9 @@ class Polisher::Impl {
   std::vector<double> knotsOf(const BankSchedule& s, double noise);
   /// Seconds of a straight glide from the start to the hand-over.
   double straightGlideHorizon() const;
+  /// The point stuck_aim_inset_m inside the landing area's far edge, along
+  /// the final heading from the target.
+  Point2 landLongTarget() const;
   const Gate* gateNearestHandover(const BankSchedule& s) const;
 
   const FlightSimulator& sim_;
@@ -244,18 +249,27 @@ class Polisher::Impl {
   std::normal_distribution<double> normal_{0.0, 1.0};
   const Clock::time_point deadline_;
   const Point2 target_;
+  const Point2 long_target_;  ///< a stuck start's aim (SmoothParams::stuck_aim_inset_m)
   /// The cheapest safe schedule met (scored coarsely; the verifier decides).
   struct {
     bool found = false;
     BankSchedule schedule;
     double cost = 0.0;
   } best_;
-  /// The score's weights of the hand-over heading error and the depth in
-  /// no-fly volumes: none but in a stuck start's round (fromStuckStart).
+  /// A stuck start's round (fromStuckStart): the score's weights of the
+  /// hand-over heading error and the depth in no-fly volumes, and the aim.
+  /// None in other rounds.
   struct {
     double heading = 0.0, depth = 0.0;
+    bool land_long = false;  ///< an unsafe flight's touchdown aimed at long_target_
   } grading_;
-  std::vector<std::vector<double>> stuck_;  ///< the fine knots where structured starts ended unsafe
+  /// Where each structured start that ended unsafe stopped, on the fine
+  /// knots, and its score there; updated by its later rounds.
+  struct StuckStart {
+    std::vector<double> knots;
+    Score score;
+  };
+  std::vector<StuckStart> stuck_;
   unsigned evaluations_ = 0;
   unsigned round_end_ = 0;  ///< the round stops at this many evaluations
   unsigned restarts_ = 0;
@@ -311,7 +325,7 @@ Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixX
                            Eigen::Vector3d(gate->north - current.handover_north, gate->east - current.handover_east,
                                            wrapPi(gate->heading - current.handover_heading)));
   const double heading_miss = wrapPi(sim_.finalHeading() - current.handover_heading);
-  Point2 aim = target_;
+  Point2 aim = grading_.land_long && !current.safe ? long_target_ : target_;
   if (current.safe) {
     // A free touchdown: only the heading is held, unless the predicted
     // touchdown leaves the landing area; then aim at its nearest point inside.
@@ -393,6 +407,24 @@ std::vector<double> Polisher::Impl::knotsOf(const BankSchedule& s, double noise)
   return k;
 }
 
+Point2 Polisher::Impl::landLongTarget() const {
+  // Along the final heading from the target to the edge of its landing
+  // area, then back by the inset. (A march in 1 m steps, once per plan: the
+  // areas are small, and CGAL has no ray query on a polygon with holes.)
+  const ConstraintSet& c = check_.constraints();
+  const SiteFeature* area = nullptr;
+  for (const SiteFeature* f : c.landingAreas())
+    if (f->drawn.contains(target_.y(), target_.x())) area = f;
+  if (!area) return target_;  // a centroid outside its own (concave) area
+  const double dn = std::cos(sim_.finalHeading()), de = std::sin(sim_.finalHeading());
+  double inside_m = 0.0;
+  for (double d = 1.0; d < 1e4 && area->drawn.contains(target_.y() + d * dn, target_.x() + d * de); d += 1.0)
+    inside_m = d;
+  const double along =
+      std::max(0.0, inside_m - (p_.aim_margin_m + p_.stuck_aim_inset_m + c.touchdownMargin() + c.clearance()));
+  return Point2(target_.x() + along * de, target_.y() + along * dn);
+}
+
 double Polisher::Impl::straightGlideHorizon() const {
   // A straight glide is the slowest descent: banked flight sinks faster.
   return std::max((start_.h - sim_.rules().handover_m) / sim_.canopy().sinkRate(0.0), 0.0);
@@ -402,7 +434,7 @@ void Polisher::Impl::fromStructuredStart(size_t k) {
   beginRound();
   auto [x, sc] = descend(coarse_, patterns_.at(k), share(0.4));
   auto [fine, fine_score] = descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
-  if (!fine_score.safe) stuck_.push_back(std::move(fine));
+  if (!fine_score.safe) stuck_.push_back({std::move(fine), fine_score});
 }
 
 void Polisher::Impl::fromStuckStart(size_t i) {
@@ -413,9 +445,22 @@ void Polisher::Impl::fromStuckStart(size_t i) {
   // too. Only a stuck start gets it, after every start has had its first
   // round, so that the first rounds are what they would be without it.
   beginRound();
-  grading_ = {p_.handover_heading_weight, p_.depth_weight};
-  descend(knots_, stuck_.at(i), share(1.0));
+  grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
+  auto [knots, end] = descend(knots_, stuck_.at(i).knots, share(1.0));
+  stuck_[i] = {std::move(knots), end};
   grading_ = {};
+}
+
+std::optional<size_t> Polisher::Impl::mostPromisingStuckStart() const {
+  // A stuck round is cut off by its share of flights more often than by a
+  // stall: one that ends cheap and nearly safe is worth going on with.
+  std::optional<size_t> pick;
+  for (size_t i = 0; i < stuck_.size(); ++i) {
+    const Score& s = stuck_[i].score;
+    if (s.safe || (best_.found && s.cost >= p_.promising_cost_fraction * best_.cost)) continue;
+    if (!pick || s.penalty < stuck_[*pick].score.penalty) pick = i;
+  }
+  return pick;
 }
 
 void Polisher::Impl::from(const BankSchedule& initial) {
@@ -467,6 +512,7 @@ Polisher::~Polisher() = default;
 size_t Polisher::structuredStarts() const { return impl_->structuredStarts(); }
 void Polisher::fromStructuredStart(size_t k) { impl_->fromStructuredStart(k); }
 size_t Polisher::stuckStarts() const { return impl_->stuckStarts(); }
+std::optional<size_t> Polisher::mostPromisingStuckStart() const { return impl_->mostPromisingStuckStart(); }
 void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
 void Polisher::restart() { impl_->restart(); }

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -58,6 +59,15 @@ struct SmoothParams {
   double handover_heading_weight = 1.0;
   /// ... and how deep in no-fly volumes the flight is, per metre.
   double depth_weight = 0.3;
+  /// In that round an unsafe flight's touchdown is aimed this far inside
+  /// the landing area's far edge along the final heading (beyond the
+  /// touchdown margin and clearance), not at its centre: a final that
+  /// crosses a strip before the area (a runway, a road) clears it by
+  /// landing long, which the centre aim keeps it from.
+  double stuck_aim_inset_m = 20.0;
+  /// A stuck start gets further rounds (Polisher::mostPromisingStuckStart)
+  /// while it costs less than this fraction of the best safe plan.
+  double promising_cost_fraction = 0.9;
 };
 
 struct SmoothOptions {
@@ -80,7 +90,8 @@ struct SmoothOptions {
 ///   stuck starts       a second round from where each structured start that
 ///                      ended unsafe stopped, its flights graded also by the
 ///                      hand-over's heading error and the depth in no-fly
-///                      volumes (fromStuckStart);
+///                      volumes, and aimed to land long (fromStuckStart);
+///                      further rounds for the most promising of them;
 ///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
 ///                      own pieces first, then on the fine knots;
 ///   restart            noise around the best schedule so far, alternately
@@ -107,10 +118,16 @@ class Polisher {
   void fromStructuredStart(size_t k);
   /// The structured starts whose round ended unsafe, so far.
   size_t stuckStarts() const;
-  /// A second round from where stuck start i (i < stuckStarts()) ended,
+  /// A round from where stuck start i (i < stuckStarts()) last ended,
   /// grading unsafe flights also by how far off the hand-over heading and
-  /// how deep in no-fly volumes they are (the first grading is flat there).
+  /// how deep in no-fly volumes they are (the first grading is flat there),
+  /// and aiming their touchdown long (SmoothParams::stuck_aim_inset_m).
   void fromStuckStart(size_t i);
+  /// The stuck start most worth another round: still unsafe where its last
+  /// round ended, cheaper than promising_cost_fraction of the best safe
+  /// plan (or no safe plan yet), and of those the one breaking the rules
+  /// least. None when there is none.
+  std::optional<size_t> mostPromisingStuckStart() const;
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
   /// A round of restarts around the best schedule so far.
