@@ -289,13 +289,17 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
         cairo_line_to(cr, f.px(c.x()), f.py(c.y()));
         cairo_stroke(cr);
       }
-      const std::string label =
-          feat.name + "\n" + (is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band));
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
       cairo_rectangle(cr, b.x, b.y, b.w, b.h);
       cairo_fill(cr);
       setColour(cr, {0.1, 0.1, 0.1});
-      drawText(cr, b.x, b.y + size * 0.1, label, size, is_landing, Align::kCentre, width);
+      // The name on one line, cut with an ellipsis: a long one would spill
+      // out of its box over the plan's own labels (the summary's clearances
+      // and the warnings name the feature in full). What the feature is, our
+      // own short text, is never cut.
+      const double name_h = drawTextLine(cr, b.x, b.y + size * 0.1, feat.name, size, is_landing, width, Align::kCentre);
+      drawText(cr, b.x, b.y + size * 0.1 + name_h, is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band),
+               size, is_landing, Align::kCentre, width);
     }
   if (unlabelled > 0) {
     setColour(cr, {0.2, 0.2, 0.2});

@@ -210,6 +210,33 @@ TEST(SiteRender, IsAReadableMap) {
   EXPECT_EQ(same, size_t(38) * 1600);   // ... pixel for pixel as written
 }
 
+// A feature's name, however long, stays inside its label's box: only that
+// box's pixels change when Elsinore's runway gets a 300-letter name (as
+// wrapped text it ran down over the plan's own labels).
+TEST(SiteRender, ALongFeatureNameStaysInItsLabelsBox) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  const Image before(renderSitePng(*site, 1600, 1200));
+  SiteFeature* runway = nullptr;
+  for (auto& feat : site->map.features)
+    if (feat.name.rfind("Runway", 0) == 0) runway = &feat;
+  ASSERT_NE(runway, nullptr);
+  std::string name = runway->name + " \u2014 \u00c9tang & <north> \"strip\"";
+  while (name.size() < 300) name += " and its long name";
+  runway->name = name;
+  const Image after(renderSitePng(*site, 1600, 1200));
+  int x0 = 1600, x1 = -1, y0 = 1200, y1 = -1;
+  for (int y = 0; y < 1200; ++y)
+    for (int x = 0; x < 1600; ++x) {
+      const Rgb a = before.at(x, y), b = after.at(x, y);
+      if (std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b) < 0.02) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  ASSERT_GE(x1, 0) << "the new name was not drawn";
+  const double size = std::clamp(siteRenderFrame(*site, 1600, 1200).w / 90.0, 10.0, 15.0);  // the labels' size
+  EXPECT_LE(x1 - x0, size * 17) << "wider than a label";
+  EXPECT_LE(y1 - y0, size * 1.5) << "more than the name's one line";
+}
+
 // Text from a site file reaches the sheet as written, never as markup:
 // & < > " ', non-ASCII letters and a very long value.
 TEST_F(Sheets, SiteTextIsDrawnAsWritten) {

@@ -409,8 +409,9 @@ std::vector<double> Polisher::Impl::knotsOf(const BankSchedule& s, double noise)
 
 Point2 Polisher::Impl::landLongTarget() const {
   // Along the final heading from the target to the edge of its landing
-  // area, then back by the inset. (A march in 1 m steps, once per plan: the
-  // areas are small, and CGAL has no ray query on a polygon with holes.)
+  // area, then back by the inset. (A march in 1 m steps, once per plan:
+  // simpler than cutting the ray with every edge of the outline and its
+  // holes, and finer than the aim needs.)
   const ConstraintSet& c = check_.constraints();
   const SiteFeature* area = nullptr;
   for (const SiteFeature* f : c.landingAreas())
