@@ -389,6 +389,29 @@ void drawNoPlan(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, double
   drawText(cr, x, y + 130, text, size, false, Align::kLeft, w, true);
 }
 
+void replaceAll(std::string& text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
+
+/// A name from the site file (a feature's, the canopy's) in the summary
+/// panel is cut to kPanelNameChars: one 300-character runway name, repeated
+/// by the clearances, the envelope and the robust verdict, would otherwise
+/// fill the panel and shrink the plan's own words to the smallest size.
+/// `markup` holds the names escaped, `plain` as written.
+void shortenLongNames(const PlanRequest& in, std::string& markup, std::string& plain) {
+  std::vector<std::string> names{in.canopy.name};
+  for (const SiteFeature& f : in.site->map.features) names.push_back(f.name);
+  // Longest first, so that a long name that holds another is cut whole.
+  std::sort(names.begin(), names.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  for (const std::string& name : names) {
+    const std::string cut = shortened(name, kPanelNameChars);
+    if (cut == name) continue;
+    replaceAll(markup, escapeMarkup(name), escapeMarkup(cut));
+    replaceAll(plain, name, cut);
+  }
+}
+
 }  // namespace
 
 WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx) {
@@ -444,6 +467,54 @@ std::vector<std::string> planWarnings(const PlanRequest& in, const PlanOutcome& 
       break;
     }
   return out;
+}
+
+SummaryPanelText summaryPanelText(const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
+  std::string text = summaryMarkup(in, o);
+  if (ctx.holding && ctx.holding->found)
+    text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
+            format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
+  if (ctx.independent && ctx.independent->verified) {
+    // The margins the independent check measured: the nearest volume (every
+    // volume's is in summary.json) and the touchdown's distance inside the area's edge.
+    const auto& clearances = ctx.independent->min_clearance_m;
+    const auto nearest = std::min_element(clearances.begin(), clearances.end(),
+                                          [](const auto& a, const auto& b) { return a.second < b.second; });
+    std::string margins;
+    if (nearest != clearances.end()) {
+      const std::string& key = nearest->first;
+      margins = format("%.0f m (%.0f ft) from ", nearest->second, metresToFeet(nearest->second)) +
+                escapeMarkup(key.substr(key.find(' ') + 1)) + " at the closest";
+    }
+    if (const auto& edge = ctx.independent->touchdown_inside_edge_m)
+      margins += (margins.empty() ? "" : "; ") +
+                 format("touchdown %.0f m (%.0f ft) inside the landing area's edge", *edge, metresToFeet(*edge));
+    if (!margins.empty()) text += "\n<b>Clearances</b>  " + margins;
+  }
+  if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
+  std::string warnings;  // plain text, drawn as such (no markup)
+  for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + w;
+  if (ctx.envelope && ctx.envelope->computed) {
+    if (ctx.envelope->level >= 1)
+      text += "\n<b>Wind envelope</b>  " + escapeMarkup(ctx.envelope->words());
+    else  // no margin for a wind off the forecast: in red
+      warnings += std::string(warnings.empty() ? "" : "\n") + "Wind envelope: " + ctx.envelope->words();
+    // Winds that change with height: a failure is a warning, in red.
+    if (!ctx.envelope->stresses.empty()) {
+      if (ctx.envelope->stressesSafe())
+        text += "\n" + escapeMarkup(ctx.envelope->stressWords());
+      else
+        warnings += std::string(warnings.empty() ? "" : "\n") + ctx.envelope->stressWords();
+    }
+  }
+  if (ctx.robust && ctx.robust->requested) {
+    if (ctx.robust->robust)
+      text += "\n<b>Robust</b>  " + escapeMarkup(ctx.robust->words());
+    else  // asked for and not found: in red
+      warnings += std::string(warnings.empty() ? "" : "\n") + ctx.robust->words();
+  }
+  shortenLongNames(in, text, warnings);
+  return {text, warnings};
 }
 
 std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& o) {
@@ -749,49 +820,7 @@ void drawPanels(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   drawBankPanel(cr, in, o, kPanelX, 362, kPanelW, 190);
   double y = 560;
   y += drawPatternTable(cr, pattern, kPanelX, y, kPanelW);
-  std::string text = summaryMarkup(in, o);
-  if (ctx.holding && ctx.holding->found)
-    text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
-            format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
-  if (ctx.independent && ctx.independent->verified) {
-    // The margins the independent check measured: the nearest volume (every
-    // volume's is in summary.json) and the touchdown's distance inside the area's edge.
-    const auto& clearances = ctx.independent->min_clearance_m;
-    const auto nearest = std::min_element(clearances.begin(), clearances.end(),
-                                          [](const auto& a, const auto& b) { return a.second < b.second; });
-    std::string margins;
-    if (nearest != clearances.end()) {
-      const std::string& key = nearest->first;
-      margins = format("%.0f m (%.0f ft) from ", nearest->second, metresToFeet(nearest->second)) +
-                escapeMarkup(key.substr(key.find(' ') + 1)) + " at the closest";
-    }
-    if (const auto& edge = ctx.independent->touchdown_inside_edge_m)
-      margins += (margins.empty() ? "" : "; ") +
-                 format("touchdown %.0f m (%.0f ft) inside the landing area's edge", *edge, metresToFeet(*edge));
-    if (!margins.empty()) text += "\n<b>Clearances</b>  " + margins;
-  }
-  if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
-  std::string warnings;  // plain text, drawn as such (no markup)
-  for (const std::string& w : planWarnings(in, o)) warnings += (warnings.empty() ? "" : "\n") + w;
-  if (ctx.envelope && ctx.envelope->computed) {
-    if (ctx.envelope->level >= 1)
-      text += "\n<b>Wind envelope</b>  " + escapeMarkup(ctx.envelope->words());
-    else  // no margin for a wind off the forecast: in red
-      warnings += std::string(warnings.empty() ? "" : "\n") + "Wind envelope: " + ctx.envelope->words();
-    // Winds that change with height: a failure is a warning, in red.
-    if (!ctx.envelope->stresses.empty()) {
-      if (ctx.envelope->stressesSafe())
-        text += "\n" + escapeMarkup(ctx.envelope->stressWords());
-      else
-        warnings += std::string(warnings.empty() ? "" : "\n") + ctx.envelope->stressWords();
-    }
-  }
-  if (ctx.robust && ctx.robust->requested) {
-    if (ctx.robust->robust)
-      text += "\n<b>Robust</b>  " + escapeMarkup(ctx.robust->words());
-    else  // asked for and not found: in red
-      warnings += std::string(warnings.empty() ? "" : "\n") + ctx.robust->words();
-  }
+  const auto [text, warnings] = summaryPanelText(in, o, ctx);
   const double room = 1140 - y;
   double size = 15;
   auto height = [&](double px) {

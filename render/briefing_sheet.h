@@ -66,6 +66,16 @@ std::string landingNote(const PlanOutcome& outcome);
 std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& outcome);
 std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& outcome);
 
+/// The summary panel of a sheet with a plan: `markup` (Pango markup, text
+/// from files escaped) and `warnings` (plain text, drawn in red). A name from
+/// the site file is cut there to kPanelNameChars characters; summary.json
+/// keeps it whole.
+struct SummaryPanelText {
+  std::string markup, warnings;
+};
+SummaryPanelText summaryPanelText(const PlanRequest& in, const PlanOutcome& outcome, const SheetContext& ctx);
+constexpr size_t kPanelNameChars = 48;
+
 /// What the sheet's wind box says: its title ("SURFACE WIND", or the lowest
 /// level when there is no surface wind), one row per level the descent
 /// passes through (lowest first, ft and m, kt and m/s) and its notes.

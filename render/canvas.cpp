@@ -21,6 +21,16 @@ std::string escapeMarkup(const std::string& text) {
   return out;
 }
 
+std::string shortened(const std::string& text, size_t max_chars) {
+  if (max_chars == 0 || !g_utf8_validate(text.c_str(), static_cast<gssize>(text.size()), nullptr) ||
+      g_utf8_strlen(text.c_str(), static_cast<gssize>(text.size())) <= static_cast<glong>(max_chars))
+    return text;
+  const char* cut = g_utf8_offset_to_pointer(text.c_str(), static_cast<glong>(max_chars - 1));
+  std::string out(text.c_str(), cut);
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out + "\u2026";
+}
+
 namespace {
 
 struct LayoutSpec {

@@ -19,6 +19,10 @@ enum class Align { kLeft, kCentre, kRight };
 /// Plain text made safe to splice into Pango markup (& < > " ' escaped, by GLib).
 std::string escapeMarkup(const std::string& text);
 
+/// `text` cut to at most `max_chars` characters (UTF-8 code points, never
+/// inside one), ending in an ellipsis when cut.
+std::string shortened(const std::string& text, size_t max_chars);
+
 /// Draws text with its top edge at y; returns its height in pixels.
 /// `markup` uses Pango markup (<b>, <span>) when true: then every piece of
 /// the text that comes from a file must have gone through escapeMarkup.

@@ -258,6 +258,59 @@ TEST_F(Sheets, SiteTextIsDrawnAsWritten) {
   sheet(o);
 }
 
+// Golden values: the cut counts characters, not bytes, and never splits one.
+TEST(Shortened, CutsWholeCharactersAndEndsInAnEllipsis) {
+  EXPECT_EQ(shortened("", 5), "");
+  EXPECT_EQ(shortened("Runway", 6), "Runway");  // exactly the limit: whole
+  EXPECT_EQ(shortened("Runway 18", 6), "Runwa\u2026");
+  EXPECT_EQ(shortened("\u00c9tang \u0141\u0105ka", 4), "\u00c9ta\u2026");  // 2-byte letters kept whole
+  EXPECT_EQ(shortened("ab   cd", 5), "ab\u2026");  // no space before the ellipsis
+  EXPECT_EQ(shortened("anything", 0), "anything");  // no limit
+  const std::string invalid = "bad \xff\xfe byte and more";
+  EXPECT_EQ(shortened(invalid, 4), invalid);  // not UTF-8: left for Pango to show, not cut blind
+}
+
+// A 300-character name from the site file would fill the summary panel
+// (with the clearances, the envelope and the robust verdict it appears
+// several times) and shrink the plan's own words to the smallest type: the
+// panel cuts it, in the markup and in the red warnings alike.
+TEST_F(Sheets, ALongNameIsCutInTheSummaryPanel) {
+  std::string name = "Power line \u2014 \u00c9tang & <north> \"strip\"";
+  while (name.size() < 300) name += " and its long name";
+  SiteFeature* volume = nullptr;
+  for (SiteFeature& f : site_->map.features)
+    if (f.kind == FeatureKind::kNoFly) volume = &f;
+  ASSERT_NE(volume, nullptr);
+  volume->name = name;
+  in_.canopy.name = "Sabre & <i>Co</i> 170 " + name;
+  PlanOutcome o = planLanding(in_);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  IndependentVerdict independent;
+  independent.verified = true;
+  independent.min_clearance_m[clearanceKey(*volume)] = 12.0;
+  RobustReport robust;
+  robust.requested = true;
+  robust.spec = parseRobustSpec("4kt,20deg");
+  robust.verdict.failed = true;
+  robust.verdict.failure = SafetyViolation{SafetyRule::kVolume, 100, 0, 0, 50, clearanceKey(*volume)};
+  SheetContext ctx{"2026-12-12", "test"};
+  ctx.independent = &independent;
+  ctx.robust = &robust;
+  PangoWarnings warnings;
+  const SummaryPanelText panel = summaryPanelText(in_, o, ctx);
+  const std::string text = drawnText(panel.markup);
+  const std::string cut = shortened(name, kPanelNameChars);
+  EXPECT_EQ(text.find(name), std::string::npos) << text;
+  EXPECT_EQ(panel.warnings.find(name), std::string::npos) << panel.warnings;
+  EXPECT_NE(text.find("Sabre & <i>Co</i> 170 Power line"), std::string::npos) << text;  // the canopy, cut
+  EXPECT_NE(text.find("12 m (39 ft) from " + cut), std::string::npos) << text;           // the clearance
+  EXPECT_NE(panel.warnings.find("enters no-fly volume " + std::to_string(volume->index) + " " + cut),
+            std::string::npos)
+      << panel.warnings;
+  // The sheet draws it without a markup error.
+  renderPng(kSheetWidth, kSheetHeight, [&](cairo_t* cr) { drawBriefingSheet(cr, in_, o, ctx); });
+}
+
 TEST(BandLabel, ReadsInFeetAndMetres) {
   EXPECT_EQ(bandLabel({0, 457.2}), "SFC to 1500 ft (457 m)");
   EXPECT_EQ(bandLabel({304.8, std::numeric_limits<double>::infinity()}), "above 1000 ft (305 m)");
