@@ -84,14 +84,37 @@ TEST_F(ElsinoreRobust, ARobustPlanSurvivesADenserGridThanItWasPlannedWith) {
   const RobustReport report = makeRobust(in_, outcome);
   ASSERT_TRUE(report.robust) << report.words();
   EXPECT_FALSE(report.nominal_was_robust);
-  EXPECT_EQ(report.verdict.flights, 81u);
+  EXPECT_GE(report.verdict.flights, 81u);  // the grid's, and any between them
   EXPECT_TRUE(outcome.verified());
   EXPECT_GT(outcome.plan.cost, nominal);  // robustness costs bank effort
   EXPECT_DOUBLE_EQ(report.cost, outcome.plan.cost);
-  EXPECT_NE(report.words().find("all 81 winds"), std::string::npos) << report.words();
+  EXPECT_NE(report.words().find("all " + std::to_string(report.verdict.flights) + " winds"), std::string::npos)
+      << report.words();
   const RobustVerdict dense = checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, 8);
   EXPECT_EQ(dense.flights, 289u);
   EXPECT_TRUE(dense.robust) << dense.failure.describe();
+}
+
+// Expected failure of a grid alone: at 045 deg/10 kt, the plan accepted for
+// 2kt,10deg when acceptance flew only its grid of 81 winds passed them all,
+// and at 039 deg 12 kt, between two of them (040 deg, and 037.5 deg where the
+// site lands the other way), it touched down within the margin. Acceptance
+// now flies the winds between neighbours whose margins do not cover their
+// tracks' spread: whatever it calls robust passes the 17 x 17 grid, and what
+// it does not is said to be not robust.
+TEST_F(ElsinoreRobust, AcceptanceLooksBetweenTheGridsWinds) {
+  wind(45, 10);
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  in_.settings.robust = parseRobustSpec("2kt,10deg");
+  const RobustReport report = makeRobust(in_, outcome);
+  const RobustVerdict dense = checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, 8);
+  if (report.robust) {
+    EXPECT_TRUE(dense.robust) << "called robust, and at " << dense.failure_from_deg << " deg " << dense.failure_speed_kt
+                              << " kt: " << dense.failure.describe();
+  } else {
+    EXPECT_EQ(report.words().rfind("NOT ROBUST", 0), 0u) << report.words();
+  }
 }
 
 // A box the site cannot cover with one plan: the nominal plan stays, marked
@@ -111,7 +134,7 @@ TEST_F(ElsinoreRobust, WithoutARobustPlanTheForecastsPlanStaysMarkedNotRobust) {
   EXPECT_EQ(report.evaluations, 50u);
   EXPECT_TRUE(report.verdict.failed);
   EXPECT_GT(report.verdict.left_out, 0u);  // 045 deg is almost across the runways (308/128)
-  EXPECT_EQ(report.verdict.flights + report.verdict.left_out, 81u);
+  EXPECT_LE(report.verdict.flights + report.verdict.left_out, 81u);  // the grid, up to its first failure
   EXPECT_EQ(report.words().rfind("NOT ROBUST", 0), 0u) << report.words();
   EXPECT_NE(report.words().find("left out"), std::string::npos) << report.words();
 }

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <map>
+#include <optional>
 #include <memory>
 #include <random>
 
@@ -166,6 +169,165 @@ RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightS
   return v;
 }
 
+namespace {
+
+/// One pilot flight of the acceptance, at a wind `speed_steps` and
+/// `turn_steps` grid steps off the forecast (fractions between the grid's
+/// points for the flights that bridge a gap).
+struct BoxFlight {
+  double speed_steps = 0, turn_steps = 0;
+  WindProfile wind;
+  bool left_out = false;  ///< the site's rules land on another direction in this wind
+  IndependentVerdict verdict;
+  std::vector<Point2> track;  ///< (east, north) every pilot step from the opening
+  /// The margins the distance rules leave the flight: the touchdown's
+  /// distance inside the touchdown margin, and the least clearance beyond
+  /// the site's from any volume (that volume's key).
+  double touchdown_slack_m = 0;
+  double volume_slack_m = std::numeric_limits<double>::infinity();
+  std::string nearest_volume;
+  bool verified() const { return !left_out && verdict.verified; }
+};
+
+/// Flies the acceptance's winds and bridges the gaps between them (see
+/// acceptUnderWindBox). Holds references to its arguments, which must
+/// outlive it.
+class BoxAcceptance {
+ public:
+  BoxAcceptance(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec, int steps)
+      : in_(in), plan_(plan), spec_(spec), steps_(steps),
+        final_rad_(in.site->final_approach.finalHeading(in.wind.surface())) {
+    for (const SiteFeature& f : in.site->map.features)
+      if (f.kind == FeatureKind::kLandingArea) area_deviation_m_ = std::max(area_deviation_m_, f.edge_deviation_m);
+  }
+
+  BoxFlight fly(double speed_steps, double turn_steps) const {
+    BoxFlight f;
+    f.speed_steps = speed_steps;
+    f.turn_steps = turn_steps;
+    f.wind = perturbedWind(in_.wind, degToRad(spec_.direction_deg * turn_steps / steps_),
+                           knotsToMs(spec_.speed_kt * speed_steps / steps_));
+    f.left_out = (speed_steps != 0 || turn_steps != 0) && !landsOnFinal(*in_.site, f.wind, final_rad_);
+    // A wind left out is flown too, on this plan's final, for its margins
+    // only: the edge of the box's winds that land this way lies between it
+    // and its neighbours, and the winds up to that edge are this plan's.
+    const FinalApproachRules& rules = in_.site->final_approach;
+    std::vector<TrackRow> rows;
+    for (const FlightSample& s : flyLikeAPilot(plan_, CanopyModel(in_.canopy), f.wind, rules,
+                                               f.left_out ? final_rad_ : rules.finalHeading(f.wind.surface()))) {
+      rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
+      f.track.emplace_back(s.state.east, s.state.north);
+    }
+    f.verdict = checkTrackIndependently(*in_.site, in_.canopy, f.wind, rows);
+    const double margin = in_.site->landing_rules.touchdown_margin_m + area_deviation_m_;
+    f.touchdown_slack_m = f.verdict.touchdown_inside_edge_m.value_or(0.0) - margin;
+    for (const auto& [key, clearance] : f.verdict.min_clearance_m) {
+      const double slack = clearance - in_.site->landing_rules.volume_clearance_m;
+      if (slack >= f.volume_slack_m) continue;
+      f.volume_slack_m = slack;
+      f.nearest_volume = key;
+    }
+    return f;
+  }
+
+  /// Whether every wind between flights p and q (each safe, or left out)
+  /// that lands this way is safe too, by their margins; else by the flight
+  /// halfway, recursively, `depth` more times. A failure goes into `verdict`.
+  bool bridged(const BoxFlight& p, const BoxFlight& q, int depth, RobustVerdict& verdict) const {
+    if (p.left_out && q.left_out) return true;  // none of the winds between is this plan's
+    // If a track moves linearly with the wind, a flight in a wind between
+    // p's and q's lies within t*D of p's track and (1-t)*D of q's, D their
+    // largest distance apart at equal times. Its margin to a rule is then at
+    // least max(p's - t D, q's - (1-t) D), which is least, (p's + q's - D) / 2,
+    // where the two meet. For the touchdown D is the touchdowns' distance.
+    const double touchdowns = distance(p.track.back(), q.track.back());
+    const bool touchdown_ok = p.touchdown_slack_m + q.touchdown_slack_m >= touchdowns;
+    const bool volumes_ok = p.volume_slack_m + q.volume_slack_m >= std::max(touchdowns, trackSpread(p, q));
+    if (touchdown_ok && volumes_ok) return true;
+    const BoxFlight m = fly((p.speed_steps + q.speed_steps) / 2, (p.turn_steps + q.turn_steps) / 2);
+    if (m.left_out) {
+      ++verdict.left_out;
+    } else {
+      ++verdict.flights;
+      if (!m.verified()) return fail(m, verdict, std::nullopt);
+    }
+    if (depth == 0)
+      return fail(!m.left_out ? m : p.left_out ? q : p, verdict,
+                  touchdown_ok ? SafetyRule::kVolume : SafetyRule::kTouchdown);
+    return bridged(p, m, depth - 1, verdict) && bridged(m, q, depth - 1, verdict);
+  }
+
+  /// Puts flight f's failure into v: its own, or, with `thin`, that its
+  /// margin to that rule is thinner than its neighbours' tracks differ.
+  static bool fail(const BoxFlight& f, RobustVerdict& v, std::optional<SafetyRule> thin) {
+    v.failed = true;
+    v.between_grid_winds = thin.has_value();
+    if (thin == SafetyRule::kVolume)
+      v.failure = SafetyViolation{*thin, 0, 0, 0, 0,
+                                  fmt::format("{}: {:.1f} m beyond the site's clearance", f.nearest_volume, f.volume_slack_m)};
+    else if (thin)
+      v.failure = SafetyViolation{*thin, 0, f.track.back().y(), f.track.back().x(), 0,
+                                  fmt::format("{:.1f} m inside the touchdown margin", f.touchdown_slack_m)};
+    else
+      v.failure = f.verdict.failure ? *f.verdict.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
+    v.failure_from_deg = surfaceFromDeg(f.wind);
+    v.failure_speed_kt = msToKnots(f.wind.surface().speed());
+    return false;
+  }
+
+ private:
+  static double distance(const Point2& a, const Point2& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+  /// The largest distance between two tracks at equal times.
+  static double trackSpread(const BoxFlight& p, const BoxFlight& q) {
+    double d = 0;
+    for (size_t k = 0; k < std::min(p.track.size(), q.track.size()); ++k) d = std::max(d, distance(p.track[k], q.track[k]));
+    return d;
+  }
+
+  const PlanRequest& in_;
+  const std::vector<FlightSample>& plan_;
+  const RobustSpec& spec_;
+  const int steps_;
+  const double final_rad_;
+  double area_deviation_m_ = 0;
+};
+
+}  // namespace
+
+RobustVerdict acceptUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec) {
+  const int n = kRobustAcceptSteps;
+  const BoxAcceptance box(in, plan, spec, n);
+  RobustVerdict v;
+  // The grid, ring by ring from the forecast out, so that the failure
+  // reported is the one nearest the forecast.
+  std::map<std::pair<int, int>, BoxFlight> grid;
+  for (int k = 0; k <= n && !v.failed; ++k)
+    for (int i = -k; i <= k && !v.failed; ++i)
+      for (int j = -k; j <= k && !v.failed; ++j) {
+        if (std::max(std::abs(i), std::abs(j)) != k) continue;
+        BoxFlight f = box.fly(i, j);
+        if (f.left_out) {
+          ++v.left_out;
+        } else {
+          ++v.flights;
+          if (!f.verified()) BoxAcceptance::fail(f, v, std::nullopt);
+        }
+        grid.emplace(std::make_pair(i, j), std::move(f));
+      }
+  // Then the gaps between neighbouring winds of the grid (diagonals too).
+  constexpr int kBridgeDepth = 3;  // halvings: at most 7 flights between two of the grid's
+  for (auto it = grid.begin(); it != grid.end() && !v.failed; ++it) {
+    const auto [i, j] = it->first;
+    for (const auto& [di, dj] : {std::pair{1, 0}, {0, 1}, {1, 1}, {1, -1}}) {
+      const auto other = grid.find({i + di, j + dj});
+      if (other == grid.end()) continue;
+      if (!box.bridged(it->second, other->second, kBridgeDepth, v)) break;
+    }
+  }
+  v.robust = !v.failed;
+  return v;
+}
+
 std::string RobustReport::words() const {
   if (!requested) return "";
   const std::string left_out =
@@ -183,7 +345,11 @@ std::string RobustReport::words() const {
                                                         cost, nominal_cost),
                        left_out);
   std::string why;
-  if (verdict.failed)
+  if (verdict.failed && verdict.between_grid_winds)
+    why = fmt::format(": near {:03.0f}\u00b0 {:.0f} kt its margin ({}) is less than a small change of wind moves it by",
+                      verdict.failure_from_deg, verdict.failure_speed_kt,
+                      verdict.failure.rule == SafetyRule::kVolume ? "to a no-fly volume" : "inside the landing area");
+  else if (verdict.failed)
     why = fmt::format(": at {:03.0f}\u00b0 {:.0f} kt {}", verdict.failure_from_deg, verdict.failure_speed_kt,
                       ruleWords(verdict.failure));
   return fmt::format("NOT ROBUST for winds {} off the forecast: no plan found flies safely in all of them{}. This is "
@@ -226,7 +392,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   report.requested = true;
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
-  report.verdict = checkUnderWindBox(in, outcome.plan.samples, report.spec, kRobustAcceptSteps);
+  report.verdict = acceptUnderWindBox(in, outcome.plan.samples, report.spec);
   if (report.verdict.robust) {
     report.robust = report.nominal_was_robust = true;
     report.time_s = secondsSince(t0);
@@ -297,7 +463,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
     safe_improvements.pop_back();
     VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, candidate);
     if (!plan.verified) continue;
-    RobustVerdict verdict = checkUnderWindBox(in, plan.samples, report.spec, kRobustAcceptSteps);
+    RobustVerdict verdict = acceptUnderWindBox(in, plan.samples, report.spec);
     if (!verdict.robust) continue;
     report.robust = true;
     report.verdict = verdict;

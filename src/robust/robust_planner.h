@@ -14,7 +14,9 @@
 //   accept   the newest candidate that breaks nothing there is verified
 //            densely in the forecast (the planner's verifier) and flown by
 //            the pilot model in every wind of a grid twice as fine as the
-//            search's, each flight judged by the independent check (verify/).
+//            search's, each flight judged by the independent check (verify/),
+//            and in winds between those wherever two neighbours' margins do
+//            not cover how far apart their tracks are (acceptUnderWindBox).
 //            Only then is it robust.
 //
 // When no candidate passes, the nominal plan stays, and the report says it
@@ -30,7 +32,7 @@ namespace dzbrief {
 /// Pilot flights in a grid of winds over a box, each judged independently.
 struct RobustVerdict {
   bool robust = false;  ///< every flight passed
-  size_t flights = 0;
+  size_t flights = 0;  ///< flown: the grid's, and those acceptUnderWindBox adds between them
   /// Winds of the grid left out: the site's rules land on another direction
   /// in them, or not at all (too much crosswind, a tailwind).
   size_t left_out = 0;
@@ -38,6 +40,10 @@ struct RobustVerdict {
   bool failed = false;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
   double failure_from_deg = 0.0, failure_speed_kt = 0.0;
+  /// The failure is no flight's: every flight passed, but near this wind
+  /// one's margin (to a volume, inside the landing area) is less than the
+  /// winds between the flights move the track (acceptUnderWindBox).
+  bool between_grid_winds = false;
 };
 
 /// Flies `plan` by the pilot model in every wind of the grid with
@@ -46,6 +52,20 @@ struct RobustVerdict {
 /// the forecast first); each flight is judged by the independent check.
 RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec,
                                 int steps_per_side);
+
+/// The robust stage's acceptance: the flights of checkUnderWindBox over the
+/// grid of kRobustAcceptSteps (stopping at the first failure), and then the
+/// gaps between neighbouring winds of it (diagonals too). A grid alone can
+/// pass a plan that fails between its winds (Elsinore 045 deg/10 kt, 2kt,10deg:
+/// all 81 passed, and at 039 deg 12 kt, between two of them, it touched down
+/// within the margin). Two neighbours whose margins to the distance rules
+/// (clearance from every volume, touchdown inside the landing area's margin)
+/// add up to less than their tracks' largest distance at equal times may
+/// hide an unsafe wind between them, if the track moves linearly with the
+/// wind: then the wind halfway is flown too, and so on, halving the gap up
+/// to three times; at the end, the gap still open fails. The rules without a
+/// distance (headings, banks) are checked at every wind flown.
+RobustVerdict acceptUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec);
 
 /// What the robust stage did for one plan.
 struct RobustReport {
@@ -66,7 +86,8 @@ struct RobustReport {
 /// The grids, in steps each side of the forecast: the search first flies
 /// the box's corners and edge midpoints (1 step, 8 winds), then 2 steps (25
 /// winds); a plan is accepted as robust only when it passes 4 steps (81
-/// winds), each flight judged by the independent check.
+/// winds, and the winds between that acceptUnderWindBox adds), each flight
+/// judged by the independent check.
 constexpr int kRobustSearchSteps = 2;
 constexpr int kRobustAcceptSteps = 4;
 
