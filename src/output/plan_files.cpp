@@ -296,9 +296,15 @@ json windEnvelopeSummary(const WindEnvelope& e) {
 
 json robustSummary(const RobustReport& r) {
   json failure = nullptr;
+  // A gap between the winds flown is no flight's failure: its detail is the
+  // thin margin, not a place where a rule broke.
   if (r.verdict.failed)
     failure = {{"rule", safetyRuleName(r.verdict.failure.rule)},
-               {"detail", r.verdict.failure.describe()},
+               {"detail", r.verdict.between_grid_winds
+                              ? "between the winds flown, the margin is thinner than they move the track: " +
+                                    r.verdict.failure.detail
+                              : r.verdict.failure.describe()},
+               {"between_grid_winds", r.verdict.between_grid_winds},
                {"wind", {{"from_deg", r.verdict.failure_from_deg}, {"speed_kt", r.verdict.failure_speed_kt}}}};
   return {{"spec", r.spec.text()},
           {"from_forecast", r.spec.from_forecast},

@@ -6,8 +6,8 @@
 #include <deque>
 #include <limits>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include <fmt/format.h>
