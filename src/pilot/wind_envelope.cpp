@@ -139,14 +139,18 @@ std::string WindEnvelope::words() const {
                      others);
 }
 
-IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind) {
-  const CanopyModel canopy(in.canopy);
-  const FinalApproachRules& rules = in.site->final_approach;
+std::vector<TrackRow> pilotTrack(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind,
+                                 double final_heading_rad) {
   std::vector<TrackRow> rows;
-  // The pilot lands into the wind they find, on the site's allowed direction nearest it.
-  for (const FlightSample& s : flyLikeAPilot(plan, canopy, wind, rules, rules.finalHeading(wind.surface())))
+  for (const FlightSample& s : flyLikeAPilot(plan, CanopyModel(in.canopy), wind, in.site->final_approach, final_heading_rad))
     rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
-  return checkTrackIndependently(*in.site, in.canopy, wind, rows);
+  return rows;
+}
+
+IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind) {
+  // The pilot lands into the wind they find, on the site's allowed direction nearest it.
+  return checkTrackIndependently(*in.site, in.canopy, wind,
+                                 pilotTrack(in, plan, wind, in.site->final_approach.finalHeading(wind.surface())));
 }
 
 WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const EnvelopeGrid& grid) {

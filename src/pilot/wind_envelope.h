@@ -87,6 +87,11 @@ bool landsOnFinal(const Site& site, const WindProfile& w, double final_rad);
 /// What breaking a rule means for the pilot: "it touches down outside the landing area's margin".
 std::string ruleWords(const SafetyViolation& v);
 
+/// The pilot model's flight of `plan` (a verified plan's samples) under
+/// `wind`, landing on `final_heading_rad`, as the independent check's rows.
+std::vector<TrackRow> pilotTrack(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind,
+                                 double final_heading_rad);
+
 /// The pilot model flies `plan` (a verified plan's samples) under `wind`,
 /// landing on the site's allowed direction nearest into that wind, and the
 /// independent check judges the flight by the site's rules.

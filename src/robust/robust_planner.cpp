@@ -37,26 +37,34 @@ double surfaceFromDeg(const WindProfile& w) {
   return s.isCalm() ? 0.0 : headingDeg(s.fromRad());
 }
 
+/// A wind of the box, `speed_steps` and `turn_steps` of its n steps each
+/// side off the forecast; left out when the site's rules would not land on
+/// the forecast's final direction in it (another sheet's pattern, or no
+/// landing at all): no one plan can be asked to cover it.
+struct BoxWind {
+  double speed_steps = 0, turn_steps = 0;
+  WindProfile wind;
+  bool left_out = false;
+};
+
+BoxWind boxWind(const Site& site, const WindProfile& forecast, const RobustSpec& spec, int n, double speed_steps,
+                double turn_steps) {
+  BoxWind b{speed_steps, turn_steps,
+            perturbedWind(forecast, degToRad(spec.direction_deg * turn_steps / n), knotsToMs(spec.speed_kt * speed_steps / n)),
+            false};
+  b.left_out = (speed_steps != 0 || turn_steps != 0) &&
+               !landsOnFinal(site, b.wind, site.final_approach.finalHeading(forecast.surface()));
+  return b;
+}
+
 /// The winds of a (2n+1)^2 grid over the box, nearest the forecast first
-/// (by ring), the forecast itself first of all; `left_out` counts the
-/// winds in which the site's rules would not land on the forecast's final
-/// direction (another sheet's pattern, or no landing at all): no one plan
-/// can be asked to cover them.
-std::vector<WindProfile> windBox(const Site& site, const WindProfile& forecast, const RobustSpec& spec, int n,
-                                 bool with_forecast, size_t* left_out = nullptr) {
-  const double final_rad = site.final_approach.finalHeading(forecast.surface());
-  std::vector<WindProfile> out;
-  if (with_forecast) out.push_back(forecast);
-  for (int k = 1; k <= n; ++k)
+/// (by ring), the forecast itself first of all.
+std::vector<BoxWind> windBox(const Site& site, const WindProfile& forecast, const RobustSpec& spec, int n) {
+  std::vector<BoxWind> out;
+  for (int k = 0; k <= n; ++k)
     for (int i = -k; i <= k; ++i)
-      for (int j = -k; j <= k; ++j) {
-        if (std::max(std::abs(i), std::abs(j)) != k) continue;
-        WindProfile w = perturbedWind(forecast, degToRad(spec.direction_deg * j / n), knotsToMs(spec.speed_kt * i / n));
-        if (landsOnFinal(site, w, final_rad))
-          out.push_back(std::move(w));
-        else if (left_out)
-          ++*left_out;
-      }
+      for (int j = -k; j <= k; ++j)
+        if (std::max(std::abs(i), std::abs(j)) == k) out.push_back(boxWind(site, forecast, spec, n, i, j));
   return out;
 }
 
@@ -96,7 +104,8 @@ class RobustScore {
         // The planner's own rules, so that the search shares nothing with the acceptance check.
         nominal_sim_(canopy_, in.wind, rules_),
         nominal_check_(constraints, nominal_sim_) {
-    for (WindProfile& w : windBox(*in.site, in.wind, spec, steps_per_side, false)) winds_.push_back(std::move(w));
+    for (BoxWind& b : windBox(*in.site, in.wind, spec, steps_per_side))
+      if ((b.speed_steps != 0 || b.turn_steps != 0) && !b.left_out) winds_.push_back(std::move(b.wind));
     for (const WindProfile& w : winds_) {  // winds_ is complete: the simulators may hold references into it
       sims_.push_back(std::make_unique<FlightSimulator>(canopy_, w, rules_));
       checks_.push_back(std::make_unique<FlightCheck>(constraints, *sims_.back()));
@@ -156,14 +165,18 @@ class RobustScore {
 RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec,
                                 int steps_per_side) {
   RobustVerdict v;
-  for (const WindProfile& w : windBox(*in.site, in.wind, spec, steps_per_side, true, &v.left_out)) {
+  for (const BoxWind& b : windBox(*in.site, in.wind, spec, steps_per_side)) {
+    if (b.left_out) {
+      ++v.left_out;
+      continue;
+    }
     ++v.flights;
-    const IndependentVerdict judged = judgePilotFlight(in, plan, w);
+    const IndependentVerdict judged = judgePilotFlight(in, plan, b.wind);
     if (judged.verified || v.failed) continue;
     v.failed = true;
     v.failure = judged.failure ? *judged.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
-    v.failure_from_deg = surfaceFromDeg(w);
-    v.failure_speed_kt = msToKnots(w.surface().speed());
+    v.failure_from_deg = surfaceFromDeg(b.wind);
+    v.failure_speed_kt = msToKnots(b.wind.surface().speed());
   }
   v.robust = !v.failed;
   return v;
@@ -171,15 +184,11 @@ RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightS
 
 namespace {
 
-/// One pilot flight of the acceptance, at a wind `speed_steps` and
-/// `turn_steps` grid steps off the forecast (fractions between the grid's
-/// points for the flights that bridge a gap).
-struct BoxFlight {
-  double speed_steps = 0, turn_steps = 0;
-  WindProfile wind;
-  bool left_out = false;  ///< the site's rules land on another direction in this wind
+/// One pilot flight of the acceptance, at a wind of the box (grid steps
+/// off the forecast; fractions of them for the flights that bridge a gap).
+struct BoxFlight : BoxWind {
   IndependentVerdict verdict;
-  std::vector<Point2> track;  ///< (east, north) every pilot step from the opening
+  std::vector<TrackRow> track;  ///< every pilot step from the opening
   /// The margins the distance rules leave the flight: the touchdown's
   /// distance inside the touchdown margin, and the least clearance beyond
   /// the site's from any volume (that volume's key).
@@ -195,30 +204,20 @@ struct BoxFlight {
 class BoxAcceptance {
  public:
   BoxAcceptance(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec, int steps)
-      : in_(in), plan_(plan), spec_(spec), steps_(steps),
-        final_rad_(in.site->final_approach.finalHeading(in.wind.surface())) {
+      : in_(in), plan_(plan), spec_(spec), steps_(steps) {
     for (const SiteFeature& f : in.site->map.features)
       if (f.kind == FeatureKind::kLandingArea) area_deviation_m_ = std::max(area_deviation_m_, f.edge_deviation_m);
   }
 
   BoxFlight fly(double speed_steps, double turn_steps) const {
     BoxFlight f;
-    f.speed_steps = speed_steps;
-    f.turn_steps = turn_steps;
-    f.wind = perturbedWind(in_.wind, degToRad(spec_.direction_deg * turn_steps / steps_),
-                           knotsToMs(spec_.speed_kt * speed_steps / steps_));
-    f.left_out = (speed_steps != 0 || turn_steps != 0) && !landsOnFinal(*in_.site, f.wind, final_rad_);
-    // A wind left out is flown too, on this plan's final, for its margins
-    // only: the edge of the box's winds that land this way lies between it
-    // and its neighbours, and the winds up to that edge are this plan's.
-    const FinalApproachRules& rules = in_.site->final_approach;
-    std::vector<TrackRow> rows;
-    for (const FlightSample& s : flyLikeAPilot(plan_, CanopyModel(in_.canopy), f.wind, rules,
-                                               f.left_out ? final_rad_ : rules.finalHeading(f.wind.surface()))) {
-      rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
-      f.track.emplace_back(s.state.east, s.state.north);
-    }
-    f.verdict = checkTrackIndependently(*in_.site, in_.canopy, f.wind, rows);
+    static_cast<BoxWind&>(f) = boxWind(*in_.site, in_.wind, spec_, steps_, speed_steps, turn_steps);
+    // Every wind is flown on this plan's final (the one the site's rules
+    // give in any wind not left out). A wind left out is flown for its
+    // margins only: the edge of the box's winds that land this way lies
+    // between it and its neighbours, and the winds up to that edge are this plan's.
+    f.track = pilotTrack(in_, plan_, f.wind, in_.site->final_approach.finalHeading(in_.wind.surface()));
+    f.verdict = checkTrackIndependently(*in_.site, in_.canopy, f.wind, f.track);
     const double margin = in_.site->landing_rules.touchdown_margin_m + area_deviation_m_;
     f.touchdown_slack_m = f.verdict.touchdown_inside_edge_m.value_or(0.0) - margin;
     for (const auto& [key, clearance] : f.verdict.min_clearance_m) {
@@ -266,7 +265,7 @@ class BoxAcceptance {
       v.failure = SafetyViolation{*thin, 0, 0, 0, 0,
                                   fmt::format("{}: {:.1f} m beyond the site's clearance", f.nearest_volume, f.volume_slack_m)};
     else if (thin)
-      v.failure = SafetyViolation{*thin, 0, f.track.back().y(), f.track.back().x(), 0,
+      v.failure = SafetyViolation{*thin, f.track.back().t, f.track.back().north, f.track.back().east, 0,
                                   fmt::format("{:.1f} m inside the touchdown margin", f.touchdown_slack_m)};
     else
       v.failure = f.verdict.failure ? *f.verdict.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
@@ -276,7 +275,7 @@ class BoxAcceptance {
   }
 
  private:
-  static double distance(const Point2& a, const Point2& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+  static double distance(const TrackRow& a, const TrackRow& b) { return std::hypot(a.north - b.north, a.east - b.east); }
   /// The largest distance between two tracks at equal times.
   static double trackSpread(const BoxFlight& p, const BoxFlight& q) {
     double d = 0;
@@ -288,7 +287,6 @@ class BoxAcceptance {
   const std::vector<FlightSample>& plan_;
   const RobustSpec& spec_;
   const int steps_;
-  const double final_rad_;
   double area_deviation_m_ = 0;
 };
 
