@@ -159,6 +159,16 @@ TEST(Cli, BadFlagsAndValuesAreClearErrors) {
   EXPECT_TRUE(fs::is_empty(out.path()));  // nothing written for bad input
 }
 
+TEST(Cli, AMissingSiteFileIsNamedOnce) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("plan --site /nonexistent/site.json --out " + out.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  const std::string path = "/nonexistent/site.json";
+  const size_t first = r.err.find(path);
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(path, first + 1), std::string::npos) << "the path is repeated: " << r.err;
+}
+
 TEST(Cli, UnwritableOutputIsABadInputAndWritesNothing) {
   if (::geteuid() == 0) GTEST_SKIP() << "root can write anywhere";
   ScratchDir dir;

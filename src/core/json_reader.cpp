@@ -154,7 +154,9 @@ std::optional<json> readJsonFile(const std::string& path, DiagnosticList& diags)
   std::string text;
   std::string error;
   if (!readTextFile(path, text, error)) {
-    diags.error(error);
+    // The diagnostics already name the file; readTextFile's message starts with it too.
+    const std::string prefix = path + ": ";
+    diags.error(error.rfind(prefix, 0) == 0 ? error.substr(prefix.size()) : error);
     return std::nullopt;
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
