@@ -290,6 +290,27 @@ TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
   }
 }
 
+// Issue #16: Elsinore 180 deg 5 kt. The cheap plans loop right, round the
+// north-west ends of both runways; the slow right loop's first round cuts
+// across Runway 11R/29L 200 m short of its end, and grading how deep it
+// is there is flat along the strip: the graded round climbed to 1.26 (seed
+// 1, at the time budget) or found nothing at all (seed 4, 1000
+// iterations). A detour past the runway's corner, then past the other
+// runway's, reaches the basin.
+TEST(StuckStarts, ALoopAcrossBothRunwaysGoesRoundTheirEnds) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  for (unsigned seed : {1u, 4u}) {
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(5))));
+    in.settings.threads = 1;
+    in.settings.seed = seed;
+    in.settings.iterations = 1000;
+    const PlanOutcome o = planLanding(in);
+    ASSERT_TRUE(o.verified()) << "seed " << seed << ": " << o.reason;
+    EXPECT_LT(o.plan.cost, 1.10 * 0.562) << "seed " << seed;  // 0.564 and 0.562 when recorded; 0.751 and none before
+  }
+}
+
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
   PlanRequest in = PlanRequest::forSite(*site);

@@ -97,6 +97,8 @@ struct Score {
   double penalty = 0.0;            ///< how badly it breaks the rules (0 when safe)
   double north = 0.0, east = 0.0;  ///< touchdown
   double handover_heading = 0.0, handover_north = 0.0, handover_east = 0.0;
+  /// For each waypoint of a detour, the flight's point nearest it (x = east, y = north).
+  std::vector<Point2> passes;
 };
 
 // Flies the whole schedule to touchdown, collecting the time spent breaking
@@ -105,15 +107,26 @@ struct Score {
 // reaches the hand-over is short, and its time says nothing of how far off
 // the heading is), so that unsafe candidates are graded too. With
 // depth_weight > 0, also how deep inside no-fly volumes each rule-breaking
-// chunk ends, at that weight per metre.
+// chunk ends, at that weight per metre. With waypoints, also how far the
+// flight passes from each (a metre as a metre of miss).
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
-            const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight) {
+            const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight,
+            const std::vector<Point2>& waypoints = {}) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
   double bad_time = 0.0, bad_depth = 0.0, heading_excess = 0.0;
+  std::vector<double> closest(waypoints.size(), std::numeric_limits<double>::infinity());
+  out.passes.assign(waypoints.size(), Point2(0, 0));
   FlightSample last;
   FlightEnd end = sim.fly(start, schedule, step_s, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
+    for (size_t i = 0; i < waypoints.size(); ++i) {
+      const double d = std::hypot(b.state.north - waypoints[i].y(), b.state.east - waypoints[i].x());
+      if (d < closest[i]) {
+        closest[i] = d;
+        out.passes[i] = Point2(b.state.east, b.state.north);
+      }
+    }
     if (b.final_approach && !a.final_approach) {
       heading_excess = check.handoverHeadingExcess(b);
       out.handover_heading = b.state.heading;
@@ -132,7 +145,10 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
   out.cost = last.state.cost;
   out.north = last.state.north;
   out.east = last.state.east;
-  out.penalty = bad_time + (miss + heading_weight * radToDeg(heading_excess) + depth_weight * bad_depth) / 10.0;
+  double waypoint_miss = 0.0;
+  for (double d : closest) waypoint_miss += d;
+  out.penalty =
+      bad_time + (miss + heading_weight * radToDeg(heading_excess) + depth_weight * bad_depth + waypoint_miss) / 10.0;
   out.safe = bad_time == 0.0 && miss == 0.0 && end == FlightEnd::kTouchdown;
   return out;
 }
@@ -270,6 +286,26 @@ class Polisher::Impl {
     Score score;
   };
   std::vector<StuckStart> stuck_;
+  /// A way round the no-fly volumes a stuck start crossed: from where it
+  /// stood then, a flight steered past each waypoint (fromDetour).
+  struct Detour {
+    size_t stuck = 0;  ///< the stuck start it is for
+    std::vector<double> knots;
+    std::vector<Point2> waypoints;            ///< x = east, y = north
+    std::vector<const SiteFeature*> around;   ///< the volume each waypoint leads round
+    double reach_m = 0.0;                     ///< the newest waypoint's corner from the crossing
+    bool flown = false;
+  };
+  std::vector<Detour> detours_;
+  /// The waypoints of the round under way: a detour's, else none.
+  std::vector<Point2> waypoints_;
+  /// Adds, for the flight of `knots` (stuck start `stuck`'s), a detour each
+  /// way round the first no-fly volume it crosses, after `earlier`'s waypoints (if any).
+  void addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier);
+  /// The next detour for stuck start i: one that goes on from another first,
+  /// then the nearest corner. None when it has none left.
+  std::optional<size_t> nextDetour(size_t i) const;
+  void fromDetour(size_t j);
   unsigned evaluations_ = 0;
   unsigned round_end_ = 0;  ///< the round stops at this many evaluations
   unsigned restarts_ = 0;
@@ -283,7 +319,7 @@ class Polisher::Impl {
 Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<double>& x) {
   ++evaluations_;
   BankSchedule s = param.schedule(x);
-  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth);
+  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth, waypoints_);
   if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
     best_.found = true;
     best_.cost = sc.cost;
@@ -302,7 +338,7 @@ Polisher::Impl::Stop Polisher::Impl::share(double f) const {
 Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, const std::vector<double>& x,
                                               const Score& current, const Gate* gate) {
   const size_t n = x.size();
-  Eigen::MatrixXd G(3, n);
+  Eigen::MatrixXd G(3 + 2 * waypoints_.size(), n);
   const double h = degToRad(p_.gradient_step_deg);
   std::vector<double> trial;
   for (size_t i = 0; i < n && !outOfBudget(); ++i) {
@@ -313,6 +349,10 @@ Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, cons
     G(0, i) = gate ? (s.handover_north - current.handover_north) / dx : (s.north - current.north) / dx;
     G(1, i) = gate ? (s.handover_east - current.handover_east) / dx : (s.east - current.east) / dx;
     G(2, i) = wrapPi(s.handover_heading - current.handover_heading) / dx;
+    for (size_t w = 0; w < waypoints_.size(); ++w) {
+      G(3 + 2 * w, i) = (s.passes[w].y() - current.passes[w].y()) / dx;
+      G(4 + 2 * w, i) = (s.passes[w].x() - current.passes[w].x()) / dx;
+    }
   }
   return G;
 }
@@ -325,6 +365,15 @@ Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixX
                            Eigen::Vector3d(gate->north - current.handover_north, gate->east - current.handover_east,
                                            wrapPi(gate->heading - current.handover_heading)));
   const double heading_miss = wrapPi(sim_.finalHeading() - current.handover_heading);
+  if (!waypoints_.empty()) {  // a detour: the touchdown on the target and the heading held, past every waypoint
+    Eigen::VectorXd miss(3 + 2 * waypoints_.size());
+    miss.head(3) << target_.y() - current.north, target_.x() - current.east, heading_miss;
+    for (size_t w = 0; w < waypoints_.size(); ++w) {
+      miss[3 + 2 * w] = waypoints_[w].y() - current.passes[w].y();
+      miss[4 + 2 * w] = waypoints_[w].x() - current.passes[w].x();
+    }
+    return leastEffortStep(q_inverse, G, xc, miss);
+  }
   Point2 aim = grading_.land_long && !current.safe ? long_target_ : target_;
   if (current.safe) {
     // A free touchdown: only the heading is held, unless the predicted
@@ -435,7 +484,10 @@ void Polisher::Impl::fromStructuredStart(size_t k) {
   beginRound();
   auto [x, sc] = descend(coarse_, patterns_.at(k), share(0.4));
   auto [fine, fine_score] = descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
-  if (!fine_score.safe) stuck_.push_back({std::move(fine), fine_score});
+  if (!fine_score.safe) {
+    addDetours(stuck_.size(), fine, nullptr);
+    stuck_.push_back({std::move(fine), fine_score});
+  }
 }
 
 void Polisher::Impl::fromStuckStart(size_t i) {
@@ -445,11 +497,102 @@ void Polisher::Impl::fromStuckStart(size_t i) {
   // whatever the heading error. This round grades how deep and how far off
   // too. Only a stuck start gets it, after every start has had its first
   // round, so that the first rounds are what they would be without it.
+  // Grading depth does not help across a long strip (a runway): its depth
+  // is as flat along it as the time inside. There a detour past the strip's
+  // nearest corner does, and it comes first.
+  if (const std::optional<size_t> j = nextDetour(i)) {
+    fromDetour(*j);
+    return;
+  }
   beginRound();
   grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
   auto [knots, end] = descend(knots_, stuck_.at(i).knots, share(1.0));
   stuck_[i] = {std::move(knots), end};
   grading_ = {};
+}
+
+void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier) {
+  if (earlier && earlier->waypoints.size() >= p_.detour_max_waypoints) return;
+  // The first no-fly volume the flight crosses, where it enters and leaves.
+  const SiteFeature* crossed = nullptr;
+  Point2 entry, exit;
+  double entry_t = 0.0;
+  bool left = false;
+  auto visit = [&](const FlightSample& a, const FlightSample& b) {
+    const SiteFeature* f = check_.constraints().volumeHit({a.state.north, a.state.east, a.state.h},
+                                                          {b.state.north, b.state.east, b.state.h});
+    if (!crossed && f) {
+      crossed = f;
+      entry = Point2(a.state.east, a.state.north);
+      entry_t = a.t;
+    } else if (crossed && f != crossed) {
+      exit = Point2(b.state.east, b.state.north);
+      left = true;
+      return false;
+    }
+    return true;
+  };
+  search_sim_.fly(start_, knots_.schedule(knots), p_.search_step_s, true, visit);
+  if (!crossed || !left || entry_t < p_.detour_min_lead_s) return;
+  if (earlier && std::find(earlier->around.begin(), earlier->around.end(), crossed) != earlier->around.end()) return;
+  const Point2 mid((entry.x() + exit.x()) / 2, (entry.y() + exit.y()) / 2);
+  const double dx = exit.x() - entry.x(), dy = exit.y() - entry.y();
+  const Point2 centre = crossed->area.centroid();
+  // Each side of the crossing: the volume's corner nearest the crossing on
+  // that side (within detour_reach_m), pushed out from the volume's centroid.
+  for (const double side : {1.0, -1.0}) {
+    double nearest = p_.detour_reach_m;
+    std::optional<Point2> waypoint;
+    for (const PolygonWithHoles2& part : crossed->area.parts())
+      for (auto v = part.outer_boundary().vertices_begin(); v != part.outer_boundary().vertices_end(); ++v) {
+        const double vx = CGAL::to_double(v->x()), vy = CGAL::to_double(v->y());
+        if (side * (dx * (vy - mid.y()) - dy * (vx - mid.x())) <= 0) continue;
+        const double d = std::hypot(vx - mid.x(), vy - mid.y());
+        if (d >= nearest) continue;
+        nearest = d;
+        const double ox = vx - CGAL::to_double(centre.x()), oy = vy - CGAL::to_double(centre.y());
+        const double out = std::max(std::hypot(ox, oy), 1e-9);
+        waypoint = Point2(vx + p_.detour_push_m * ox / out, vy + p_.detour_push_m * oy / out);
+      }
+    if (!waypoint) continue;
+    Detour d{stuck, knots, earlier ? earlier->waypoints : std::vector<Point2>{},
+             earlier ? earlier->around : std::vector<const SiteFeature*>{}, nearest, false};
+    d.waypoints.push_back(*waypoint);
+    d.around.push_back(crossed);
+    detours_.push_back(std::move(d));
+  }
+}
+
+std::optional<size_t> Polisher::Impl::nextDetour(size_t i) const {
+  std::optional<size_t> pick;
+  for (size_t j = 0; j < detours_.size(); ++j) {
+    const Detour& d = detours_[j];
+    if (d.flown || d.stuck != i) continue;
+    if (!pick) {
+      pick = j;
+      continue;
+    }
+    const Detour& p = detours_[*pick];
+    if (d.waypoints.size() > p.waypoints.size() || (d.waypoints.size() == p.waypoints.size() && d.reach_m < p.reach_m))
+      pick = j;
+  }
+  return pick;
+}
+
+void Polisher::Impl::fromDetour(size_t j) {
+  // Half the round steered past the waypoints, then a free descent from
+  // there. Where it still crosses a volume (the next runway of a pair),
+  // a detour round that one too goes on from it.
+  beginRound();
+  detours_.at(j).flown = true;
+  waypoints_ = detours_[j].waypoints;
+  auto [steered, steered_score] = descend(knots_, detours_[j].knots, share(0.5));
+  waypoints_.clear();
+  auto [knots, end] = descend(knots_, std::move(steered), share(1.0));
+  if (end.safe) return;  // the stuck start keeps its place, for its other ways round
+  const Detour earlier = detours_[j];  // a copy: addDetours grows detours_
+  addDetours(earlier.stuck, knots, &earlier);
+  stuck_[earlier.stuck] = {std::move(knots), end};
 }
 
 std::optional<size_t> Polisher::Impl::mostPromisingStuckStart() const {

@@ -68,6 +68,20 @@ struct SmoothParams {
   /// A stuck start gets further rounds (Polisher::mostPromisingStuckStart)
   /// while it costs less than this fraction of the best safe plan.
   double promising_cost_fraction = 0.9;
+  /// A stuck start that crosses a no-fly volume with a corner within
+  /// detour_reach_m of the crossing gets detours instead of graded rounds
+  /// (Polisher::fromStuckStart): steered past that corner, detour_push_m
+  /// beyond it (away from the volume's centroid), and, when the flight
+  /// then crosses another volume, past one of its corners too, up to
+  /// detour_max_waypoints. (Elsinore's two parallel runways: a loop that
+  /// cuts across both near their ends goes round them.)
+  double detour_reach_m = 300.0;
+  /// ... and enters it at least this long after the opening: a flight
+  /// that meets a volume at once has no room to bend round it (the graded
+  /// round turns it away instead).
+  double detour_min_lead_s = 20.0;
+  double detour_push_m = 40.0;
+  size_t detour_max_waypoints = 2;
 };
 
 struct SmoothOptions {
@@ -90,8 +104,10 @@ struct SmoothOptions {
 ///   stuck starts       a second round from where each structured start that
 ///                      ended unsafe stopped, its flights graded also by the
 ///                      hand-over's heading error and the depth in no-fly
-///                      volumes, and aimed to land long (fromStuckStart);
-///                      further rounds for the most promising of them;
+///                      volumes, and aimed to land long, or steered past
+///                      the nearest corner of a volume it crossed
+///                      (fromStuckStart); further rounds for the most
+///                      promising of them;
 ///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
 ///                      own pieces first, then on the fine knots;
 ///   restart            noise around the best schedule so far, alternately
@@ -122,6 +138,8 @@ class Polisher {
   /// grading unsafe flights also by how far off the hand-over heading and
   /// how deep in no-fly volumes they are (the first grading is flat there),
   /// and aiming their touchdown long (SmoothParams::stuck_aim_inset_m).
+  /// While it has detours left (a way past a corner of a volume it
+  /// crossed, SmoothParams::detour_reach_m), the round is the next detour.
   void fromStuckStart(size_t i);
   /// The stuck start most worth another round: still unsafe where its last
   /// round ended, cheaper than promising_cost_fraction of the best safe
