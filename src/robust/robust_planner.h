@@ -33,8 +33,10 @@ namespace dzbrief {
 struct RobustVerdict {
   bool robust = false;  ///< every flight passed
   size_t flights = 0;  ///< flown: the grid's, and those acceptUnderWindBox adds between them
-  /// Winds of the grid left out: the site's rules land on another direction
-  /// in them, or not at all (too much crosswind, a tailwind).
+  /// Winds left out, of the grid and of those acceptUnderWindBox adds
+  /// between its winds: the site's rules land on another direction in
+  /// them, or not at all (too much crosswind, a tailwind). They are flown
+  /// only for their margins, never judged.
   size_t left_out = 0;
   /// The first failure met, nearest the forecast first.
   bool failed = false;
