@@ -586,7 +586,7 @@ void Polisher::Impl::fromDetour(size_t j) {
   beginRound();
   detours_.at(j).flown = true;
   waypoints_ = detours_[j].waypoints;
-  auto [steered, steered_score] = descend(knots_, detours_[j].knots, share(0.5));
+  std::vector<double> steered = descend(knots_, detours_[j].knots, share(0.5)).first;
   waypoints_.clear();
   auto [knots, end] = descend(knots_, std::move(steered), share(1.0));
   if (end.safe) return;  // the stuck start keeps its place, for its other ways round
