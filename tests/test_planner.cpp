@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
+#include "core/diagnostics.h"
 #include "core/units.h"
 #include "planner/landing_planner.h"
 #include "planner/smoother.h"
@@ -29,6 +32,20 @@ VerifiedPlan fly(const PlanRequest& in, const BankSchedule& schedule) {
 }
 
 }  // namespace
+
+// A site's budget is one or the other: with both, which one planned would be
+// a guess (tests/data/sites-invalid/time-and-iterations.json for the schema).
+TEST(PlannerSettings, ATimeBudgetWithAnIterationBudgetIsAnError) {
+  DiagnosticList diags("site.json");
+  readPlannerSettings(nlohmann::json::parse(R"({"time_s": 1.25, "iterations": 2000})"), diags);
+  ASSERT_TRUE(diags.hasErrors());
+  EXPECT_NE(diags.items().front().str().find("\"planner\": give \"time_s\" or \"iterations\", not both"),
+            std::string::npos)
+      << diags.items().front().str();
+  DiagnosticList one("site.json");
+  EXPECT_EQ(readPlannerSettings(nlohmann::json::parse(R"({"iterations": 2000})"), one).iterations, 2000u);
+  EXPECT_FALSE(one.hasErrors());
+}
 
 TEST_F(PaperSample, FixedSeedAndIterationsGiveAVerifiedExactSolution) {
   for (Method m : kAllMethods) {

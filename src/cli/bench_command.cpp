@@ -184,7 +184,9 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   };
   for (size_t b = 0; b < study.budgets_s.size(); ++b) summarise(fmt::format("{:g} s", study.budgets_s[b]), ratios[b]);
   if (study.brief_jobs) {
-    summarise(fmt::format("brief ({:g} s, warm starts)", base.settings.time_s), brief_ratios);
+    const std::string budget = base.settings.iterations > 0 ? fmt::format("{} iterations", base.settings.iterations)
+                                                            : fmt::format("{:g} s", base.settings.time_s);
+    summarise(fmt::format("brief ({}, warm starts)", budget), brief_ratios);
     ratios.push_back(brief_ratios);
     std::printf("the brief: %.1f s for %zu conditions, %u at a time\n", r.brief_wall_s, r.rows.size(), study.brief_jobs);
   }

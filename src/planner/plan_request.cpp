@@ -1,6 +1,7 @@
 #include "planner/plan_request.h"
 
 #include <cmath>
+#include <optional>
 #include <regex>
 
 #include <fmt/format.h>
@@ -93,8 +94,13 @@ PlannerSettings readPlannerSettings(const nlohmann::json& section, DiagnosticLis
     else
       diags.error("\"planner.method\": unknown method \"" + *v + "\" (use " + methodNames() + ")");
   }
-  if (auto v = p.number("time_s")) s.time_s = *v;
-  if (auto v = p.count("iterations")) s.iterations = *v;
+  const std::optional<double> time_s = p.number("time_s");
+  const std::optional<unsigned> iterations = p.count("iterations");
+  if (time_s) s.time_s = *time_s;
+  if (iterations) s.iterations = *iterations;
+  if (time_s && iterations)
+    diags.error("\"planner\": give \"time_s\" or \"iterations\", not both (iterations give the same plan on every "
+                "machine; a time budget's plan depends on the machine's speed and load)");
   if (auto v = p.count("seed")) s.seed = *v;
   if (auto v = p.number("step_s")) s.step_s = *v;
   if (auto v = p.count("min_steps")) s.min_steps = *v;

@@ -109,7 +109,9 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
                            row.seconds_to_5pct ? fmt::format("{:.3f}", *row.seconds_to_5pct) : "");
     if (study.brief_jobs > 0) {
       row.brief_cost = brief_costs[ci];
-      r.csv += fmt::format("{},brief,{:g},{},{},{},\n", c.name, base.settings.time_s, costText(row.brief_cost),
+      // An iteration budget has no seconds to give.
+      const std::string budget_s = base.settings.iterations > 0 ? "" : fmt::format("{:g}", base.settings.time_s);
+      r.csv += fmt::format("{},brief,{},{},{},{},\n", c.name, budget_s, costText(row.brief_cost),
                            costText(row.best), ratioText(row.brief_cost, row.best));
     }
     progress(fmt::format("bench: {}: best known {}", c.name, row.best ? fmt::format("{:.3f}", *row.best) : "none"));
