@@ -160,9 +160,12 @@ class Incumbent {
 
 /// Further rounds for the most promising stuck start, then smoother
 /// restarts, after the structured starts and before SST's first round (see
-/// searchAndPolish).
+/// searchAndPolish): two, then more while the one before still took more
+/// than kRestartGain off the incumbent's cost, up to kMaxRestartsBeforeSst.
 constexpr int kStuckContinuations = 2;
 constexpr int kRestartsBeforeSst = 2;
+constexpr int kMaxRestartsBeforeSst = 8;
+constexpr double kRestartGain = 0.01;
 
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
@@ -210,9 +213,18 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   // restarts' noise knocks it off, so two of them run before SST takes its
   // first round: on the paper sample that takes the median plan at 0.5 s
   // from 9% above the best known to 2%.
-  for (int r = 0; r < kRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
+  // Where the descent stalled far above the optimum (a final turn pressed
+  // against a runway, Prairie Strip 090 deg/5 kt), each restart still takes
+  // several percent off, and more of them pay; where they stop paying, SST
+  // gets the budget. The rule looks only at costs, never at the budget left.
+  int unpaid = 0;
+  for (int r = 0; r < kMaxRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
+    const std::optional<double> before = out.verified() ? std::optional<double>(out.plan.cost) : std::nullopt;
     polisher.restart();
     incumbent.offerRound(polisher);
+    const bool paid = out.verified() && (!before || out.plan.cost < (1.0 - kRestartGain) * *before);
+    unpaid = paid ? 0 : unpaid + 1;
+    if (r + 1 >= kRestartsBeforeSst && unpaid >= 2) break;
   }
   // Every solution SST finds is verified as it is found, so that a longer
   // search has met every plan a shorter one met. The smoother runs one round
