@@ -1,6 +1,7 @@
 #include "render/briefing_sheet.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -42,6 +43,15 @@ Rgb altitudeColour(double fraction) {
 /// pattern keeps below the wind box, `wind_box_h` tall (a forecast's table
 /// of levels makes it taller than the corners' usual inset).
 constexpr double kMinMapSpanM = 600.0;
+/// The legend (lower right) and the overview inset (lower left), drawn over the map.
+constexpr double kLegendW = 300, kLegendH = 204;
+constexpr double kInsetW = 280, kInsetH = 210;
+
+/// The boxes over the map's lower corners: the legend and the inset.
+std::array<PageBox, 2> lowerCornerBoxes(const MapFrame& f) {
+  return {PageBox{f.x + f.w - kLegendW - 14, f.y + f.h - kLegendH - 14, kLegendW, kLegendH},
+          PageBox{f.x + 14, f.y + f.h - kInsetH - 14, kInsetW, kInsetH}};
+}
 
 MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o, double wind_box_h) {
   double ext[4];
@@ -89,6 +99,22 @@ MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o, double wind_box
   f.h = kMapH;
   // The widened map's centre is the fitted rectangle's, which a tall wind box moves down.
   f.centre_north += (top - kInsetY) / 2 / f.px_per_m;
+  // The lower corners' boxes are larger than the inset: a track that runs
+  // into a corner (an opening far off to one side) would go under the
+  // legend or the inset, and with it the opening or a turn's number. Zoom
+  // out about the same centre until no point of the track is under either.
+  auto hidden = [&](const MapFrame& m) {
+    const std::array<PageBox, 2> boxes = lowerCornerBoxes(m);
+    auto under = [&](double north, double east) {
+      return std::any_of(boxes.begin(), boxes.end(), [&](const PageBox& b) {
+        return PageBox{b.x - 8, b.y - 8, b.w + 16, b.h + 16}.contains(m.px(east), m.py(north));
+      });
+    };
+    return under(in.start.north, in.start.east) ||
+           std::any_of(o.plan.samples.begin(), o.plan.samples.end(),
+                       [&](const FlightSample& s) { return under(s.state.north, s.state.east); });
+  };
+  for (int k = 0; k < 16 && hidden(f); ++k) f.px_per_m *= 0.92;
   return f;
 }
 
@@ -198,15 +224,14 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
   }
 }
 
-constexpr double kLegendW = 300, kLegendH = 204;
-
 // A load's other canopies: faint grey, under this canopy's own track.
 void setOtherCanopyColour(cairo_t* cr) { cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.45); }
 
 // The legend's fourth row says what else the map shows: the holding area,
 // or on a load's sheet the other canopies' tracks, or neither.
 void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h, bool holding, bool others) {
-  const double w = kLegendW, h = kLegendH, x = f.x + f.w - w - 14, y = f.y + f.h - h - 14;
+  const PageBox box = lowerCornerBoxes(f)[0];
+  const double w = box.w, h = box.h, x = box.x, y = box.y;
   drawOverlayBox(cr, x, y, w, h);
   struct Item {
     Rgb c;
@@ -652,8 +677,6 @@ void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
 
 /// The overview inset: the whole site, small, with the main map's window
 /// and the track, so that the zoomed map keeps its bearings.
-constexpr double kInsetW = 280, kInsetH = 210;
-
 void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& main, double x, double y) {
   double ext[4];
   siteExtent(*in.site, ext);
@@ -697,7 +720,8 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   if (ctx.holding) drawHoldingArea(cr, *ctx.holding, f);
   // Labels keep clear of the map furniture drawn over the map below.
   const bool inset = o.verified();
-  const double inset_x = f.x + 14, inset_y = f.y + f.h - kInsetH - 14;
+  const PageBox inset_box = lowerCornerBoxes(f)[1];
+  const double inset_x = inset_box.x, inset_y = inset_box.y;
   const double scale_y = inset ? inset_y - 40 : f.y + f.h - 44;
   LabelPlacer placer(f);
   avoidFeatureEdges(placer, f, site);
@@ -705,8 +729,8 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   placer.occupy({row.wind_x, f.y + 14, kWindBoxW, wind_h});
   placer.occupy({row.arrow_x - 50, f.y + 10, 100, 90});  // north arrow
   placer.occupy({f.x + 20, scale_y - 28, f.w / 5 + 30, 60});   // scale bar
-  placer.occupy({f.x + f.w - kLegendW - 14, f.y + f.h - kLegendH - 14, kLegendW, kLegendH});
-  if (inset) placer.occupy({inset_x, inset_y, kInsetW, kInsetH});
+  placer.occupy(lowerCornerBoxes(f)[0]);
+  if (inset) placer.occupy(inset_box);
   const std::string note = landingNote(o);
   const PageBox note_box = landingNoteBox(cr, f, row, note);
   if (!note.empty()) placer.occupy(note_box);
