@@ -89,6 +89,17 @@ TEST(Pattern, AnSTurnIsTwoTurnsAndAFlatSpotMidTurnIsOne) {
   ASSERT_EQ(e.turns.size(), 2u);
   EXPECT_TRUE(e.turns[0].right);
   EXPECT_NEAR(e.turns[0].end_t_s - e.turns[0].start_t_s, 7.0, 0.25);
+  // Nor does easing to wings level for 5 s in a long gentle turn (the
+  // smoother's knots are 6 s apart); a 15 s straight does (the box pattern).
+  const double g = degToRad(4);
+  const auto gentle = h.fly(0, {{0, 0, 10}, {g, g, 20}, {0, 0, 5}, {g, g, 20}, {0, 0, 600}});
+  const PatternDescription one = describePattern(gentle, 0.0);
+  ASSERT_FALSE(one.turns.empty());
+  EXPECT_NEAR(one.turns[0].start_t_s, 10.0, 0.25);
+  EXPECT_NEAR(one.turns[0].end_t_s, 55.0, 0.25);
+  // (The only other turn is the final-approach law's, near the ground.)
+  for (size_t k = 1; k < one.turns.size(); ++k) EXPECT_GT(one.turns[k].start_t_s, 150.0) << one.words();
+  EXPECT_NEAR(radToDeg(one.turns[0].heading_change_rad), 2 * radToDeg(h.canopy.turnRate(g)) * 20, 2.0);
   // A wiggle that turns less than kMinTurnDeg is no turn.
   const auto wiggle = h.fly(0, {{0, 0, 10}, {degToRad(3), degToRad(3), h.secondsToTurn(10, 3)}, {0, 0, 600}});
   EXPECT_TRUE(describePattern(wiggle, 0.0).turns.empty());

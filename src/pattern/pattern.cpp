@@ -12,8 +12,12 @@ namespace dzbrief {
 namespace {
 
 /// Runs of one bank sign closer than this merge: a schedule that eases off
-/// for a moment mid-turn is still one turn to the pilot.
-constexpr double kMergeGapS = 2.0;
+/// for a moment mid-turn is still one turn to the pilot. The smoother's
+/// knots are 6 s apart, so a long gentle turn can ease to wings level for
+/// a few seconds between two knots: Prairie Strip 045 deg/5 kt, one right
+/// turn of 3-5 deg bank, was six turns on the sheet with 2 s. A straight
+/// leg of a pattern (a base) is longer than this.
+constexpr double kMergeGapS = 6.0;
 /// A leg shorter than this is a pause between turns, not a leg with a name.
 constexpr double kMinLegS = 4.0;
 /// How long before and after a turn its ground tracks and speed are measured.
