@@ -269,24 +269,48 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
           }
       }
       std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      std::vector<PageBox> candidates;
-      for (const auto& p : points) candidates.push_back(boxAt(p.second));
-      if (is_landing) {
-        // A small landing area is labelled beside it (with a leader) rather than over the final approach.
+      std::vector<PageBox> inside, beside;
+      for (const auto& p : points) inside.push_back(boxAt(p.second));
+      // A small landing area is labelled beside it (with a leader) rather
+      // than over the final approach; a no-fly feature smaller than its
+      // label, beside it first, so that the label does not hide the very
+      // outline a pilot must keep clear of (Prairie Strip's farm buildings).
+      // (Every part smaller than the label both ways: a runway's length
+      // shows either side of a label over it, a building's outline does not.)
+      const bool smaller_than_label =
+          std::all_of(feat.drawn.parts().begin(), feat.drawn.parts().end(), [&](const PolygonWithHoles2& part) {
+            const CGAL::Bbox_2 pb = part.outer_boundary().bbox();
+            return (pb.xmax() - pb.xmin()) * f.px_per_m < width && (pb.ymax() - pb.ymin()) * f.px_per_m < 2 * height;
+          });
+      if (is_landing || smaller_than_label) {
         const double cx = f.px(c.x()) - width / 2, cy = f.py(c.y()) - height / 2;
         for (double d : {8.0, 40.0}) {
-          candidates.push_back({right + d, cy, width, height});
-          candidates.push_back({left - d - width, cy, width, height});
-          candidates.push_back({cx, top - d - height, width, height});
-          candidates.push_back({cx, bottom + d, width, height});
+          beside.push_back({right + d, cy, width, height});
+          beside.push_back({left - d - width, cy, width, height});
+          beside.push_back({cx, top - d - height, width, height});
+          beside.push_back({cx, bottom + d, width, height});
         }
+        for (double d : {8.0, 40.0})  // and off its corners
+          for (const PageBox& corner : {PageBox{right + d, top - d - height, width, height},
+                                        PageBox{left - d - width, top - d - height, width, height},
+                                        PageBox{right + d, bottom + d, width, height},
+                                        PageBox{left - d - width, bottom + d, width, height}})
+            beside.push_back(corner);
       }
+      std::vector<PageBox> candidates = is_landing ? inside : beside;
+      candidates.insert(candidates.end(), is_landing ? beside.begin() : inside.begin(),
+                        is_landing ? beside.end() : inside.end());
       const PageBox b = placer.place(candidates);
-      if (is_landing && (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top)) {
-        setColour(cr, {0.1, 0.3, 0.1});
+      if (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top) {
+        setColour(cr, is_landing ? Rgb{0.1, 0.3, 0.1} : Rgb{0.6, 0.1, 0.1});
         cairo_set_line_width(cr, 1.5);
-        cairo_move_to(cr, std::clamp(f.px(c.x()), b.x, b.x + b.w), std::clamp(f.py(c.y()), b.y, b.y + b.h));
-        cairo_line_to(cr, f.px(c.x()), f.py(c.y()));
+        // From the label to a landing area's centre; to the nearest point of
+        // a no-fly feature's box (a runway's end, a building's side), so
+        // that the leader does not run along the feature.
+        const double lx = std::clamp(f.px(c.x()), b.x, b.x + b.w), ly = std::clamp(f.py(c.y()), b.y, b.y + b.h);
+        cairo_move_to(cr, lx, ly);
+        cairo_line_to(cr, is_landing ? f.px(c.x()) : std::clamp(lx, left, right),
+                      is_landing ? f.py(c.y()) : std::clamp(ly, top, bottom));
         cairo_stroke(cr);
       }
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);

@@ -418,6 +418,35 @@ TEST(Png, RecordsItsResolution) {
   EXPECT_EQ(img.width(), 20);
 }
 
+// A no-fly feature smaller than its label is labelled beside it: over it,
+// the label hid the outline a pilot must keep clear of (Prairie Strip
+// 045 deg/5 kt: the plan passes 1 m from a farm building that its own label
+// covered).
+TEST(SheetLabels, ASmallNoFlyFeatureIsLabelledBesideIt) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.settings.iterations = 2000;
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(45), knotsToMs(5))));
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  const SheetContext ctx{"2026-12-12", "test"};
+  Image img(renderPng(kSheetWidth, kSheetHeight, [&](cairo_t* cr) { drawBriefingSheet(cr, in, o, ctx); }));
+  const SiteFeature* farm = nullptr;
+  for (const auto& feat : site->map.features)
+    if (feat.name == "Farm buildings") farm = &feat;
+  ASSERT_NE(farm, nullptr);
+  ASSERT_GT(farm->drawn.parts().size(), 1u);
+  for (const auto& part : farm->drawn.parts()) {
+    const CGAL::Bbox_2 b = part.outer_boundary().bbox();
+    for (double u : {0.3, 0.5, 0.7}) {
+      double x, y;
+      sheetMapPoint(in, o, ctx, b.ymin() + u * (b.ymax() - b.ymin()), b.xmin() + u * (b.xmax() - b.xmin()), x, y);
+      const Rgb c = img.at(static_cast<int>(x), static_cast<int>(y));
+      EXPECT_GT(c.r, c.g + 0.15) << "a building's fill is covered at " << u << ": " << c.r << "," << c.g << "," << c.b;
+    }
+  }
+}
+
 TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
   PlanOutcome o = planLanding(in_);
   ASSERT_TRUE(o.verified()) << o.reason;
