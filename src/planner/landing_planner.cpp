@@ -160,7 +160,7 @@ class Incumbent {
 
 /// Further rounds for the most promising stuck start, then smoother
 /// restarts, after the structured starts and before SST's first round (see
-/// searchAndPolish): two, then more while the one before still took more
+/// searchAndPolish): at least two, and more until two in a row take less
 /// than kRestartGain off the incumbent's cost, up to kMaxRestartsBeforeSst.
 constexpr int kStuckContinuations = 2;
 constexpr int kRestartsBeforeSst = 2;
@@ -170,7 +170,8 @@ constexpr double kRestartGain = 0.01;
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
 // structured start (and a second from each that ended unsafe, and two more
-// for the most promising of those), then two restarts around the best;
+// for the most promising of those), then restarts around the best (two or
+// more, see kMaxRestartsBeforeSst);
 // then, in turn, SST grows its tree by settings.sst_round_iterations and
 // the smoother runs one round, from SST's plan when it improved, else
 // around the best so far. No round's work depends on the budget left, so a
