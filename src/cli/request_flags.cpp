@@ -38,8 +38,14 @@ void declareSiteFlag(CLI::App& app) {
 
 void declarePlannerFlags(CLI::App& app) {
   addValueFlag(app, "seed", "N", "Random seed (default: the site's, else 1)", kPlanning);
-  addValueFlag(app, "time", "SECONDS", "Planning budget in wall-clock seconds (default: the site's, else 5)", kPlanning);
-  addValueFlag(app, "iterations", "N", "Planning budget in SST iterations: the same plan on every machine", kPlanning);
+  addValueFlag(app, "time", "SECONDS",
+               "Planning budget in wall-clock seconds: a slower or busier machine gets\n"
+               "fewer rounds, and can get a costlier plan (default: the site's budget, else 5)",
+               kPlanning);
+  addValueFlag(app, "iterations", "N",
+               "Planning budget in SST iterations: the same plan on every machine\n"
+               "(default: the site's budget; the bundled sites give 2000)",
+               kPlanning);
   addValueFlag(app, "method", "NAME",
            "sst-smooth (default): sst-gate, then its plan polished into a smooth\n"
            "bank schedule of lower cost; sst-gate: SST flying the final-approach\n"
