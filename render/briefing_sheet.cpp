@@ -720,7 +720,7 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   if (ctx.holding) drawHoldingArea(cr, *ctx.holding, f);
   // Labels keep clear of the map furniture drawn over the map below.
   const bool inset = o.verified();
-  const PageBox inset_box = lowerCornerBoxes(f)[1];
+  const auto [legend_box, inset_box] = lowerCornerBoxes(f);
   const double inset_x = inset_box.x, inset_y = inset_box.y;
   const double scale_y = inset ? inset_y - 40 : f.y + f.h - 44;
   LabelPlacer placer(f);
@@ -729,7 +729,7 @@ void drawMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const Pat
   placer.occupy({row.wind_x, f.y + 14, kWindBoxW, wind_h});
   placer.occupy({row.arrow_x - 50, f.y + 10, 100, 90});  // north arrow
   placer.occupy({f.x + 20, scale_y - 28, f.w / 5 + 30, 60});   // scale bar
-  placer.occupy(lowerCornerBoxes(f)[0]);
+  placer.occupy(legend_box);
   if (inset) placer.occupy(inset_box);
   const std::string note = landingNote(o);
   const PageBox note_box = landingNoteBox(cr, f, row, note);

@@ -297,9 +297,10 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
                                         PageBox{left - d - width, bottom + d, width, height}})
             beside.push_back(corner);
       }
-      std::vector<PageBox> candidates = is_landing ? inside : beside;
-      candidates.insert(candidates.end(), is_landing ? beside.begin() : inside.begin(),
-                        is_landing ? beside.end() : inside.end());
+      const std::vector<PageBox>& first = is_landing ? inside : beside;
+      const std::vector<PageBox>& then = is_landing ? beside : inside;
+      std::vector<PageBox> candidates(first);
+      candidates.insert(candidates.end(), then.begin(), then.end());
       const PageBox b = placer.place(candidates);
       if (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top) {
         setColour(cr, is_landing ? Rgb{0.1, 0.3, 0.1} : Rgb{0.6, 0.1, 0.1});

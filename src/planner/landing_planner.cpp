@@ -218,14 +218,14 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   // against a runway, Prairie Strip 090 deg/5 kt), each restart still takes
   // several percent off, and more of them pay; where they stop paying, SST
   // gets the budget. The rule looks only at costs, never at the budget left.
-  int unpaid = 0;
+  int unpaid_in_a_row = 0;
   for (int r = 0; r < kMaxRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
-    const std::optional<double> before = out.verified() ? std::optional<double>(out.plan.cost) : std::nullopt;
+    const double before = out.verified() ? out.plan.cost : std::numeric_limits<double>::infinity();
     polisher.restart();
     incumbent.offerRound(polisher);
-    const bool paid = out.verified() && (!before || out.plan.cost < (1.0 - kRestartGain) * *before);
-    unpaid = paid ? 0 : unpaid + 1;
-    if (r + 1 >= kRestartsBeforeSst && unpaid >= 2) break;
+    const bool paid = out.verified() && out.plan.cost < (1.0 - kRestartGain) * before;
+    unpaid_in_a_row = paid ? 0 : unpaid_in_a_row + 1;
+    if (r + 1 >= kRestartsBeforeSst && unpaid_in_a_row >= 2) break;
   }
   // Every solution SST finds is verified as it is found, so that a longer
   // search has met every plan a shorter one met. The smoother runs one round
