@@ -71,7 +71,7 @@ double maxCrossTrack(const std::vector<FlightSample>& plan, const std::vector<Fl
 TEST_F(PaperSamplePlan, InThePlannedWindThePilotFliesThePlan) {
   const CanopyModel canopy(in_.canopy);
   const FinalApproachRules& r = site_->final_approach;
-  const auto flown = flyLikeAPilot(outcome_.plan.samples, canopy, in_.wind, r, r.finalHeading(in_.wind.surface()));
+  const auto flown = flyLikeAPilot(outcome_.plan.samples, in_.wind, canopy, in_.wind, r, r.finalHeading(in_.wind.surface()));
   ASSERT_GT(flown.size(), 100u);
   EXPECT_NEAR(flown.back().state.h, 0.0, 1e-9);
   // Within 15 m of the track all the way, and touching down within 15 m of the plan's touchdown.
@@ -93,7 +93,10 @@ TEST(Pilot, ACrosswindStepIsCorrectedBackOntoTheTrack) {
   const auto plan = calm_sim.trajectory({0, 0, 900, 0, 0}, {{0, 0, 600}}, 0.1);
   // The day: calm above 600 m, 5 m/s from the west below it.
   const WindProfile step({{599.0, WindVector::fromDirection(degToRad(270), 5.0)}, {601.0, WindVector{}}});
-  const auto flown = flyLikeAPilot(plan, canopy, step, rules, 0.0);
+  PilotParams keeps_the_handover;  // this test is of the track's following alone
+  keeps_the_handover.adjust_handover = false;
+  keeps_the_handover.lineup_s = 0.0;
+  const auto flown = flyLikeAPilot(plan, calm, canopy, step, rules, 0.0, keeps_the_handover);
   const double worst = maxCrossTrack(plan, flown, rules.handover_m);
   EXPECT_GT(worst, 0.5) << "the step pushes the canopy off the track";
   EXPECT_LT(worst, 10.0);
@@ -115,16 +118,48 @@ TEST(Pilot, OnFinalACrosswindIsCorrectedWithinTheHeadingTolerance) {
   const auto plan = calm_sim.trajectory({0, 0, 400, 0, 0}, {{0, 0, 600}}, 0.1);  // straight north, final north
   const WindProfile step({{rules.handover_m - 1.0, WindVector::fromDirection(degToRad(270), 3.0)},
                           {rules.handover_m + 1.0, WindVector{}}});
-  PilotParams holds;
+  PilotParams corrects;  // this test is of the correction on final alone
+  corrects.adjust_handover = false;
+  PilotParams holds = corrects;
   holds.final_correction_deg = 0.0;
-  const auto corrected = flyLikeAPilot(plan, canopy, step, rules, 0.0);
-  const auto held = flyLikeAPilot(plan, canopy, step, rules, 0.0, holds);
+  const auto corrected = flyLikeAPilot(plan, calm, canopy, step, rules, 0.0, corrects);
+  const auto held = flyLikeAPilot(plan, calm, canopy, step, rules, 0.0, holds);
   const double td_corrected = std::abs(corrected.back().state.east - plan.back().state.east);
   const double td_held = std::abs(held.back().state.east - plan.back().state.east);
   EXPECT_GT(td_held, 60.0);  // 3 m/s for about 32 s
   EXPECT_LT(td_corrected, 0.75 * td_held);
   for (const FlightSample& f : corrected)
     if (f.final_approach) EXPECT_LE(std::abs(wrapPi(f.state.heading)), degToRad(8.5)) << f.t;  // 8 deg and the lag
+}
+
+// A pilot who finds a crosswind of 2 m/s at the windsock, which the
+// forecast did not have, hands over upwind of the plan's hand-over point, so
+// that the final's drift ends on the plan's touchdown line: within 5 m of it,
+// where a pilot who keeps the plan's hand-over point lands 20 m or more
+// downwind (the final's 32 s of drift, less what the 8 deg correction
+// takes back). Along the line a straight glide cannot make up what the crab
+// costs, so only the crosswind miss is measured.
+TEST(Pilot, ACrosswindAtTheWindsockMovesTheHandoverUpwind) {
+  CanopyParams params;
+  const CanopyModel canopy(params);
+  FinalApproachRules rules;  // hand-over 160 m
+  const WindProfile calm(WindVector{});
+  FlightSimulator calm_sim(canopy, calm, rules);
+  const auto plan = calm_sim.trajectory({0, 0, 600, 0, 0}, {{0, 0, 600}}, 0.1);  // straight north, final north
+  const WindProfile day(WindVector::fromDirection(degToRad(270), 2.0));
+  PilotParams keeps;
+  keeps.adjust_handover = false;
+  const auto moved = flyLikeAPilot(plan, calm, canopy, day, rules, 0.0);
+  const auto kept = flyLikeAPilot(plan, calm, canopy, day, rules, 0.0, keeps);
+  const auto handover_east = [](const std::vector<FlightSample>& f) {
+    for (const FlightSample& s : f)
+      if (s.final_approach) return s.state.east;
+    return f.back().state.east;
+  };
+  EXPECT_LT(handover_east(moved), -40.0) << "upwind of the plan's hand-over";
+  EXPECT_NEAR(handover_east(kept), 0.0, 10.0);  // lining up, it crabs less in the last 10 s
+  EXPECT_LT(std::abs(moved.back().state.east - plan.back().state.east), 5.0);
+  EXPECT_GT(kept.back().state.east - plan.back().state.east, 20.0);
 }
 
 // A pilot's track re-flies within centimetres (the independent check's
@@ -142,7 +177,7 @@ TEST(Pilot, ATrackWhoseBankCatchesUpWithTheLawReFliesWithinCentimetres) {
   FlightSimulator calm_sim(canopy, calm, rules);
   const auto plan = calm_sim.trajectory({0, 0, 600, 0, 0}, {{0, 0, 600}}, 0.1);  // straight north
   const double final_heading = degToRad(50.0);
-  const auto flown = flyLikeAPilot(plan, canopy, calm, rules, final_heading);
+  const auto flown = flyLikeAPilot(plan, calm, canopy, calm, rules, final_heading);
   std::vector<TrackRow> rows;
   double fastest_change = 0.0;  // deg/s
   for (size_t i = 0; i < flown.size(); ++i) {
@@ -234,3 +269,4 @@ TEST_F(PaperSamplePlan, TheEnvelopeIsTheLargestSafeBoxAndNamesTheFirstFailure) {
   EXPECT_TRUE(far.failed) << far.words();
   EXPECT_EQ(far.level, 0);
 }
+

@@ -19,17 +19,47 @@ struct PlanPoint {
   double north, east, heading, course, bank;
 };
 
-PlanPoint planAtHeight(const std::vector<FlightSample>& plan, double h) {
-  // The first sample at or below h (the plan descends monotonically).
-  auto it = std::lower_bound(plan.begin(), plan.end(), h, [](const FlightSample& s, double v) { return s.state.h > v; });
-  const size_t j = std::clamp<size_t>(static_cast<size_t>(it - plan.begin()), 1, plan.size() - 1);
-  const FlightSample& a = plan[j - 1];
-  const FlightSample& b = plan[j];
-  const double u = std::clamp(a.state.h > b.state.h ? (a.state.h - h) / (a.state.h - b.state.h) : 1.0, 0.0, 1.0);
-  return {a.state.north + u * (b.state.north - a.state.north), a.state.east + u * (b.state.east - a.state.east),
-          a.state.heading + u * wrapPi(b.state.heading - a.state.heading),
-          std::atan2(b.state.east - a.state.east, b.state.north - a.state.north), a.bank + u * (b.bank - a.bank)};
-}
+/// The track the pilot steers along: the plan's, moved by `shift` (the
+/// hand-over point's move, see flyLikeAPilot) in proportion to share(h),
+/// which is nil above `move_from` times the hand-over height, grows
+/// linearly to the whole move at the hand-over, and shrinks linearly to nil
+/// at the ground, where the pilot means to touch down on the plan's
+/// touchdown.
+class TrackReference {
+ public:
+  TrackReference(const std::vector<FlightSample>& plan, NorthEast shift, double handover_m, double move_from)
+      : plan_(plan), shift_(shift), handover_m_(handover_m), move_from_(move_from) {}
+
+  PlanPoint at(double h) const {
+    // The first sample at or below h (the plan descends monotonically).
+    auto it = std::lower_bound(plan_.begin(), plan_.end(), h,
+                               [](const FlightSample& s, double v) { return s.state.h > v; });
+    const size_t j = std::clamp<size_t>(static_cast<size_t>(it - plan_.begin()), 1, plan_.size() - 1);
+    const FlightSample& a = plan_[j - 1];
+    const FlightSample& b = plan_[j];
+    const double u = std::clamp(a.state.h > b.state.h ? (a.state.h - h) / (a.state.h - b.state.h) : 1.0, 0.0, 1.0);
+    const NorthEast pa = moved(a), pb = moved(b);
+    return {pa.north + u * (pb.north - pa.north), pa.east + u * (pb.east - pa.east),
+            a.state.heading + u * wrapPi(b.state.heading - a.state.heading),
+            std::atan2(pb.east - pa.east, pb.north - pa.north), a.bank + u * (b.bank - a.bank)};
+  }
+
+ private:
+  double share(double h) const {
+    if (handover_m_ <= 0.0) return 0.0;
+    if (h <= handover_m_) return std::max(0.0, h / handover_m_);
+    return std::clamp((move_from_ - h / handover_m_) / (move_from_ - 1.0), 0.0, 1.0);
+  }
+  NorthEast moved(const FlightSample& s) const {
+    const double k = share(s.state.h);
+    return {s.state.north + k * shift_.north, s.state.east + k * shift_.east};
+  }
+
+  const std::vector<FlightSample>& plan_;
+  NorthEast shift_;
+  double handover_m_;
+  double move_from_;
+};
 
 /// RK4 over dt with the bank ramping linearly from b0 to b1, in steps of at
 /// most max_step (so that a track sampled every 0.1 s is flown as
@@ -47,11 +77,19 @@ FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, FlightState 
 
 }  // namespace
 
-std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, const CanopyModel& canopy,
-                                        const WindProfile& wind, const FinalApproachRules& rules,
-                                        double final_heading_rad, const PilotParams& p) {
+std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, const WindProfile& forecast,
+                                        const CanopyModel& canopy, const WindProfile& wind,
+                                        const FinalApproachRules& rules, double final_heading_rad,
+                                        const PilotParams& p) {
   std::vector<FlightSample> out;
   if (plan.empty()) return out;
+  // The hand-over point moved against the surface wind's error (windsock
+  // against forecast), over the final's descent at wings level: the
+  // pilot's estimate of how far the final will drift further than planned.
+  const WindVector sock = wind.surface(), planned = forecast.surface();
+  const double final_s = p.adjust_handover ? rules.handover_m / canopy.sinkRate(0.0) : 0.0;
+  const TrackReference track(plan, {-(sock.north - planned.north) * final_s, -(sock.east - planned.east) * final_s},
+                             rules.handover_m, p.move_handover_from);
   FlightSample cur = plan.front();
   cur.state.cost = 0;
   const double max_bank = canopy.maxBank();
@@ -68,7 +106,7 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
       // towards the plan's own final ground track (at the same height): a
       // pilot keeps the target ahead, and the site's heading tolerance
       // allows that much. On the plan, the correction is nil.
-      const PlanPoint here = planAtHeight(plan, cur.state.h);
+      const PlanPoint here = track.at(cur.state.h);
       const double off_right = -(cur.state.north - here.north) * std::sin(here.course) +
                                (cur.state.east - here.east) * std::cos(here.course);
       const double correction = std::clamp(off_right / p.final_correction_distance_m, -1.0, 1.0) *
@@ -78,18 +116,50 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
       // Fly the plan's turns (its bank a reaction time ahead), and steer back
       // onto its track: aim at the point lookahead_s ahead on the track,
       // crabbing for the wind felt now.
-      const PlanPoint here = planAtHeight(plan, cur.state.h);
-      const PlanPoint ahead = planAtHeight(plan, cur.state.h - p.reaction_s * canopy.sinkRate(cur.bank));
+      const PlanPoint here = track.at(cur.state.h);
+      const PlanPoint ahead = track.at(cur.state.h - p.reaction_s * canopy.sinkRate(cur.bank));
       const double off_right = -(cur.state.north - here.north) * std::sin(here.course) +
                                (cur.state.east - here.east) * std::cos(here.course);
       const WindVector w = wind.at(cur.state.h);
       const double v = canopy.horizontalAirspeed(cur.bank);
-      const double course = here.course - std::atan2(off_right, std::max(1.0, lookahead_m * 3.0));
+      double course = here.course - std::atan2(off_right, std::max(1.0, lookahead_m * 3.0));
+      double feed_forward = ahead.bank;
+      // Behind the plan along its track (a stronger headwind, a weaker
+      // tailwind): the pilot cuts towards where the plan will be later,
+      // lagging_s of glide further on, as pilots cut a base short when low.
+      const double behind = (here.north - cur.state.north) * std::cos(here.course) +
+                            (here.east - cur.state.east) * std::sin(here.course);
+      if (p.catch_up_m > 0.0 && behind > 0.0) {
+        const double w = std::min(1.0, behind / p.catch_up_m);
+        const double lagging_s = behind / canopy.horizontalAirspeed(0.0);
+        const PlanPoint later = track.at(cur.state.h - (p.lookahead_s + lagging_s) * canopy.sinkRate(0.0));
+        const double bearing = std::atan2(later.east - cur.state.east, later.north - cur.state.north);
+        course += w * wrapPi(bearing - course);
+        feed_forward *= 1.0 - w;
+      }
       const double cross = -w.north * std::sin(course) + w.east * std::cos(course);  // across the course, to its right
       const double crab = std::asin(std::clamp(-cross / v, -1.0, 1.0));
-      command = ahead.bank + p.heading_gain * wrapPi(course + crab - cur.state.heading);
+      double target = course + crab;
+      // Lining up: in the last lineup_s of glide above the hand-over, the
+      // heading is kept no further off the final than the plan's own at
+      // this height, plus lineup_margin_deg: a pilot who is late turns onto
+      // final no later than the plan does.
+      if (p.lineup_s > 0.0 && cur.state.h < rules.handover_m + p.lineup_s * canopy.sinkRate(0.0)) {
+        const double allowed = std::abs(wrapPi(here.heading - final_heading_rad)) + degToRad(p.lineup_margin_deg);
+        const double off = wrapPi(target - final_heading_rad);
+        if (std::abs(off) > allowed) {
+          target = final_heading_rad + std::copysign(allowed, off);
+          feed_forward = 0.0;
+        }
+      }
+      command = feed_forward + p.heading_gain * wrapPi(target - cur.state.heading);
     }
-    command = std::clamp(command, -max_bank, max_bank);
+    // Within the canopy's limit and the site's low-down limit, as briefed;
+    // the latter three reaction times ahead, so that the lagging bank is
+    // down to it (95%) before the height where it applies.
+    const double limit = std::min({max_bank, rules.bankLimitAt(cur.state.h),
+                                   rules.bankLimitAt(cur.state.h - 3.0 * p.reaction_s * canopy.sinkRate(cur.bank))});
+    command = std::clamp(command, -limit, limit);
     out.push_back(cur);
     double dt = p.step_s;
     const double max_roll = degToRad(p.max_roll_rate_deg_s) * dt;

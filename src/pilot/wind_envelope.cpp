@@ -142,7 +142,7 @@ std::string WindEnvelope::words() const {
 std::vector<TrackRow> pilotTrack(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind,
                                  double final_heading_rad) {
   std::vector<TrackRow> rows;
-  for (const FlightSample& s : flyLikeAPilot(plan, CanopyModel(in.canopy), wind, in.site->final_approach, final_heading_rad))
+  for (const FlightSample& s : flyLikeAPilot(plan, in.wind, CanopyModel(in.canopy), wind, in.site->final_approach, final_heading_rad))
     rows.push_back({s.t, s.state.north, s.state.east, s.state.h, s.state.heading, s.bank});
   return rows;
 }

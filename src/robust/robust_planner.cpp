@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -27,6 +28,10 @@ namespace {
 // (Elsinore 225 deg/10 kt: safe in all 25 winds of the search, into the
 // Corydon Rd power line at 220 deg/12 kt).
 constexpr double kRobustSearchClearanceM = kSearchClearanceM + 2.0;
+
+// The tightenings the robust stage plans for first (see tightenedSite):
+// metres further from every volume, and further inside the landing area.
+constexpr std::pair<double, double> kRobustTightenings[] = {{10.0, 20.0}, {20.0, 35.0}, {35.0, 30.0}};
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -131,7 +136,7 @@ class RobustScore {
     v.penalty = flightPenalty(nominal, nominal_check_, rules_, nominal_sim_.finalHeading());
     for (size_t k = 0; k < winds_.size(); ++k) {
       const std::vector<FlightSample> flown =
-          flyLikeAPilot(nominal, canopy_, winds_[k], rules_, sims_[k]->finalHeading(), pilot_);
+          flyLikeAPilot(nominal, in_.wind, canopy_, winds_[k], rules_, sims_[k]->finalHeading(), pilot_);
       v.penalty += flightPenalty(flown, *checks_[k], rules_, sims_[k]->finalHeading());
     }
     return v;
@@ -159,6 +164,38 @@ class RobustScore {
   std::vector<std::unique_ptr<FlightCheck>> checks_;
   PilotParams pilot_;
 };
+
+/// A copy of `site` whose rules leave room for the wind's error: each
+/// volume `clearance_m` further off, the touchdown `touchdown_m` further
+/// inside the landing area, and the hand-over heading within half the
+/// site's tolerance. A plan for it is a plan for the site, with margins
+/// where the nominal plan grazes its rules (constraint tightening, as a
+/// robust MPC keeps its tube inside the constraints).
+std::unique_ptr<Site> tightenedSite(const Site& site, double clearance_m, double touchdown_m) {
+  auto t = std::make_unique<Site>();
+  t->file = site.file;
+  t->name = site.name;
+  t->map_path = site.map_path;
+  t->origin = site.origin;
+  t->field_elevation_m = site.field_elevation_m;
+  t->frame = std::make_unique<LocalFrame>(site.origin);
+  t->map = site.map;
+  t->opening = site.opening;
+  t->canopy = site.canopy;
+  t->wind = site.wind;
+  t->final_approach = site.final_approach;
+  t->final_approach.handover_heading_tolerance_rad =
+      std::min(site.final_approach.handover_heading_tolerance_rad, kPi) / 2.0;
+  t->landing_rules = site.landing_rules;
+  t->landing_rules.volume_clearance_m += clearance_m;
+  t->landing_rules.touchdown_margin_m += touchdown_m;
+  t->decision_height_m = site.decision_height_m;
+  t->workspace = site.workspace;
+  t->planner_section = site.planner_section;
+  t->max_variable_wind_ms = site.max_variable_wind_ms;
+  t->separation = site.separation;
+  return t;
+}
 
 }  // namespace
 
@@ -404,14 +441,54 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   const RobustScore coarse(in, constraints, report.spec, 1);
   const RobustScore fine(in, constraints, report.spec, kRobustSearchSteps);
   const RobustScore* score = &coarse;
-  // The nominal plan on knots every 6 s up to its hand-over (and a little
-  // beyond, so that a later hand-over can turn too).
+
+  // Accepts `schedule` if it passes both checks: the planner's verifier in
+  // the forecast, and the pilot's flights over the box.
+  auto accept = [&](const BankSchedule& schedule) {
+    VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, schedule);
+    if (!plan.verified) return false;
+    RobustVerdict verdict = acceptUnderWindBox(in, plan.samples, report.spec);
+    if (!verdict.robust) return false;
+    report.robust = true;
+    report.verdict = verdict;
+    report.cost = plan.cost;
+    outcome.plan = std::move(plan);
+    outcome.search.schedule = schedule;
+    return true;
+  };
+  auto finish = [&] {
+    report.time_s = secondsSince(t0);
+    outcome.search.planning_time_s += report.time_s;
+    return report;
+  };
+
+  // First the planner's own plans for the site with tightened rules, the
+  // lighter tightening first; the one the pilot model comes closest to
+  // flying safely, if closer than the nominal plan, starts the search.
+  BankSchedule start = outcome.search.schedule;
+  RobustScore::Value start_value = coarse(start);
+  for (const auto& [clearance_m, touchdown_m] : kRobustTightenings) {
+    const std::unique_ptr<Site> tightened = tightenedSite(*in.site, clearance_m, touchdown_m);
+    PlanRequest tight = in;
+    tight.site = tightened.get();
+    tight.settings.robust = {};
+    const PlanOutcome planned = planLanding(tight);
+    if (!planned.verified()) continue;
+    if (accept(planned.search.schedule)) return finish();
+    const RobustScore::Value v = coarse(planned.search.schedule);
+    if (v.total() < start_value.total()) {
+      start = planned.search.schedule;
+      start_value = v;
+    }
+  }
+
+  // The start on knots every 6 s up to its hand-over (and a little beyond,
+  // so that a later hand-over can turn too).
   constexpr double kKnotSpacingS = 6.0;
-  const BankSchedule& nominal = outcome.search.schedule;
-  const size_t n = static_cast<size_t>(std::ceil(coarse.handoverTime(nominal) / kKnotSpacingS)) + 3;
+  const size_t n = static_cast<size_t>(std::ceil(coarse.handoverTime(start) / kKnotSpacingS)) + 3;
   const Parametrization param = knotsEvery(kKnotSpacingS, n);
   std::vector<double> x(n);
-  for (size_t i = 0; i < n; ++i) x[i] = bankAt(nominal, i * kKnotSpacingS);
+  for (size_t i = 0; i < n; ++i) x[i] = bankAt(start, i * kKnotSpacingS);
   RobustScore::Value current = (*score)(param.schedule(x));
   auto refine = [&] {
     if (score == &fine || !current.safe()) return;
@@ -457,22 +534,11 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   // The newest safe candidates, cheapest first, until one passes both checks.
   constexpr size_t kAcceptanceTries = 3;
   for (size_t tried = 0; tried < kAcceptanceTries && !safe_improvements.empty(); ++tried) {
-    BankSchedule candidate = std::move(safe_improvements.back());
+    const BankSchedule candidate = std::move(safe_improvements.back());
     safe_improvements.pop_back();
-    VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, candidate);
-    if (!plan.verified) continue;
-    RobustVerdict verdict = acceptUnderWindBox(in, plan.samples, report.spec);
-    if (!verdict.robust) continue;
-    report.robust = true;
-    report.verdict = verdict;
-    report.cost = plan.cost;
-    outcome.plan = std::move(plan);
-    outcome.search.schedule = std::move(candidate);
-    break;
+    if (accept(candidate)) break;
   }
-  report.time_s = secondsSince(t0);
-  outcome.search.planning_time_s += report.time_s;
-  return report;
+  return finish();
 }
 
 }  // namespace dzbrief

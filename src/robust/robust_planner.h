@@ -6,8 +6,13 @@
 // (pilot/pilot_model.h), following the plan's track, flies safely in every
 // wind of the box:
 //
-//   search   a (1+1) evolution strategy on the plan's bank knots, from the
-//            nominal plan; each candidate is flown in the forecast and by the
+//   tighten  the planner's own plans for the site with tightened rules
+//            (volumes further off, the touchdown deeper inside the area,
+//            the hand-over heading within half the tolerance), the lighter
+//            first: the first that passes acceptance (below) is the plan;
+//   search   else a (1+1) evolution strategy on the bank knots, from the
+//            nominal or tightened plan the pilot model comes closest to
+//            flying safely; each candidate is flown in the forecast and by the
 //            pilot model in the box's corners and edge midpoints, all checked
 //            by the planner's rules (FlightCheck, 2 m further from every
 //            volume than the planner keeps), coarsely;
