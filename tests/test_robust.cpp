@@ -158,6 +158,53 @@ TEST_F(ElsinoreRobust, TheEnvelopeLeavesOutTheWindsInWhichTheSiteLandsTheOtherWa
   if (env.failed) EXPECT_TRUE(landsOnFinal(*site_, from(env.failure_from_deg, env.failure_speed_kt), final_rad));
 }
 
+// The planner's own plan for the site with tightened rules (volumes further
+// off, the touchdown deeper inside the area, the hand-over better lined up)
+// is robust at 270 deg/10 kt for 4kt,20deg without a single candidate of the
+// search, and passes the 17 x 17 grid. Before the tightened plans, and
+// before the pilot cut towards the plan when behind it, this condition was
+// NOT ROBUST after 1000 candidates.
+TEST_F(ElsinoreRobust, APlanForTightenedRulesIsRobustWithoutTheSearch) {
+  wind(270, 10);
+  in_.settings.robust = parseRobustSpec("4kt,20deg");
+  in_.settings.robust_evaluations = 0;
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const double nominal = outcome.plan.cost;
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_TRUE(report.robust) << report.words();
+  EXPECT_FALSE(report.nominal_was_robust);
+  EXPECT_EQ(report.evaluations, 0u);
+  EXPECT_GT(outcome.plan.cost, nominal);
+  EXPECT_LT(outcome.plan.cost, 1.2 * nominal);  // 1.02x in bench --robust
+  const RobustVerdict dense = checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, 8);
+  EXPECT_EQ(dense.flights, 289u);
+  EXPECT_TRUE(dense.robust) << dense.failure.describe();
+}
+
+// On a site that lands into whatever wind there is (the paper's sample), a
+// wind turned 20 deg turns the final 20 deg too: acceptance flies each wind
+// on its own final, and the pilot moves the hand-over for the final's turn
+// through the air. Flown on the forecast's final, every wind turned 10 deg
+// or more was "off the final heading below the final height", and no
+// condition of the sample was robust.
+TEST(PaperSampleRobust, ATurnedWindIsFlownOnItsOwnFinal) {
+  const std::unique_ptr<Site> site = loadSiteOrThrow(sourcePath("sites/paper-sample.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.settings.iterations = 3000;
+  in.settings.threads = 1;
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(270), knotsToMs(10))));
+  in.settings.robust = parseRobustSpec("4kt,20deg");
+  PlanOutcome outcome = planLanding(in);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const RobustReport report = makeRobust(in, outcome);
+  ASSERT_TRUE(report.robust) << report.words();
+  const RobustVerdict dense = checkUnderWindBox(in, outcome.plan.samples, in.settings.robust, 8);
+  EXPECT_EQ(dense.left_out, 0u);  // a site without landing directions leaves no wind out
+  EXPECT_TRUE(dense.robust) << dense.failure_from_deg << " deg " << dense.failure_speed_kt << " kt: "
+                            << dense.failure.describe();
+}
+
 TEST_F(ElsinoreRobust, TheSearchIsDeterministicForASeed) {
   wind(270, 5);
   in_.settings.robust = parseRobustSpec("4kt,20deg");

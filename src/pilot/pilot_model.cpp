@@ -83,13 +83,18 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
                                         const PilotParams& p) {
   std::vector<FlightSample> out;
   if (plan.empty()) return out;
-  // The hand-over point moved against the surface wind's error (windsock
-  // against forecast), over the final's descent at wings level: the
-  // pilot's estimate of how far the final will drift further than planned.
+  // The hand-over point moved by the pilot's estimate of how much further
+  // the final will go than planned, over its descent at wings level: the
+  // surface wind's error (windsock against forecast), and, where the site
+  // lands into the wind and the windsock turned the final, the turn of the
+  // final's own glide through the air.
   const WindVector sock = wind.surface(), planned = forecast.surface();
   const double final_s = p.adjust_handover ? rules.handover_m / canopy.sinkRate(0.0) : 0.0;
-  const TrackReference track(plan, {-(sock.north - planned.north) * final_s, -(sock.east - planned.east) * final_s},
-                             rules.handover_m, p.move_handover_from);
+  const double planned_final = rules.finalHeading(planned), glide = canopy.horizontalAirspeed(0.0);
+  const NorthEast further{
+      (sock.north - planned.north + glide * (std::cos(final_heading_rad) - std::cos(planned_final))) * final_s,
+      (sock.east - planned.east + glide * (std::sin(final_heading_rad) - std::sin(planned_final))) * final_s};
+  const TrackReference track(plan, {-further.north, -further.east}, rules.handover_m, p.move_handover_from);
   FlightSample cur = plan.front();
   cur.state.cost = 0;
   const double max_bank = canopy.maxBank();

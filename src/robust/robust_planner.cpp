@@ -249,11 +249,14 @@ class BoxAcceptance {
   BoxFlight fly(double speed_steps, double turn_steps) const {
     BoxFlight f;
     static_cast<BoxWind&>(f) = boxWind(*in_.site, in_.wind, spec_, steps_, speed_steps, turn_steps);
-    // Every wind is flown on this plan's final (the one the site's rules
-    // give in any wind not left out). A wind left out is flown for its
-    // margins only: the edge of the box's winds that land this way lies
-    // between it and its neighbours, and the winds up to that edge are this plan's.
-    f.track = pilotTrack(in_, plan_, f.wind, in_.site->final_approach.finalHeading(in_.wind.surface()));
+    // Every wind is flown on the final the site's rules give in it: this
+    // plan's, on a site with landing directions, in any wind not left out;
+    // into that wind on a site without. A wind left out is flown on this
+    // plan's final for its margins only: the edge of the box's winds that
+    // land this way lies between it and its neighbours, and the winds up to
+    // that edge are this plan's.
+    const WindProfile& final_wind = f.left_out ? in_.wind : f.wind;
+    f.track = pilotTrack(in_, plan_, f.wind, in_.site->final_approach.finalHeading(final_wind.surface()));
     f.verdict = checkTrackIndependently(*in_.site, in_.canopy, f.wind, f.track);
     const double margin = in_.site->landing_rules.touchdown_margin_m + area_deviation_m_;
     f.touchdown_slack_m = f.verdict.touchdown_inside_edge_m.value_or(0.0) - margin;
