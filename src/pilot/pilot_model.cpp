@@ -48,7 +48,7 @@ class TrackReference {
   double share(double h) const {
     if (handover_m_ <= 0.0) return 0.0;
     if (h <= handover_m_) return std::max(0.0, h / handover_m_);
-    return std::clamp((move_from_ - h / handover_m_) / (move_from_ - 1.0), 0.0, 1.0);
+    return std::clamp((move_from_ - h / handover_m_) / std::max(move_from_ - 1.0, 1e-9), 0.0, 1.0);
   }
   NorthEast moved(const FlightSample& s) const {
     const double k = share(s.state.h);
@@ -135,12 +135,12 @@ std::vector<FlightSample> flyLikeAPilot(const std::vector<FlightSample>& plan, c
       const double behind = (here.north - cur.state.north) * std::cos(here.course) +
                             (here.east - cur.state.east) * std::sin(here.course);
       if (p.catch_up_m > 0.0 && behind > 0.0) {
-        const double w = std::min(1.0, behind / p.catch_up_m);
+        const double cut = std::min(1.0, behind / p.catch_up_m);
         const double lagging_s = behind / canopy.horizontalAirspeed(0.0);
         const PlanPoint later = track.at(cur.state.h - (p.lookahead_s + lagging_s) * canopy.sinkRate(0.0));
         const double bearing = std::atan2(later.east - cur.state.east, later.north - cur.state.north);
-        course += w * wrapPi(bearing - course);
-        feed_forward *= 1.0 - w;
+        course += cut * wrapPi(bearing - course);
+        feed_forward *= 1.0 - cut;
       }
       const double cross = -w.north * std::sin(course) + w.east * std::cos(course);  // across the course, to its right
       const double crab = std::asin(std::clamp(-cross / v, -1.0, 1.0));

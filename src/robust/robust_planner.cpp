@@ -170,7 +170,8 @@ class RobustScore {
 /// inside the landing area, and the hand-over heading within half the
 /// site's tolerance. A plan for it is a plan for the site, with margins
 /// where the nominal plan grazes its rules (constraint tightening, as a
-/// robust MPC keeps its tube inside the constraints).
+/// robust MPC keeps its tube inside the constraints). Field by field, as a
+/// Site owns its frame and is not copyable.
 std::unique_ptr<Site> tightenedSite(const Site& site, double clearance_m, double touchdown_m) {
   auto t = std::make_unique<Site>();
   t->file = site.file;
@@ -194,6 +195,9 @@ std::unique_ptr<Site> tightenedSite(const Site& site, double clearance_m, double
   t->planner_section = site.planner_section;
   t->max_variable_wind_ms = site.max_variable_wind_ms;
   t->separation = site.separation;
+  t->canopy_classes = site.canopy_classes;
+  t->alternate = site.alternate;
+  t->time_zone = site.time_zone;
   return t;
 }
 
