@@ -676,10 +676,25 @@ void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
 }
 
 /// The overview inset: the whole site, small, with the main map's window
-/// and the track, so that the zoomed map keeps its bearings.
+/// and the track, so that the zoomed map keeps its bearings. It spans all
+/// three: on a site whose features are only the landing area (the paper's
+/// sample) the site alone showed a fraction of the track, and the window
+/// was drawn far outside the inset.
 void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& main, double x, double y) {
   double ext[4];
   siteExtent(*in.site, ext);
+  auto include = [&](double n, double e) {
+    ext[0] = std::min(ext[0], n);
+    ext[1] = std::max(ext[1], n);
+    ext[2] = std::min(ext[2], e);
+    ext[3] = std::max(ext[3], e);
+  };
+  if (o.verified())
+    for (const auto& p : o.plan.samples) include(p.state.north, p.state.east);
+  const double e0 = main.east(main.x), e1 = main.east(main.x + main.w);
+  const double n0 = main.north(main.y + main.h), n1 = main.north(main.y);
+  include(n0, e0);
+  include(n1, e1);
   const MapFrame f = MapFrame::fit(x, y, kInsetW, kInsetH, ext[0], ext[1], ext[2], ext[3]);
   cairo_save(cr);
   cairo_rectangle(cr, x, y, kInsetW, kInsetH);
@@ -694,8 +709,6 @@ void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const M
     cairo_stroke(cr);
   }
   // The main map's window.
-  const double e0 = main.east(main.x), e1 = main.east(main.x + main.w);
-  const double n0 = main.north(main.y + main.h), n1 = main.north(main.y);
   setColour(cr, {0.05, 0.3, 0.8});
   cairo_set_line_width(cr, 2);
   cairo_rectangle(cr, f.px(e0), f.py(n1), f.px(e1) - f.px(e0), f.py(n0) - f.py(n1));

@@ -160,6 +160,42 @@ TEST_F(Sheets, AVerifiedPlanSheetShowsTheLandingAreaWhereItIs) {
   EXPECT_NEAR(bg.b, 0.90, 0.02);
 }
 
+// The overview inset spans the site, the track and the main map's window,
+// so that the window's blue frame is drawn whole inside it. The paper
+// sample's only feature is the landing area: its inset showed a fraction of
+// the track, and the window, far larger than that, was clipped away.
+TEST_F(Sheets, TheInsetShowsTheWholeTrackAndTheMainMapsWindow) {
+  PlanOutcome o = planLanding(in_);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  Image img(sheet(o));
+  ASSERT_EQ(cairo_surface_status(img.surface), CAIRO_STATUS_SUCCESS);
+  // The window's frame, (0.05, 0.3, 0.8), in the sheet's lower left third.
+  int x0 = img.width(), x1 = -1, y0 = img.height(), y1 = -1;
+  size_t frame = 0;
+  for (int y = img.height() * 6 / 10; y < img.height(); ++y)
+    for (int x = 0; x < img.width() / 3; ++x) {
+      const Rgb c = img.at(x, y);
+      if (std::abs(c.r - 0.05) > 0.04 || std::abs(c.g - 0.3) > 0.04 || std::abs(c.b - 0.8) > 0.04) continue;
+      ++frame;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  ASSERT_GT(frame, 200u) << "the window's frame is drawn";
+  // All four sides: a rectangle, not a clipped corner or edge.
+  size_t left = 0, right = 0, top = 0, bottom = 0;
+  for (int y = y0; y <= y1; ++y) {
+    left += std::abs(img.at(x0, y).b - 0.8) < 0.04;
+    right += std::abs(img.at(x1, y).b - 0.8) < 0.04;
+  }
+  for (int x = x0; x <= x1; ++x) {
+    top += std::abs(img.at(x, y0).b - 0.8) < 0.04;
+    bottom += std::abs(img.at(x, y1).b - 0.8) < 0.04;
+  }
+  EXPECT_GT(left, size_t(0.9 * (y1 - y0))) << x0 << "," << y0 << " to " << x1 << "," << y1;
+  EXPECT_GT(right, size_t(0.9 * (y1 - y0)));
+  EXPECT_GT(top, size_t(0.9 * (x1 - x0)));
+  EXPECT_GT(bottom, size_t(0.9 * (x1 - x0)));
+}
+
 TEST_F(Sheets, ANoSafePlanSheetSaysSoInRed) {
   in_.wind = WindProfile(WindVector::fromDirection(0.0, 25.0));
   PlanOutcome o = planLanding(in_);

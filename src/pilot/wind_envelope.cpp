@@ -83,7 +83,7 @@ std::string WindEnvelope::stressWords() const {
   std::string other_direction;
   for (const StressFlight& s : stresses)
     if (s.left_out)
-      other_direction += fmt::format(" In {} the site's rules land on another direction: that sheet's plan covers it.",
+      other_direction += fmt::format(" In {}, the site's rules land on another direction: that sheet's plan covers it.",
                                      s.what);
   for (const StressFlight& s : stresses)
     if (!s.safe) return fmt::format("Not safe in {}: {}.{}", s.what, ruleWords(s.failure), other_direction);
