@@ -53,6 +53,14 @@ std::array<PageBox, 2> lowerCornerBoxes(const MapFrame& f) {
           PageBox{f.x + 14, f.y + f.h - kInsetH - 14, kInsetW, kInsetH}};
 }
 
+/// Widens an extent {north min, north max, east min, east max} to hold a point.
+void includePoint(double ext[4], double north, double east) {
+  ext[0] = std::min(ext[0], north);
+  ext[1] = std::max(ext[1], north);
+  ext[2] = std::min(ext[2], east);
+  ext[3] = std::max(ext[3], east);
+}
+
 MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o, double wind_box_h) {
   double ext[4];
   if (!o.verified()) {
@@ -61,12 +69,7 @@ MapFrame sheetFrame(const PlanRequest& in, const PlanOutcome& o, double wind_box
     ext[0] = ext[2] = std::numeric_limits<double>::infinity();
     ext[1] = ext[3] = -std::numeric_limits<double>::infinity();
   }
-  auto include = [&](double n, double e) {
-    ext[0] = std::min(ext[0], n);
-    ext[1] = std::max(ext[1], n);
-    ext[2] = std::min(ext[2], e);
-    ext[3] = std::max(ext[3], e);
-  };
+  auto include = [&](double n, double e) { includePoint(ext, n, e); };
   include(in.start.north, in.start.east);
   if (o.verified()) {
     for (const auto& s : o.plan.samples) include(s.state.north, s.state.east);
@@ -683,12 +686,7 @@ void drawLandingNote(cairo_t* cr, const PageBox& box, const std::string& note) {
 void drawInset(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const MapFrame& main, double x, double y) {
   double ext[4];
   siteExtent(*in.site, ext);
-  auto include = [&](double n, double e) {
-    ext[0] = std::min(ext[0], n);
-    ext[1] = std::max(ext[1], n);
-    ext[2] = std::min(ext[2], e);
-    ext[3] = std::max(ext[3], e);
-  };
+  auto include = [&](double n, double e) { includePoint(ext, n, e); };
   if (o.verified())
     for (const auto& p : o.plan.samples) include(p.state.north, p.state.east);
   const double e0 = main.east(main.x), e1 = main.east(main.x + main.w);
