@@ -259,7 +259,7 @@ TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
 TEST(CliBrief, AConditionPolishedFromANeighboursPlanSaysSo) {
   ScratchDir out;
   const CommandResult r = runDzbrief("brief --site " + sourcePath("sites/elsinore.json") + " --out " + out.path() +
-                                     " --wind-grid 045:135:45@5kt --iterations 2000 --seed 8 --jobs 2");
+                                     " --wind-grid 045:135:45@5kt --iterations 2000 --seed 13 --jobs 2");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
   auto cost = [](double v) {

@@ -31,6 +31,15 @@ VerifiedPlan fly(const PlanRequest& in, const BankSchedule& schedule) {
   return verifyPlan(sim, check, in.start, schedule);
 }
 
+// The site's own request in a steady surface wind, one search thread (the
+// site's seed and budget unless the test sets them). `site` must outlive it.
+PlanRequest oneSearchIn(const Site& site, double from_deg, double kt) {
+  PlanRequest in = PlanRequest::forSite(site);
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(from_deg), knotsToMs(kt))));
+  in.settings.threads = 1;
+  return in;
+}
+
 }  // namespace
 
 // A site's budget is one or the other: with both, which one planned would be
@@ -224,9 +233,7 @@ TEST(Elsinore, FourWindDirectionsAt10KnotsVerify) {
 // costlier basins than the later ones.
 TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
-  PlanRequest in = PlanRequest::forSite(*site);
-  in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(5))));
-  in.settings.threads = 1;
+  PlanRequest in = oneSearchIn(*site, 180, 5);
   in.settings.polish_evaluations = 400;
   double previous = std::numeric_limits<double>::infinity();
   std::vector<PlanOutcome::Improvement> shorter;
@@ -257,9 +264,7 @@ TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
 TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   auto request = [&](double from_deg, double kt) {
-    PlanRequest in = PlanRequest::forSite(*site);
-    in.setWind(WindProfile(WindVector::fromDirection(degToRad(from_deg), knotsToMs(kt))));
-    in.settings.threads = 1;
+    PlanRequest in = oneSearchIn(*site, from_deg, kt);
     in.settings.iterations = 2000;
     in.settings.polish_evaluations = 800;
     return in;
@@ -296,9 +301,7 @@ TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
   };
   for (const Case c : {Case{"sites/prairie-strip.json", 90, 0.476}, Case{"sites/elsinore.json", 180, 0.596}}) {
     auto site = loadSiteOrThrow(sourcePath(c.site));
-    PlanRequest in = PlanRequest::forSite(*site);
-    in.setWind(WindProfile(WindVector::fromDirection(degToRad(c.from_deg), knotsToMs(5))));
-    in.settings.threads = 1;
+    PlanRequest in = oneSearchIn(*site, c.from_deg, 5);
     in.settings.seed = 1;
     in.settings.iterations = 2000;
     const PlanOutcome o = planLanding(in);
@@ -317,15 +320,29 @@ TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
 TEST(StuckStarts, ALoopAcrossBothRunwaysGoesRoundTheirEnds) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   for (unsigned seed : {1u, 4u}) {
-    PlanRequest in = PlanRequest::forSite(*site);
-    in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(5))));
-    in.settings.threads = 1;
+    PlanRequest in = oneSearchIn(*site, 180, 5);
     in.settings.seed = seed;
     in.settings.iterations = 1000;
     const PlanOutcome o = planLanding(in);
     ASSERT_TRUE(o.verified()) << "seed " << seed << ": " << o.reason;
     EXPECT_LT(o.plan.cost, 1.10 * 0.562) << "seed " << seed;  // 0.564 and 0.562 when recorded; 0.751 and none before
   }
+}
+
+// Issue #16: Prairie Strip 045 deg 5 kt. The cheap plan passes 1 m from
+// the farm buildings by the opening. Without a step that slides along them
+// the descent stalled there and the random moves left the bank wavy (0.457
+// at seed 1, 2000 iterations; 0.40 to 0.54 over seeds 1-8, against 0.400
+// best known); a restart's Gauss-Newton step that keeps clear of them
+// reaches one steady turn (0.394 at seeds 1-5 and 8).
+TEST(KeepingClear, APlanPressedAgainstABuildingSlidesAlongItToOneSteadyTurn) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  PlanRequest in = oneSearchIn(*site, 45, 5);
+  in.settings.seed = 1;
+  in.settings.iterations = 2000;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  EXPECT_LT(o.plan.cost, 1.03 * 0.400);  // 0.394 when recorded; 0.457 before
 }
 
 TEST(PrairieStrip, TheExampleSitePlans) {
@@ -364,6 +381,29 @@ TEST(SmootherParts, LeastEffortStepMeetsTheAimWithTheLeastCost) {
   const Eigen::VectorXd p2 = leastEffortStep(q2, rows, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(1, 2.0));
   EXPECT_NEAR(p2[0], 1.5, 1e-8);
   EXPECT_NEAR(p2[1], 0.5, 1e-8);
+}
+
+// The step that keeps clear of a volume: a clearance row binds when the
+// least-effort step would cross it, and is let go when it would hold the
+// step back from moving clear.
+TEST(SmootherParts, KeepingClearHoldsABindingRowAndLetsGoOfOneThatHoldsBack) {
+  const Eigen::LDLT<Eigen::MatrixXd> q(Eigen::MatrixXd::Identity(2, 2));
+  Eigen::MatrixXd rows(1, 2), keep(1, 2);
+  rows << 1, 1;
+  keep << 1, 0;
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(2), miss = Eigen::VectorXd::Constant(1, 2.0);
+  // p1 >= 1.5 binds: (1.5, 0.5), not the free (1, 1).
+  const Eigen::VectorXd held = leastEffortStepKeepingClear(q, rows, x, miss, keep, Eigen::VectorXd::Constant(1, 1.5));
+  EXPECT_NEAR(held[0], 1.5, 1e-8);
+  EXPECT_NEAR(held[1], 0.5, 1e-8);
+  // p1 >= 0 does not (as an equality it would give (0, 2)): the free step.
+  const Eigen::VectorXd free = leastEffortStepKeepingClear(q, rows, x, miss, keep, Eigen::VectorXd::Constant(1, 0.0));
+  EXPECT_NEAR(free[0], 1.0, 1e-8);
+  EXPECT_NEAR(free[1], 1.0, 1e-8);
+  // No keep rows: leastEffortStep itself.
+  const Eigen::VectorXd none =
+      leastEffortStepKeepingClear(q, rows, x, miss, Eigen::MatrixXd(0, 2), Eigen::VectorXd(0));
+  EXPECT_NEAR((none - leastEffortStep(q, rows, x, miss)).norm(), 0.0, 1e-12);
 }
 
 TEST(SmootherParts, StepSizeFollowsTheOneFifthRuleWithinBounds) {

@@ -177,6 +177,30 @@ TEST(Site, ClearanceGrowsVolumesAndTheTouchdownMargin) {
   EXPECT_DOUBLE_EQ(kept.touchdownMiss(150, 0), 0.0);
 }
 
+// What the smoother keeps clear of (SmoothParams::watch_margin_m) agrees
+// with what volumeHit counts as a hit: negative clearance exactly when hit.
+TEST(Site, ClearanceFromAVolumeIsBeyondWhatVolumeHitKeeps) {
+  DiagnosticList diags;
+  auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);
+  ASSERT_TRUE(site);
+  const ConstraintSet kept(*site, 1.0);
+  ASSERT_EQ(kept.volumeCount(), 1u);
+  const SiteFeature& band = site->map.features[1];  // 150 m to 300 m
+  const double east = band.area.bbox().xmax();
+  double north = 0;
+  for (const auto& v : band.area.parts().front().outer_boundary().vertices())
+    if (v.x() == band.area.bbox().xmax()) north = v.y();
+  for (const double off : {0.5, 1.5, 8.0}) {
+    const Point3 p{north, east + off, 200};
+    EXPECT_NEAR(kept.clearanceFrom(0, p, p, 15.0), off - 1.0, 1e-6) << off;
+    EXPECT_EQ(kept.clearanceFrom(0, p, p, 15.0) < 0, kept.volumeHit(p, p) != nullptr) << off;
+    EXPECT_EQ(kept.volumesNear(p, p, 10.0), std::vector<unsigned>{0}) << off;
+  }
+  const Point3 far{north, east + 30, 200};
+  EXPECT_TRUE(kept.volumesNear(far, far, 10.0).empty());
+  EXPECT_NEAR(kept.clearanceFrom(0, far, far, 15.0), 15.0, 1e-9);  // no further than the limit
+}
+
 TEST(Site, TouchdownMissCountsTheEdgeMargin) {
   DiagnosticList diags;
   auto site = loadSite(sourcePath("sites/paper-sample.json"), diags);

@@ -92,6 +92,26 @@ TEST(PrismVolume, DepthIsTheWayOutSidewaysPlusTheWayOutVertically) {
   EXPECT_EQ(unlimited.depth({0, 0, 100}), 0.0);            // in the hole
 }
 
+// The clearance the smoother keeps (SmoothParams::watch_margin_m): of the
+// whole segment, so that it changes smoothly as a flight's chunks slide past
+// a corner; the larger of the horizontal and the vertical way out.
+TEST(PrismVolume, SignedDistanceIsHowFarASegmentPassesOutsideOrHowDeepItsDeeperEndIs) {
+  const PrismVolume ground_up(squareArea(100), AltitudeBand{0.0, 300.0});
+  const double limit = 500;
+  EXPECT_NEAR(ground_up.signedDistance({-50, 130, 100}, {50, 130, 100}, limit), 30, 1e-9);  // beside, 30 m east
+  // Past the north-east corner (100, 100) between its ends: the chord n + e = 280 passes
+  // 80/sqrt(2) = 56.57 m from it, nearer than either end (58.3 m).
+  EXPECT_NEAR(ground_up.signedDistance({150, 130, 100}, {130, 150, 100}, limit), 80 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(ground_up.signedDistance({0, 0, 350}, {10, 0, 350}, limit), 50, 1e-9);   // over the ceiling
+  EXPECT_NEAR(ground_up.signedDistance({0, 90, 100}, {0, 95, 100}, limit), -10, 1e-9);  // inside: the deeper end
+  EXPECT_NEAR(ground_up.signedDistance({0, 250, 320}, {0, 250, 320}, limit), 150, 1e-9);  // the larger way out
+  EXPECT_EQ(ground_up.signedDistance({0, 1000, 100}, {10, 1000, 100}, 50), 50.0);          // no further than the limit
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ground_up.signedDistance({nan, 0, 100}, {0, 0, 100}, 50), -50.0);  // non-finite: inside, as contains()
+  const PrismVolume aloft(squareArea(100), AltitudeBand{300.0, std::numeric_limits<double>::infinity()});
+  EXPECT_NEAR(aloft.signedDistance({0, 0, 250}, {0, 10, 240}, limit), 50, 1e-9);  // under the floor: its higher end
+}
+
 TEST(PrismVolume, SegmentClippingACornerBetweenTwoSamplesIsCaught) {
   PrismVolume v(squareArea(200), AltitudeBand{150, 300});
   // Both ends outside the square; the chord cuts its north-east corner.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <random>
 
 #include "core/units.h"
@@ -67,9 +68,33 @@ std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad) {
 
 Eigen::VectorXd leastEffortStep(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
                                 const Eigen::VectorXd& x, const Eigen::VectorXd& miss) {
-  const Eigen::MatrixXd QiRt = q_inverse.solve(rows.transpose());
-  const Eigen::MatrixXd S = rows * QiRt + Eigen::MatrixXd::Identity(rows.rows(), rows.rows()) * 1e-9;
-  return QiRt * S.ldlt().solve(miss + rows * x);
+  return leastEffortStepKeepingClear(q_inverse, rows, x, miss, Eigen::MatrixXd(0, x.size()), Eigen::VectorXd(0));
+}
+
+Eigen::VectorXd leastEffortStepKeepingClear(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
+                                            const Eigen::VectorXd& x, const Eigen::VectorXd& miss,
+                                            const Eigen::MatrixXd& keep, const Eigen::VectorXd& keep_miss) {
+  std::vector<Eigen::Index> active(static_cast<size_t>(keep.rows()));
+  std::iota(active.begin(), active.end(), Eigen::Index{0});
+  for (;;) {
+    const Eigen::Index m = rows.rows(), k = static_cast<Eigen::Index>(active.size());
+    Eigen::MatrixXd R(m + k, x.size());
+    Eigen::VectorXd b(m + k);
+    R.topRows(m) = rows;
+    b.head(m) = miss;
+    for (Eigen::Index j = 0; j < k; ++j) {
+      R.row(m + j) = keep.row(active[j]);
+      b[m + j] = keep_miss[active[j]];
+    }
+    const Eigen::MatrixXd QiRt = q_inverse.solve(R.transpose());
+    const Eigen::MatrixXd S = R * QiRt + Eigen::MatrixXd::Identity(m + k, m + k) * 1e-9;
+    const Eigen::VectorXd lambda = S.ldlt().solve(b + R * x);
+    Eigen::Index let_go = -1;
+    for (Eigen::Index j = 0; j < k; ++j)
+      if (lambda[m + j] < 0 && (let_go < 0 || lambda[m + j] < lambda[m + let_go])) let_go = j;
+    if (let_go < 0) return QiRt * lambda;
+    active.erase(active.begin() + let_go);
+  }
 }
 
 StepSize::StepSize(const SmoothParams& p)
@@ -99,6 +124,8 @@ struct Score {
   double handover_heading = 0.0, handover_north = 0.0, handover_east = 0.0;
   /// For each waypoint of a detour, the flight's point nearest it (x = east, y = north).
   std::vector<Point2> passes;
+  /// For each watched volume, the flight's least clearance from it (ConstraintSet::clearanceFrom).
+  std::vector<double> clearances;
 };
 
 // Flies the whole schedule to touchdown, collecting the time spent breaking
@@ -108,15 +135,18 @@ struct Score {
 // the heading is), so that unsafe candidates are graded too. With
 // depth_weight > 0, also how deep inside no-fly volumes each rule-breaking
 // chunk ends, at that weight per metre. With waypoints, also how far the
-// flight passes from each (a metre as a metre of miss).
+// flight passes from each (a metre as a metre of miss). With watched
+// volumes, also the flight's least clearance from each, up to watch_limit_m.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
             const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight,
-            const std::vector<Point2>& waypoints = {}) {
+            const std::vector<Point2>& waypoints = {}, const std::vector<unsigned>& watched = {},
+            double watch_limit_m = 0.0) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
   double bad_time = 0.0, bad_depth = 0.0, heading_excess = 0.0;
   std::vector<double> closest(waypoints.size(), std::numeric_limits<double>::infinity());
   out.passes.assign(waypoints.size(), Point2(0, 0));
+  out.clearances.assign(watched.size(), watch_limit_m);
   FlightSample last;
   FlightEnd end = sim.fly(start, schedule, step_s, true, [&](const FlightSample& a, const FlightSample& b) {
     last = b;
@@ -127,6 +157,10 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
         out.passes[i] = Point2(b.state.east, b.state.north);
       }
     }
+    for (size_t k = 0; k < watched.size(); ++k)
+      out.clearances[k] = std::min(out.clearances[k], check.constraints().clearanceFrom(
+                                                          watched[k], {a.state.north, a.state.east, a.state.h},
+                                                          {b.state.north, b.state.east, b.state.h}, watch_limit_m));
     if (b.final_approach && !a.final_approach) {
       heading_excess = check.handoverHeadingExcess(b);
       out.handover_heading = b.state.heading;
@@ -201,7 +235,9 @@ class Polisher::Impl {
 
  private:
   /// Starts a round: its stop, and no improvements yet.
-  void beginRound() {
+  void beginRound(bool keep_clear = false) {
+    keeping_clear_ = keep_clear;
+    watched_.clear();
     round_candidates_.clear();
     round_end_ = evaluations_ + options_.round_evaluations;
   }
@@ -299,6 +335,12 @@ class Polisher::Impl {
   std::vector<Detour> detours_;
   /// The waypoints of the round under way: a detour's, else none.
   std::vector<Point2> waypoints_;
+  /// The no-fly volumes the descent's current flight passes near (watchVolumesNear).
+  std::vector<unsigned> watched_;
+  bool keeping_clear_ = false;  ///< whether the round under way keeps clear (beginRound)
+  /// Sets watched_ from x's flight; whether it changed (then scores from
+  /// before lack the new volumes' clearances).
+  bool watchVolumesNear(const Parametrization& param, const std::vector<double>& x);
   /// Adds, for the flight of `knots` (stuck start `stuck`'s), a detour each
   /// way round the first no-fly volume it crosses, after `earlier`'s waypoints (if any).
   void addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier);
@@ -319,7 +361,8 @@ class Polisher::Impl {
 Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<double>& x) {
   ++evaluations_;
   BankSchedule s = param.schedule(x);
-  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth, waypoints_);
+  Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth, waypoints_,
+                   watched_, p_.watch_margin_m);
   if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
     best_.found = true;
     best_.cost = sc.cost;
@@ -338,7 +381,8 @@ Polisher::Impl::Stop Polisher::Impl::share(double f) const {
 Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, const std::vector<double>& x,
                                               const Score& current, const Gate* gate) {
   const size_t n = x.size();
-  Eigen::MatrixXd G(3 + 2 * waypoints_.size(), n);
+  const size_t w0 = 3 + 2 * waypoints_.size();  // the watched volumes' rows follow the waypoints'
+  Eigen::MatrixXd G(w0 + watched_.size(), n);
   const double h = degToRad(p_.gradient_step_deg);
   std::vector<double> trial;
   for (size_t i = 0; i < n && !outOfBudget(); ++i) {
@@ -353,6 +397,7 @@ Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, cons
       G(3 + 2 * w, i) = (s.passes[w].y() - current.passes[w].y()) / dx;
       G(4 + 2 * w, i) = (s.passes[w].x() - current.passes[w].x()) / dx;
     }
+    for (size_t k = 0; k < watched_.size(); ++k) G(w0 + k, i) = (s.clearances[k] - current.clearances[k]) / dx;
   }
   return G;
 }
@@ -360,32 +405,64 @@ Eigen::MatrixXd Polisher::Impl::sensitivities(const Parametrization& param, cons
 Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& G,
                                                 const std::vector<double>& x, const Score& current, const Gate* gate) const {
   const Eigen::VectorXd xc = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
+  // The watched volumes' rows, each kept keep_clear_m clear; not those the
+  // knots cannot move, nor those the flight is beyond the limit from.
+  const Eigen::Index w0 = static_cast<Eigen::Index>(3 + 2 * waypoints_.size());
+  std::vector<Eigen::Index> kept;
+  for (size_t k = 0; k < watched_.size(); ++k)
+    if (current.clearances[k] < p_.watch_margin_m &&
+        G.row(w0 + static_cast<Eigen::Index>(k)).norm() >= p_.min_keep_sensitivity)
+      kept.push_back(static_cast<Eigen::Index>(k));
+  Eigen::MatrixXd keep(static_cast<Eigen::Index>(kept.size()), G.cols());
+  Eigen::VectorXd keep_miss(keep.rows());
+  for (size_t j = 0; j < kept.size(); ++j) {
+    keep.row(static_cast<Eigen::Index>(j)) = G.row(w0 + kept[j]);
+    keep_miss[static_cast<Eigen::Index>(j)] = p_.keep_clear_m - current.clearances[static_cast<size_t>(kept[j])];
+  }
+  auto step = [&](const Eigen::MatrixXd& rows, const Eigen::VectorXd& miss) {
+    return leastEffortStepKeepingClear(q_inverse, rows, xc, miss, keep, keep_miss);
+  };
   if (gate)
-    return leastEffortStep(q_inverse, G, xc,
-                           Eigen::Vector3d(gate->north - current.handover_north, gate->east - current.handover_east,
-                                           wrapPi(gate->heading - current.handover_heading)));
+    return step(G.topRows(3), Eigen::Vector3d(gate->north - current.handover_north, gate->east - current.handover_east,
+                                              wrapPi(gate->heading - current.handover_heading)));
   const double heading_miss = wrapPi(sim_.finalHeading() - current.handover_heading);
   if (!waypoints_.empty()) {  // a detour: the touchdown on the target and the heading held, past every waypoint
-    Eigen::VectorXd miss(3 + 2 * waypoints_.size());
+    Eigen::VectorXd miss(w0);
     miss.head(3) << target_.y() - current.north, target_.x() - current.east, heading_miss;
     for (size_t w = 0; w < waypoints_.size(); ++w) {
       miss[3 + 2 * w] = waypoints_[w].y() - current.passes[w].y();
       miss[4 + 2 * w] = waypoints_[w].x() - current.passes[w].x();
     }
-    return leastEffortStep(q_inverse, G, xc, miss);
+    return step(G.topRows(w0), miss);
   }
   Point2 aim = grading_.land_long && !current.safe ? long_target_ : target_;
   if (current.safe) {
     // A free touchdown: only the heading is held, unless the predicted
     // touchdown leaves the landing area; then aim at its nearest point inside.
-    Eigen::VectorXd goal = leastEffortStep(q_inverse, G.row(2), xc, Eigen::VectorXd::Constant(1, heading_miss));
+    Eigen::VectorXd goal = step(G.row(2), Eigen::VectorXd::Constant(1, heading_miss));
     const Eigen::Vector2d td = Eigen::Vector2d(current.north, current.east) + G.topRows(2) * (goal - xc);
     aim = check_.constraints().nearestPointInLandingArea(td[0], td[1],
                                                          p_.aim_margin_m + check_.constraints().touchdownMargin() +
                                                              check_.constraints().clearance());
     if (aim.y() == td[0] && aim.x() == td[1]) return goal;  // returned unchanged when well inside
   }
-  return leastEffortStep(q_inverse, G, xc, Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
+  return step(G.topRows(3), Eigen::Vector3d(aim.y() - current.north, aim.x() - current.east, heading_miss));
+}
+
+bool Polisher::Impl::watchVolumesNear(const Parametrization& param, const std::vector<double>& x) {
+  if (check_.constraints().volumeCount() == 0) return false;  // nothing to keep clear of (the paper sample)
+  ++evaluations_;  // a flight like any other
+  std::vector<unsigned> near;
+  search_sim_.fly(start_, param.schedule(x), p_.search_step_s, true, [&](const FlightSample& a, const FlightSample& b) {
+    for (unsigned i : check_.constraints().volumesNear({a.state.north, a.state.east, a.state.h},
+                                                       {b.state.north, b.state.east, b.state.h}, p_.watch_margin_m))
+      if (std::find(near.begin(), near.end(), i) == near.end()) near.push_back(i);
+    return b.t < 3600.0;
+  });
+  std::sort(near.begin(), near.end());
+  if (near == watched_) return false;
+  watched_ = std::move(near);
+  return true;
 }
 
 bool Polisher::Impl::lineSearch(const Parametrization& param, std::vector<double>& x, Score& current,
@@ -437,6 +514,7 @@ std::pair<std::vector<double>, Score> Polisher::Impl::descend(const Parametrizat
   Score current = evaluate(param, x);
   StepSize step(p_);
   for (int stalls = 0; stalls < p_.stalls_allowed && !outOfBudget() && evaluations_ < stop.evals;) {
+    if (keeping_clear_ && watchVolumesNear(param, x)) current = evaluate(param, x);
     const double before = value(current);
     const Eigen::MatrixXd G = sensitivities(param, x, current, gate);
     if (outOfBudget()) break;
@@ -610,7 +688,7 @@ std::optional<size_t> Polisher::Impl::mostPromisingStuckStart() const {
 void Polisher::Impl::from(const BankSchedule& initial) {
   // The given plan's own pieces: it starts safe, and shrinking its turns keeps
   // it safe while the cost falls; then that result on knots.
-  beginRound();
+  beginRound(true);
   std::vector<double> banks;
   for (const auto& seg : initial) banks.push_back(seg.bank_start);
   const Parametrization pieces = piecesOf(initial);
@@ -636,16 +714,17 @@ const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
 void Polisher::Impl::restart() {
   // A random gate while nothing is safe; then noise around the best
   // schedule so far, every other round aimed at the gate nearest its hand-over.
-  beginRound();
   const std::vector<Gate> none;
   const std::vector<Gate>& gates = options_.gates ? *options_.gates : none;
   const unsigned round = restarts_++;
   if (!best_.found) {
+    beginRound();
     if (gates.empty()) return;
     const Gate& g = gates[rng_() % gates.size()];
     descend(knots_, std::vector<double>(n_, 0.0), share(1.0), &g);
     return;
   }
+  beginRound(true);
   const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(best_.schedule) : nullptr;
   descend(knots_, knotsOf(best_.schedule, degToRad(p_.restart_noise_deg)), share(1.0), aim);
 }

@@ -11,7 +11,9 @@
 //                      spaced knots (coarsePatterns), each refined on the fine knots;
 //   Gauss-Newton step  the least-effort change that, to first order, puts the
 //                      hand-over on the final heading and the touchdown in the
-//                      area, or the hand-over on a gate (leastEffortStep);
+//                      area, or the hand-over on a gate (leastEffortStep), and
+//                      in rounds from a safe plan keeps clear of the no-fly
+//                      volumes it passes near (leastEffortStepKeepingClear);
 //   evolution strategy random local moves with the 1/5 success rule
 //                      (StepSize), which get past what the linear model misses;
 //   verification       after each round, the newest of its improvements
@@ -82,6 +84,21 @@ struct SmoothParams {
   double detour_min_lead_s = 20.0;
   double detour_push_m = 40.0;
   size_t detour_max_waypoints = 2;
+  /// In the rounds that start from a safe plan (the restarts, and polishing
+  /// a given plan), the Gauss-Newton step also keeps the flight clear of
+  /// every no-fly volume it passes within watch_margin_m of (beyond the
+  /// clearance the search keeps), to first order, by keep_clear_m: without
+  /// it a plan pressed against a corner (a runway's end, a building by the
+  /// opening) gets no step that slides along it, and the random moves leave
+  /// its bank wavy (Prairie Strip 045 deg/5 kt: 0.457, now 0.394). Not in
+  /// the first rounds, from the structured starts: there it steered flights
+  /// into other ways round the volumes, and the brief's plans over four
+  /// seeds came out costlier (the median as before, the worst 2.4x the best known).
+  double watch_margin_m = 15.0;
+  double keep_clear_m = 0.5;
+  /// ... unless the knots cannot move that clearance (metres per radian of
+  /// every knot together; the opening point's own clearance, say).
+  double min_keep_sensitivity = 1.0;
 };
 
 struct SmoothOptions {
@@ -187,6 +204,16 @@ std::vector<std::vector<double>> coarsePatterns(size_t n, double bank_rad);
 /// p = Q^-1 R' (R Q^-1 R')^-1 (miss + R x). `q_inverse` factors Q.
 Eigen::VectorXd leastEffortStep(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
                                 const Eigen::VectorXd& x, const Eigen::VectorXd& miss);
+
+/// The same with inequality rows too: the least-effort p with
+/// rows * p = rows * x + miss and keep * p >= keep * x + keep_miss (each
+/// keep row a clearance's change per parameter, each keep_miss how much it
+/// must grow, negative when it may shrink). An active-set solve: every keep
+/// row starts as an equality, and the one whose multiplier is most negative
+/// (it holds p back from moving clear) is let go, until none is.
+Eigen::VectorXd leastEffortStepKeepingClear(const Eigen::LDLT<Eigen::MatrixXd>& q_inverse, const Eigen::MatrixXd& rows,
+                                            const Eigen::VectorXd& x, const Eigen::VectorXd& miss,
+                                            const Eigen::MatrixXd& keep, const Eigen::VectorXd& keep_miss);
 
 /// The random-move size of a (1+1) evolution strategy under the 1/5 rule:
 /// larger after a success, smaller after a failure, within bounds.

@@ -60,29 +60,55 @@ void ConstraintSet::buildGrid() {
   }
 }
 
-const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) const {
-  if (volumes_.empty()) return nullptr;
-  const double clear = clearance_m_ + site_.landing_rules.volume_clearance_m;
+double ConstraintSet::keptClearance() const { return clearance_m_ + site_.landing_rules.volume_clearance_m; }
+
+std::vector<unsigned> ConstraintSet::volumesNear(const Point3& a, const Point3& b, double margin_m) const {
+  std::vector<unsigned> near;
+  const double clear = keptClearance() + margin_m;
+  visitCandidates(a, b, clear, [&](unsigned i) {
+    if (volumes_[i].prism.nearSegment(a, b, clear)) near.push_back(i);
+    return true;
+  });
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  return near;
+}
+
+double ConstraintSet::clearanceFrom(unsigned i, const Point3& a, const Point3& b, double limit_m) const {
+  const double kept = keptClearance();
+  return volumes_.at(i).prism.signedDistance(a, b, limit_m + kept) - kept;
+}
+
+template <class Visit>
+void ConstraintSet::visitCandidates(const Point3& a, const Point3& b, double clear, const Visit& visit) const {
+  if (volumes_.empty()) return;
   const double e_lo = std::min(a.east, b.east) - clear, e_hi = std::max(a.east, b.east) + clear;
   const double n_lo = std::min(a.north, b.north) - clear, n_hi = std::max(a.north, b.north) + clear;
   // Non-finite points (every volume reports them as a hit) and long segments scan every volume.
   const double span = std::max(e_hi - e_lo, n_hi - n_lo);
   if (!std::isfinite(e_lo + e_hi + n_lo + n_hi) || span > 3 * grid_.cell_m) {
-    for (const auto& v : volumes_)
-      if (v.prism.nearSegment(a, b, clear)) return v.feature;
-    return nullptr;
+    for (unsigned i = 0; i < volumes_.size(); ++i)
+      if (!visit(i)) return;
+    return;
   }
-  if (e_lo > grid_.east1 || e_hi < grid_.east0 || n_lo > grid_.north1 || n_hi < grid_.north0) return nullptr;
+  if (e_lo > grid_.east1 || e_hi < grid_.east0 || n_lo > grid_.north1 || n_hi < grid_.north0) return;
   // Cells as the footprints were entered: clamped to the grid.
   auto cell = [&](double v, double v0, int n) { return std::clamp(static_cast<int>((v - v0) / grid_.cell_m), 0, n - 1); };
-  // The lowest-index volume hit, as a scan in map order would find.
-  unsigned best = static_cast<unsigned>(volumes_.size());
   for (int r = cell(n_lo, grid_.north0, grid_.rows); r <= cell(n_hi, grid_.north0, grid_.rows); ++r)
     for (int c = cell(e_lo, grid_.east0, grid_.cols); c <= cell(e_hi, grid_.east0, grid_.cols); ++c)
-      for (unsigned i : grid_.cells[static_cast<size_t>(r) * grid_.cols + c]) {
-        if (i >= best) break;  // ascending: nothing lower is left in this cell
-        if (volumes_[i].prism.nearSegment(a, b, clear)) best = i;
-      }
+      for (unsigned i : grid_.cells[static_cast<size_t>(r) * grid_.cols + c])
+        if (!visit(i)) break;
+}
+
+const SiteFeature* ConstraintSet::volumeHit(const Point3& a, const Point3& b) const {
+  const double clear = keptClearance();
+  // The lowest-index volume hit, as a scan in map order would find.
+  unsigned best = static_cast<unsigned>(volumes_.size());
+  visitCandidates(a, b, clear, [&](unsigned i) {
+    if (i >= best) return false;  // ascending: nothing lower is left in this cell
+    if (volumes_[i].prism.nearSegment(a, b, clear)) best = i;
+    return true;
+  });
   return best < volumes_.size() ? volumes_[best].feature : nullptr;
 }
 

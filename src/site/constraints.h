@@ -35,6 +35,14 @@ class ConstraintSet {
   /// outside every one: how far it is from getting out (the smoother grades
   /// unsafe flights by it, so that a small move out shows).
   double volumeDepth(const Point3& p) const;
+  /// The volumes (by position, 0 to volumeCount()) that the segment a-b
+  /// comes within `margin_m` of, beyond the clearance volumeHit keeps.
+  std::vector<unsigned> volumesNear(const Point3& a, const Point3& b, double margin_m) const;
+  /// How far the segment a-b passes beyond the clearance volumeHit keeps
+  /// from volume `i` (negative: too close or inside), by
+  /// PrismVolume::signedDistance's measure, at most `limit_m`: the smoother
+  /// keeps it above 0 to first order.
+  double clearanceFrom(unsigned i, const Point3& a, const Point3& b, double limit_m) const;
   bool insideWorkspace(const Point3& p) const;
   /// The landing area (as drawn: buffers never enlarge it) containing the point, or nullptr.
   const SiteFeature* landingAreaAt(double north, double east) const;
@@ -87,6 +95,14 @@ class ConstraintSet {
     std::vector<std::vector<unsigned>> cells;  // volume indices, ascending
   };
   void buildGrid();
+  /// The clearance volumeHit keeps: the search's and the site's volume_clearance_m.
+  double keptClearance() const;
+  /// Calls visit(i) for every volume i whose footprint's grid cells the
+  /// segment's box (grown by `clear`) meets, ascending within a cell (a
+  /// volume may come more than once); visit returning false ends that cell
+  /// (or, for a long or non-finite segment, the scan of every volume in order).
+  template <class Visit>
+  void visitCandidates(const Point3& a, const Point3& b, double clear, const Visit& visit) const;
   // A search (a clearance) keeps the separation rule with a margin; a check does not.
   double separationMargin() const { return clearance_m_ > 0.0 ? kSearchSeparationMarginM : 0.0; }
   const Site& site_;

@@ -154,6 +154,20 @@ double Area::distanceToEdge(const Point2& p) const {
   return std::sqrt(best);
 }
 
+double Area::distanceToEdgeWithin(const Point2& a, const Point2& b, double limit_m) const {
+  const CGAL::Bbox_2 s_box = segmentBox(a, b);
+  const CGAL::Bbox_2 box(s_box.xmin() - limit_m, s_box.ymin() - limit_m, s_box.xmax() + limit_m,
+                         s_box.ymax() + limit_m);
+  if (!boxesOverlap(box, bbox_)) return limit_m;
+  const Segment2 s(a, b);
+  double best = limit_m * limit_m;
+  anyEdgeIn(box, [&](const Edge& e) {  // visits every edge near the segment: the test never holds
+    best = std::min(best, CGAL::squared_distance(s, Segment2(e.a, e.b)));
+    return false;
+  });
+  return std::sqrt(best);
+}
+
 bool Area::intersects(const Point2& a, const Point2& b) const {
   CGAL::Bbox_2 box = segmentBox(a, b);
   if (!boxesOverlap(box, bbox_)) return false;
@@ -269,6 +283,25 @@ double PrismVolume::depth(const Point3& p) const {
   const double down = band_.floor_m > 0.0 ? p.h - band_.floor_m : std::numeric_limits<double>::infinity();
   const double vertical = std::min(up, down);
   return area_.distanceToEdge(Point2(p.east, p.north)) + (std::isfinite(vertical) ? vertical : 0.0);
+}
+
+double PrismVolume::signedDistance(const Point3& a, const Point3& b, double limit_m) const {
+  if (!finite(a) || !finite(b)) return -limit_m;  // as contains(): non-finite input counts as inside
+  const double low = std::min(a.h, b.h), high = std::max(a.h, b.h);
+  const double vertical = std::max(band_.floor_m - high, band_.unlimited() ? -limit_m : low - band_.ceiling_m);
+  if (vertical >= limit_m) return limit_m;
+  const CGAL::Bbox_2 reach(std::min(a.east, b.east) - limit_m, std::min(a.north, b.north) - limit_m,
+                           std::max(a.east, b.east) + limit_m, std::max(a.north, b.north) + limit_m);
+  if (!boxesOverlap(reach, area_.bbox())) return limit_m;  // most chunks of a flight: far off
+  const Point2 a2(a.east, a.north), b2(b.east, b.north);
+  const bool a_in = area_.contains(a.north, a.east), b_in = area_.contains(b.north, b.east);
+  double horizontal = 0.0;  // a segment across the area with both ends outside
+  if (a_in || b_in)
+    horizontal = -std::max(a_in ? area_.distanceToEdgeWithin(a2, a2, limit_m) : 0.0,
+                           b_in ? area_.distanceToEdgeWithin(b2, b2, limit_m) : 0.0);
+  else if (!area_.intersects(a2, b2))
+    horizontal = area_.distanceToEdgeWithin(a2, b2, limit_m);
+  return std::min(std::max(horizontal, vertical), limit_m);
 }
 
 }  // namespace dzbrief

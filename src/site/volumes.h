@@ -49,6 +49,10 @@ class Area {
   bool withinDistance(const Point2& a, const Point2& b, double clearance_m) const;
   /// Distance from the point to the nearest edge (outer or hole), metres.
   double distanceToEdge(const Point2& p) const;
+  /// The distance from the segment to the nearest edge, but no more than
+  /// `limit_m`: only the edges within the limit are looked at, so that a
+  /// query near a 100,000-vertex outline stays cheap.
+  double distanceToEdgeWithin(const Point2& a, const Point2& b, double limit_m) const;
   const std::vector<PolygonWithHoles2>& parts() const { return parts_; }
   const CGAL::Bbox_2& bbox() const { return bbox_; }
   double area_m2() const;
@@ -103,6 +107,14 @@ class PrismVolume {
   /// nearest edge plus the height to the band's ceiling (or to its floor,
   /// when that is nearer and above the ground); 0 outside.
   double depth(const Point3& p) const;
+  /// How far the segment a-b passes outside the volume (positive), or how
+  /// deep inside its deeper end is (negative; 0 for a segment across the
+  /// area with both ends outside it), by the measure nearSegment
+  /// grows the volume by: the larger of the horizontal distance outside the
+  /// area and the vertical distance outside the band. At most `limit_m`.
+  /// Of a segment, not of its ends: a flight's chunks pass a corner between
+  /// their ends, and the smoother differentiates this as the bank changes.
+  double signedDistance(const Point3& a, const Point3& b, double limit_m) const;
 
   const Area& area() const { return area_; }
   const AltitudeBand& band() const { return band_; }
