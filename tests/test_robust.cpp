@@ -95,6 +95,25 @@ TEST_F(ElsinoreRobust, ARobustPlanSurvivesADenserGridThanItWasPlannedWith) {
   EXPECT_TRUE(dense.robust) << dense.failure.describe();
 }
 
+// A wind acceptance fails a candidate in joins the search's winds. At
+// 045 deg/10 kt, 4kt,20deg, every tightened plan failed acceptance, and the
+// search's candidates safe in its 25 winds entered the Raceway at 040 deg
+// 12 kt, between them; with those winds added, the last round's candidate
+// passes acceptance and the 17 x 17 grid. With one round (the search, then
+// acceptance) and 1000 candidates, this condition was NOT ROBUST.
+TEST_F(ElsinoreRobust, AWindAcceptanceFailsInJoinsTheSearch) {
+  wind(45, 10);
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  in_.settings.robust = parseRobustSpec("4kt,20deg");
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_TRUE(report.robust) << report.words();
+  EXPECT_GT(report.winds_added, 0u);
+  const RobustVerdict dense = checkUnderWindBox(in_, outcome.plan.samples, in_.settings.robust, 8);
+  EXPECT_TRUE(dense.robust) << dense.failure_from_deg << " deg " << dense.failure_speed_kt << " kt: "
+                            << dense.failure.describe();
+}
+
 // Expected failure of a grid alone: at 045 deg/10 kt, the plan accepted for
 // 2kt,10deg when acceptance flew only its grid of 81 winds passed them all,
 // and at 039 deg 12 kt, between two of them (040 deg, and 037.5 deg where the

@@ -317,6 +317,7 @@ json robustSummary(const RobustReport& r) {
           {"nominal_cost", r.nominal_cost},
           {"cost", r.cost},
           {"evaluations", r.evaluations},
+          {"search_winds_added", r.winds_added},
           {"time_s", r.time_s},
           {"first_failure", failure},
           {"words", r.words()}};

@@ -88,7 +88,7 @@ struct PlannerSettings {
   /// Plan for a box of winds, not only the forecast (empty: the forecast alone).
   RobustSpec robust;
   /// Flights the robust search may try per plan (see robust/robust_planner.h).
-  unsigned robust_evaluations = 1000;
+  unsigned robust_evaluations = 3000;
 };
 
 /// Reads a site file's "planner" section (null: none) over the defaults.

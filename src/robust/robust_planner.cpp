@@ -28,6 +28,10 @@ namespace {
 // (Elsinore 225 deg/10 kt: safe in all 25 winds of the search, into the
 // Corydon Rd power line at 220 deg/12 kt).
 constexpr double kRobustSearchClearanceM = kSearchClearanceM + 2.0;
+// And 2 degrees more inside the hand-over's heading tolerance: flown at the
+// search's coarse step, a hand-over 19.8 deg off was 20.3 deg off when
+// acceptance flew it densely (Elsinore 090 deg/5 kt, at 070 deg 9 kt).
+constexpr double kRobustSearchAngleMarginRad = 2.0 * kPi / 180.0;
 
 // The tightenings the robust stage plans for first (see tightenedSite):
 // metres further from every volume, and further inside the landing area.
@@ -75,7 +79,7 @@ std::vector<BoxWind> windBox(const Site& site, const WindProfile& forecast, cons
 
 // Rule-breaking of one coarse flight, graded so that the search can descend
 // it: seconds spent breaking a rule, the hand-over's heading error beyond
-// the tolerance (10 units per rad), and the touchdown's miss of the area
+// the tolerance less kRobustSearchAngleMarginRad (10 units per rad), and the touchdown's miss of the area
 // (a unit per 10 m), as the smoother grades its own candidates.
 double flightPenalty(const std::vector<FlightSample>& f, const FlightCheck& check, const FinalApproachRules& rules,
                      double final_heading) {
@@ -87,7 +91,7 @@ double flightPenalty(const std::vector<FlightSample>& f, const FlightCheck& chec
     if (!handed_over && f[i].final_approach) {
       handed_over = true;
       const double off = std::abs(wrapPi(f[i].state.heading - final_heading));
-      bad += 10.0 * std::max(0.0, off - rules.handover_heading_tolerance_rad);
+      bad += 10.0 * std::max(0.0, off - (rules.handover_heading_tolerance_rad - kRobustSearchAngleMarginRad));
     }
   }
   const FlightSample& last = f.back();
@@ -104,17 +108,14 @@ class RobustScore {
  public:
   RobustScore(const PlanRequest& in, const ConstraintSet& constraints, const RobustSpec& spec, int steps_per_side)
       : in_(in),
+        constraints_(constraints),
         canopy_(in.canopy),
         rules_(in.site->final_approach),
         // The planner's own rules, so that the search shares nothing with the acceptance check.
         nominal_sim_(canopy_, in.wind, rules_),
         nominal_check_(constraints, nominal_sim_) {
     for (BoxWind& b : windBox(*in.site, in.wind, spec, steps_per_side))
-      if ((b.speed_steps != 0 || b.turn_steps != 0) && !b.left_out) winds_.push_back(std::move(b.wind));
-    for (const WindProfile& w : winds_) {  // winds_ is complete: the simulators may hold references into it
-      sims_.push_back(std::make_unique<FlightSimulator>(canopy_, w, rules_));
-      checks_.push_back(std::make_unique<FlightCheck>(constraints, *sims_.back()));
-    }
+      if ((b.speed_steps != 0 || b.turn_steps != 0) && !b.left_out) addWind(std::move(b.wind));
     pilot_.step_s = kSearchStep;
     pilot_.rk4_step_s = kSearchStep;
   }
@@ -142,6 +143,15 @@ class RobustScore {
     return v;
   }
 
+  /// Flies the pilot model in `wind` too, from now on: a wind acceptance
+  /// failed in, between the grid's (see makeRobust).
+  void addWind(WindProfile wind) {
+    winds_.push_back(std::move(wind));  // a deque: the simulators hold references into it
+    sims_.push_back(std::make_unique<FlightSimulator>(canopy_, winds_.back(), rules_));
+    checks_.push_back(std::make_unique<FlightCheck>(constraints_, *sims_.back()));
+  }
+  size_t windCount() const { return winds_.size(); }
+
   double handoverTime(const BankSchedule& s) const {
     for (const FlightSample& f : nominal_sim_.trajectory(in_.start, s, kSearchStep))
       if (f.final_approach) return f.t;
@@ -155,6 +165,7 @@ class RobustScore {
   static constexpr double kPenaltyWeight = 1000.0;  // cost units per unit of rule-breaking, as the smoother's
 
   const PlanRequest& in_;
+  const ConstraintSet& constraints_;
   CanopyModel canopy_;
   FinalApproachRules rules_;
   FlightSimulator nominal_sim_;
@@ -218,6 +229,7 @@ RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightS
     v.failure = judged.failure ? *judged.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
     v.failure_from_deg = surfaceFromDeg(b.wind);
     v.failure_speed_kt = msToKnots(b.wind.surface().speed());
+    v.failure_wind = b.wind;
   }
   v.robust = !v.failed;
   return v;
@@ -315,6 +327,7 @@ class BoxAcceptance {
       v.failure = f.verdict.failure ? *f.verdict.failure : SafetyViolation{SafetyRule::kModel, 0, 0, 0, 0, {}};
     v.failure_from_deg = surfaceFromDeg(f.wind);
     v.failure_speed_kt = msToKnots(f.wind.surface().speed());
+    v.failure_wind = f.wind;
     return false;
   }
 
@@ -446,16 +459,20 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   // breaks nothing in them, then the finer grid (three times the flights),
   // so that what the search calls safe is close to what acceptance asks.
   const RobustScore coarse(in, constraints, report.spec, 1);
-  const RobustScore fine(in, constraints, report.spec, kRobustSearchSteps);
+  RobustScore fine(in, constraints, report.spec, kRobustSearchSteps);
   const RobustScore* score = &coarse;
 
   // Accepts `schedule` if it passes both checks: the planner's verifier in
-  // the forecast, and the pilot's flights over the box.
-  auto accept = [&](const BankSchedule& schedule) {
+  // the forecast, and the pilot's flights over the box. A wind the pilot's
+  // flight fails in goes into `failed_in`, when given.
+  auto accept = [&](const BankSchedule& schedule, std::vector<WindProfile>* failed_in = nullptr) {
     VerifiedPlan plan = verifyPlan(coarse.nominalSim(), coarse.nominalCheck(), in.start, schedule);
     if (!plan.verified) return false;
     RobustVerdict verdict = acceptUnderWindBox(in, plan.samples, report.spec);
-    if (!verdict.robust) return false;
+    if (!verdict.robust) {
+      if (failed_in && verdict.failed) failed_in->push_back(verdict.failure_wind);
+      return false;
+    }
     report.robust = true;
     report.verdict = verdict;
     report.cost = plan.cost;
@@ -516,34 +533,53 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   if (current.safe()) safe_improvements.push_back(param.schedule(x));
   constexpr unsigned kStallEvaluations = 60;
   unsigned failures = 0;
-  for (unsigned e = 0; e < in.settings.robust_evaluations; ++e) {
-    std::vector<double> trial = x;
-    for (double& b : trial) b = std::clamp(b + step.sigma() * gauss(rng), -max_bank, max_bank);
-    const RobustScore::Value v = (*score)(param.schedule(trial));
-    ++report.evaluations;
-    if (v.total() < current.total()) {
-      x = std::move(trial);
-      current = v;
-      step.success();
-      refine();
-      if (current.safe()) safe_improvements.push_back(param.schedule(x));
-      failures = 0;
-    } else {
-      step.failure();
-      // Stalled at the smallest step: start again from the best, at the first step size.
-      if (++failures >= kStallEvaluations) {
-        step = StepSize(step_params);
+  auto searchUntil = [&](unsigned evaluations) {
+    for (; report.evaluations < evaluations; ++report.evaluations) {
+      std::vector<double> trial = x;
+      for (double& b : trial) b = std::clamp(b + step.sigma() * gauss(rng), -max_bank, max_bank);
+      const RobustScore::Value v = (*score)(param.schedule(trial));
+      if (v.total() < current.total()) {
+        x = std::move(trial);
+        current = v;
+        step.success();
+        refine();
+        if (current.safe()) safe_improvements.push_back(param.schedule(x));
         failures = 0;
+      } else {
+        step.failure();
+        // Stalled at the smallest step: start again from the best, at the first step size.
+        if (++failures >= kStallEvaluations) {
+          step = StepSize(step_params);
+          failures = 0;
+        }
       }
     }
-  }
+  };
 
-  // The newest safe candidates, cheapest first, until one passes both checks.
+  // In rounds, each a share of the flights: the search, then acceptance of
+  // its newest safe candidates, cheapest first. The winds acceptance fails
+  // them in (between the search grid's winds, as a rule) join the search's
+  // winds, and it goes on from where it was: the box's worst winds, found
+  // one at a time, as a scenario approach to robust planning adds them
+  // (Elsinore 045 deg/10 kt at 4kt,20deg: every candidate safe in the 25
+  // winds of the search entered the Raceway at 040 deg 12 kt).
+  constexpr unsigned kRounds = 4;
   constexpr size_t kAcceptanceTries = 3;
-  for (size_t tried = 0; tried < kAcceptanceTries && !safe_improvements.empty(); ++tried) {
-    const BankSchedule candidate = std::move(safe_improvements.back());
-    safe_improvements.pop_back();
-    if (accept(candidate)) break;
+  for (unsigned round = 1; round <= kRounds; ++round) {
+    searchUntil(in.settings.robust_evaluations * round / kRounds);
+    std::vector<WindProfile> failed_in;
+    for (size_t tried = 0; tried < kAcceptanceTries && !safe_improvements.empty(); ++tried) {
+      const BankSchedule candidate = std::move(safe_improvements.back());
+      safe_improvements.pop_back();
+      if (accept(candidate, &failed_in)) return finish();
+    }
+    if (failed_in.empty()) continue;
+    report.winds_added += static_cast<unsigned>(failed_in.size());
+    for (WindProfile& w : failed_in) fine.addWind(std::move(w));
+    safe_improvements.clear();  // safe in fewer winds than the search now flies
+    if (score == &fine) current = fine(param.schedule(x));
+    step = StepSize(step_params);
+    failures = 0;
   }
   return finish();
 }

@@ -13,16 +13,20 @@
 //   search   else a (1+1) evolution strategy on the bank knots, from the
 //            nominal or tightened plan the pilot model comes closest to
 //            flying safely; each candidate is flown in the forecast and by the
-//            pilot model in the box's corners and edge midpoints, all checked
-//            by the planner's rules (FlightCheck, 2 m further from every
-//            volume than the planner keeps), coarsely;
+//            pilot model in the box's corners and edge midpoints, then in
+//            25 winds, all checked by the planner's rules (FlightCheck, 2 m
+//            further from every volume than the planner keeps, 2 deg inside
+//            the hand-over's heading tolerance), coarsely;
 //   accept   the newest candidate that breaks nothing there is verified
 //            densely in the forecast (the planner's verifier) and flown by
 //            the pilot model in every wind of a grid twice as fine as the
 //            search's, each flight judged by the independent check (verify/),
 //            and in winds between those wherever two neighbours' margins do
 //            not cover how far apart their tracks are (acceptUnderWindBox).
-//            Only then is it robust.
+//            Only then is it robust;
+//   rounds   search and acceptance take turns, four times: a wind that
+//            acceptance fails a candidate in joins the search's winds, and
+//            the search goes on from where it was.
 //
 // When no candidate passes, the nominal plan stays, and the report says it
 // is not robust (the sheet says so in red).
@@ -47,6 +51,7 @@ struct RobustVerdict {
   bool failed = false;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
   double failure_from_deg = 0.0, failure_speed_kt = 0.0;
+  WindProfile failure_wind;  ///< the wind of that failure, whole
   /// The failure is no flight's: every flight passed, but near this wind
   /// one's margin (to a volume, inside the landing area) is less than the
   /// winds between the flights move the track (acceptUnderWindBox).
@@ -83,6 +88,7 @@ struct RobustReport {
   double nominal_cost = 0.0;
   double cost = 0.0;
   unsigned evaluations = 0;  ///< candidates the search flew
+  unsigned winds_added = 0;  ///< winds acceptance failed in, which the search then flew too
   double time_s = 0.0;
   RobustVerdict verdict;  ///< of the plan in the outcome
   /// For the sheet: "Planned for winds ±4 kt ... (25 pilot flights pass)" or

@@ -176,8 +176,9 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
       b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
       b.envelope[i] = windEnvelope(b.requests[i], b.plans[i].outcome);
     } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
-      b.plans[i] = CheckedPlan{};
-      b.plans[i].outcome.reason = e.what();
+      CheckedPlan refused;
+      refused.outcome.reason = e.what();
+      b.plans[i] = std::move(refused);
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress(++done, n, b.conditions[i], b.plans[i]);
