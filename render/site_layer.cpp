@@ -221,6 +221,47 @@ std::string landingLabel(const SiteFeature& area) {
   return area.priority > 1 ? "ALTERNATE " + std::to_string(area.priority) : "LANDING AREA";
 }
 
+// A label for each cluster: a pilot who sees a second farm building far
+// from the first, unlabelled, had to guess its band.
+std::vector<Area> labelClusters(const MapFrame& f, const Area& drawn, double label_width_px) {
+  constexpr size_t kMaxLabelledClusters = 4;
+  const auto& parts = drawn.parts();
+  if (parts.size() < 2) return {};
+  const double gap_m = label_width_px / f.px_per_m;
+  // Single-link clustering of the parts' boxes, grown by the gap (a feature
+  // has few parts; quadratic is fine).
+  std::vector<size_t> cluster(parts.size());
+  for (size_t i = 0; i < parts.size(); ++i) cluster[i] = i;
+  auto near = [&](size_t i, size_t j) {
+    const CGAL::Bbox_2 a = parts[i].outer_boundary().bbox(), b = parts[j].outer_boundary().bbox();
+    return a.xmin() - gap_m <= b.xmax() && b.xmin() - gap_m <= a.xmax() && a.ymin() - gap_m <= b.ymax() &&
+           b.ymin() - gap_m <= a.ymax();
+  };
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < parts.size(); ++i)
+      for (size_t j = i + 1; j < parts.size(); ++j)
+        if (cluster[i] != cluster[j] && near(i, j)) {
+          const size_t from = std::max(cluster[i], cluster[j]), to = std::min(cluster[i], cluster[j]);
+          for (size_t& c : cluster)
+            if (c == from) c = to;
+          merged = true;
+        }
+  }
+  std::vector<size_t> ids(cluster);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (ids.size() < 2 || ids.size() > kMaxLabelledClusters) return {};
+  std::vector<Area> out;
+  for (size_t id : ids) {
+    std::vector<PolygonWithHoles2> members;
+    for (size_t i = 0; i < parts.size(); ++i)
+      if (cluster[i] == id) members.push_back(parts[i]);
+    out.emplace_back(std::move(members));
+  }
+  return out;
+}
+
 void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
   constexpr double kMinLabelledPx = 6.0;
   constexpr size_t kMaxLabelVertices = 64;
@@ -235,96 +276,102 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
     if (feat.kind == FeatureKind::kLandingArea) landing.push_back(feat.drawn.centroid());
   auto boxAt = [&](const Point2& c) { return PageBox{f.px(c.x()) - width / 2, f.py(c.y()) - height / 2, width, height}; };
   cairo_save(cr);
+  // One label for each cluster of a feature's parts (labelClusters); `drawn` the cluster's.
+  auto labelOne = [&](const SiteFeature& feat, const Area& drawn) {
+    const bool is_landing = feat.kind == FeatureKind::kLandingArea;
+    const auto& bb = drawn.bbox();
+    const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
+    if (!is_landing && right - left < kMinLabelledPx && bottom - top < kMinLabelledPx) {
+      ++unlabelled;  // too small to read a label against
+      return;
+    }
+    const Point2 c = drawn.centroid();
+    std::vector<std::pair<double, Point2>> points{{is_landing ? 1e300 : 0.0, c}};
+    for (const auto& part : drawn.parts()) {
+      // At most kMaxLabelVertices vertices per outline, evenly spread: a
+      // detailed outline gives no better label places, only more work.
+      // Spread from the part's own middle: a feature of distant parts (two
+      // fences) has its centroid in neither.
+      const auto& outer = part.outer_boundary();
+      double mx = 0, my = 0;
+      for (const Point2& v : outer.vertices()) mx += v.x() / outer.size(), my += v.y() / outer.size();
+      const Point2 mid = drawn.parts().size() > 1 ? Point2(mx, my) : c;
+      const size_t stride = std::max<size_t>(1, outer.size() / kMaxLabelVertices);
+      for (size_t vi = 0; vi < outer.size(); vi += stride)
+        for (int k = mid == c ? 1 : 0; k <= 8; ++k) {
+          const Point2& v = outer[vi];
+          Point2 q(mid.x() + (v.x() - mid.x()) * k / 10.0, mid.y() + (v.y() - mid.y()) * k / 10.0);
+          if (!drawn.contains(q.y(), q.x())) continue;
+          double gap = 1e300;
+          if (!is_landing)
+            for (const auto& t : landing) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
+          points.push_back({is_landing ? -k : gap, q});
+        }
+    }
+    std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<PageBox> inside, beside;
+    for (const auto& p : points) inside.push_back(boxAt(p.second));
+    // A small landing area is labelled beside it (with a leader) rather
+    // than over the final approach; a no-fly feature smaller than its
+    // label, beside it first, so that the label does not hide the very
+    // outline a pilot must keep clear of (Prairie Strip's farm buildings).
+    // (Every part smaller than the label both ways: a runway's length
+    // shows either side of a label over it, a building's outline does not.)
+    const bool smaller_than_label =
+        std::all_of(drawn.parts().begin(), drawn.parts().end(), [&](const PolygonWithHoles2& part) {
+          const CGAL::Bbox_2 pb = part.outer_boundary().bbox();
+          return (pb.xmax() - pb.xmin()) * f.px_per_m < width && (pb.ymax() - pb.ymin()) * f.px_per_m < 2 * height;
+        });
+    if (is_landing || smaller_than_label) {
+      const double cx = f.px(c.x()) - width / 2, cy = f.py(c.y()) - height / 2;
+      for (double d : {8.0, 40.0}) {
+        beside.push_back({right + d, cy, width, height});
+        beside.push_back({left - d - width, cy, width, height});
+        beside.push_back({cx, top - d - height, width, height});
+        beside.push_back({cx, bottom + d, width, height});
+      }
+      for (double d : {8.0, 40.0})  // and off its corners
+        for (const PageBox& corner : {PageBox{right + d, top - d - height, width, height},
+                                      PageBox{left - d - width, top - d - height, width, height},
+                                      PageBox{right + d, bottom + d, width, height},
+                                      PageBox{left - d - width, bottom + d, width, height}})
+          beside.push_back(corner);
+    }
+    const std::vector<PageBox>& first = is_landing ? inside : beside;
+    const std::vector<PageBox>& then = is_landing ? beside : inside;
+    std::vector<PageBox> candidates(first);
+    candidates.insert(candidates.end(), then.begin(), then.end());
+    const PageBox b = placer.place(candidates);
+    if (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top) {
+      setColour(cr, is_landing ? Rgb{0.1, 0.3, 0.1} : Rgb{0.6, 0.1, 0.1});
+      cairo_set_line_width(cr, 1.5);
+      // From the label to a landing area's centre; to the nearest point of
+      // a no-fly feature's box (a runway's end, a building's side), so
+      // that the leader does not run along the feature.
+      const double lx = std::clamp(f.px(c.x()), b.x, b.x + b.w), ly = std::clamp(f.py(c.y()), b.y, b.y + b.h);
+      cairo_move_to(cr, lx, ly);
+      cairo_line_to(cr, is_landing ? f.px(c.x()) : std::clamp(lx, left, right),
+                    is_landing ? f.py(c.y()) : std::clamp(ly, top, bottom));
+      cairo_stroke(cr);
+    }
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+    cairo_rectangle(cr, b.x, b.y, b.w, b.h);
+    cairo_fill(cr);
+    setColour(cr, {0.1, 0.1, 0.1});
+    // The name on one line, cut with an ellipsis: a long one would spill
+    // out of its box over the plan's own labels (the summary's clearances
+    // and the warnings name the feature in full). What the feature is, our
+    // own short text, is never cut.
+    const double name_h = drawTextLine(cr, b.x, b.y + size * 0.1, feat.name, size, is_landing, width, Align::kCentre);
+    drawText(cr, b.x, b.y + size * 0.1 + name_h, is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band),
+             size, is_landing, Align::kCentre, width);
+  };
   for (int pass = 0; pass < 2; ++pass)  // landing areas first: their labels matter most
     for (const auto& feat : site.map.features) {
-      const bool is_landing = feat.kind == FeatureKind::kLandingArea;
-      if (is_landing != (pass == 0)) continue;
-      const auto& bb = feat.drawn.bbox();
-      const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
-      if (!is_landing && right - left < kMinLabelledPx && bottom - top < kMinLabelledPx) {
-        ++unlabelled;  // too small to read a label against
-        continue;
-      }
-      const Point2 c = feat.drawn.centroid();
-      std::vector<std::pair<double, Point2>> points{{is_landing ? 1e300 : 0.0, c}};
-      for (const auto& part : feat.drawn.parts()) {
-        // At most kMaxLabelVertices vertices per outline, evenly spread: a
-        // detailed outline gives no better label places, only more work.
-        // Spread from the part's own middle: a feature of distant parts (two
-        // fences) has its centroid in neither.
-        const auto& outer = part.outer_boundary();
-        double mx = 0, my = 0;
-        for (const Point2& v : outer.vertices()) mx += v.x() / outer.size(), my += v.y() / outer.size();
-        const Point2 mid = feat.drawn.parts().size() > 1 ? Point2(mx, my) : c;
-        const size_t stride = std::max<size_t>(1, outer.size() / kMaxLabelVertices);
-        for (size_t vi = 0; vi < outer.size(); vi += stride)
-          for (int k = mid == c ? 1 : 0; k <= 8; ++k) {
-            const Point2& v = outer[vi];
-            Point2 q(mid.x() + (v.x() - mid.x()) * k / 10.0, mid.y() + (v.y() - mid.y()) * k / 10.0);
-            if (!feat.drawn.contains(q.y(), q.x())) continue;
-            double gap = 1e300;
-            if (!is_landing)
-              for (const auto& t : landing) gap = std::min(gap, std::hypot(q.x() - t.x(), q.y() - t.y()));
-            points.push_back({is_landing ? -k : gap, q});
-          }
-      }
-      std::stable_sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      std::vector<PageBox> inside, beside;
-      for (const auto& p : points) inside.push_back(boxAt(p.second));
-      // A small landing area is labelled beside it (with a leader) rather
-      // than over the final approach; a no-fly feature smaller than its
-      // label, beside it first, so that the label does not hide the very
-      // outline a pilot must keep clear of (Prairie Strip's farm buildings).
-      // (Every part smaller than the label both ways: a runway's length
-      // shows either side of a label over it, a building's outline does not.)
-      const bool smaller_than_label =
-          std::all_of(feat.drawn.parts().begin(), feat.drawn.parts().end(), [&](const PolygonWithHoles2& part) {
-            const CGAL::Bbox_2 pb = part.outer_boundary().bbox();
-            return (pb.xmax() - pb.xmin()) * f.px_per_m < width && (pb.ymax() - pb.ymin()) * f.px_per_m < 2 * height;
-          });
-      if (is_landing || smaller_than_label) {
-        const double cx = f.px(c.x()) - width / 2, cy = f.py(c.y()) - height / 2;
-        for (double d : {8.0, 40.0}) {
-          beside.push_back({right + d, cy, width, height});
-          beside.push_back({left - d - width, cy, width, height});
-          beside.push_back({cx, top - d - height, width, height});
-          beside.push_back({cx, bottom + d, width, height});
-        }
-        for (double d : {8.0, 40.0})  // and off its corners
-          for (const PageBox& corner : {PageBox{right + d, top - d - height, width, height},
-                                        PageBox{left - d - width, top - d - height, width, height},
-                                        PageBox{right + d, bottom + d, width, height},
-                                        PageBox{left - d - width, bottom + d, width, height}})
-            beside.push_back(corner);
-      }
-      const std::vector<PageBox>& first = is_landing ? inside : beside;
-      const std::vector<PageBox>& then = is_landing ? beside : inside;
-      std::vector<PageBox> candidates(first);
-      candidates.insert(candidates.end(), then.begin(), then.end());
-      const PageBox b = placer.place(candidates);
-      if (b.x > right || b.x + b.w < left || b.y > bottom || b.y + b.h < top) {
-        setColour(cr, is_landing ? Rgb{0.1, 0.3, 0.1} : Rgb{0.6, 0.1, 0.1});
-        cairo_set_line_width(cr, 1.5);
-        // From the label to a landing area's centre; to the nearest point of
-        // a no-fly feature's box (a runway's end, a building's side), so
-        // that the leader does not run along the feature.
-        const double lx = std::clamp(f.px(c.x()), b.x, b.x + b.w), ly = std::clamp(f.py(c.y()), b.y, b.y + b.h);
-        cairo_move_to(cr, lx, ly);
-        cairo_line_to(cr, is_landing ? f.px(c.x()) : std::clamp(lx, left, right),
-                      is_landing ? f.py(c.y()) : std::clamp(ly, top, bottom));
-        cairo_stroke(cr);
-      }
-      cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
-      cairo_rectangle(cr, b.x, b.y, b.w, b.h);
-      cairo_fill(cr);
-      setColour(cr, {0.1, 0.1, 0.1});
-      // The name on one line, cut with an ellipsis: a long one would spill
-      // out of its box over the plan's own labels (the summary's clearances
-      // and the warnings name the feature in full). What the feature is, our
-      // own short text, is never cut.
-      const double name_h = drawTextLine(cr, b.x, b.y + size * 0.1, feat.name, size, is_landing, width, Align::kCentre);
-      drawText(cr, b.x, b.y + size * 0.1 + name_h, is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band),
-               size, is_landing, Align::kCentre, width);
+      if ((feat.kind == FeatureKind::kLandingArea) != (pass == 0)) continue;
+      const std::vector<Area> clusters = labelClusters(f, feat.drawn, width);
+      if (clusters.empty()) labelOne(feat, feat.drawn);
+      for (const Area& cluster : clusters) labelOne(feat, cluster);
     }
   if (unlabelled > 0) {
     setColour(cr, {0.2, 0.2, 0.2});

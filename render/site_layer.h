@@ -89,8 +89,16 @@ extern const Rgb kLandingColour, kGroundVolumeColour, kAloftVolumeColour;
 void drawSiteLayer(cairo_t* cr, const MapFrame& frame, const Site& site, bool with_labels = true);
 /// Asks the placer to keep labels off the features' outlines.
 void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& frame, const Site& site);
-/// Each feature's name and band, inside the feature where the placer allows.
+/// Each feature's name and band, inside the feature where the placer allows;
+/// a feature of parts far apart on the page, once for each cluster of them
+/// (labelClusters).
 void drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, LabelPlacer& placer);
+/// The parts of `drawn` grouped so that parts more than `label_width_px`
+/// apart on the page are in different groups, each to get a label of its
+/// own; empty (one label for the whole) for a single part, for one group,
+/// or for more than 4 groups (many small volumes drawn as one feature:
+/// a label on each would bury them).
+std::vector<Area> labelClusters(const MapFrame& frame, const Area& drawn, double label_width_px);
 void drawNorthArrow(cairo_t* cr, double x, double y, double size);
 void drawScaleBar(cairo_t* cr, const MapFrame& frame, double x, double y);
 

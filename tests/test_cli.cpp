@@ -262,21 +262,24 @@ TEST(CliBrief, AConditionPolishedFromANeighboursPlanSaysSo) {
                                      " --wind-grid 045:135:45@5kt --iterations 2000 --seed 13 --jobs 2");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = nlohmann::json::parse(readAll(out.file("summary.json")));
-  auto cost = [](double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.3f", v);
-    return std::string(text);
-  };
   bool any = false;
   for (const auto& c : s["conditions"]) {
     if (!c.contains("warm_started_from_cost")) continue;
     any = true;
     const std::string name = c["condition"].get<std::string>();
-    EXPECT_LT(c["cost"].get<double>(), c["warm_started_from_cost"].get<double>()) << name;
-    EXPECT_NE(r.err.find("dzbrief: " + name + ": cost " + cost(c["cost"].get<double>()) + " (was " +
-                         cost(c["warm_started_from_cost"].get<double>()) + "), polished from a neighbouring condition's plan"),
-              std::string::npos)
-        << r.err;
+    const double now = c["cost"].get<double>(), first = c["warm_started_from_cost"].get<double>();
+    EXPECT_LT(now, first) << name;
+    // The line gives both costs with as many decimals as it takes to tell them apart.
+    const std::string head = "dzbrief: " + name + ": cost ";
+    const size_t at = r.err.find(head);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    double printed_now = 0, printed_first = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + head.size(), "%lf (was %lf)", &printed_now, &printed_first), 2) << line;
+    EXPECT_LT(printed_now, printed_first) << line;
+    EXPECT_NEAR(printed_now, now, 5e-4) << line;
+    EXPECT_NEAR(printed_first, first, 5e-4) << line;
+    EXPECT_NE(line.find("), polished from a neighbouring condition's plan"), std::string::npos) << line;
   }
   EXPECT_TRUE(any) << "no condition was warm-started: pick another grid\n" << r.err;
 }

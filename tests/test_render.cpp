@@ -483,6 +483,39 @@ TEST(SheetLabels, ASmallNoFlyFeatureIsLabelledBesideIt) {
   }
 }
 
+// A feature of parts far apart gets a label near each: Prairie Strip's farm
+// buildings are two squares 300 m apart, and the sheet labelled only the
+// first (a pilot had to guess the second's band). Parts near each other
+// share one label, and a feature of many far-apart parts keeps one.
+TEST(SheetLabels, EachFarPartOfAFeatureIsLabelledNearItAndNearPartsShareOne) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  const SiteFeature* farm = nullptr;
+  for (const auto& feat : site->map.features)
+    if (feat.name == "Farm buildings") farm = &feat;
+  ASSERT_NE(farm, nullptr);
+  ASSERT_EQ(farm->drawn.parts().size(), 2u);
+  MapFrame f = siteRenderFrame(*site, 1600, 1200);
+  const double label_px = 200;
+  EXPECT_EQ(labelClusters(f, farm->drawn, label_px).size(), 2u);
+  f.px_per_m = 0.1;  // zoomed far out, the two are one spot
+  EXPECT_TRUE(labelClusters(f, farm->drawn, label_px).empty());
+
+  auto square = [](double east, double north) {
+    Polygon2 p;
+    for (const auto& [dx, dy] : {std::pair{0, 0}, {20, 0}, {20, 20}, {0, 20}}) p.push_back(Point2(east + dx, north + dy));
+    return PolygonWithHoles2(p);
+  };
+  f.px_per_m = 1;
+  EXPECT_TRUE(labelClusters(f, Area({square(0, 0)}), label_px).empty()) << "one part";
+  EXPECT_TRUE(labelClusters(f, Area({square(0, 0), square(100, 0)}), label_px).empty()) << "closer than a label";
+  const std::vector<Area> three = labelClusters(f, Area({square(0, 0), square(100, 0), square(1000, 0), square(0, 1000)}), label_px);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_EQ(three[0].parts().size(), 2u);
+  std::vector<PolygonWithHoles2> many;
+  for (int i = 0; i < 10; ++i) many.push_back(square(1000.0 * i, 0));
+  EXPECT_TRUE(labelClusters(f, Area(many), label_px).empty()) << "ten far parts keep one label";
+}
+
 TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
   PlanOutcome o = planLanding(in_);
   ASSERT_TRUE(o.verified()) << o.reason;

@@ -110,9 +110,14 @@ int runBrief(const Args& args) {
   folder->commit(briefingFiles(briefing, date, jobs));
   // The progress lines gave the first pass's costs; say which sheets show a cheaper plan than that.
   for (size_t i = 0; i < briefing.warm_started_from_cost.size(); ++i)
-    if (const auto& first = briefing.warm_started_from_cost[i])
-      progress(fmt::format("{}: cost {:.3f} (was {:.3f}), polished from a neighbouring condition's plan",
-                           briefing.conditions[i].name, briefing.plans[i].outcome.plan.cost, *first));
+    if (const auto& first = briefing.warm_started_from_cost[i]) {
+      // As many decimals as it takes for the two to differ ("0.422 (was 0.422)" said nothing), up to 6.
+      const double now = briefing.plans[i].outcome.plan.cost;
+      int decimals = 3;
+      while (decimals < 6 && fmt::format("{:.{}f}", now, decimals) == fmt::format("{:.{}f}", *first, decimals)) ++decimals;
+      progress(fmt::format("{}: cost {:.{}f} (was {:.{}f}), polished from a neighbouring condition's plan",
+                           briefing.conditions[i].name, now, decimals, *first, decimals));
+    }
   for (size_t i = 0; i < briefing.warm_start_withheld.size(); ++i)
     if (const std::string& why = briefing.warm_start_withheld[i]; !why.empty())
       std::fprintf(stderr,
