@@ -79,8 +79,9 @@ std::vector<BoxWind> windBox(const Site& site, const WindProfile& forecast, cons
 
 // Rule-breaking of one coarse flight, graded so that the search can descend
 // it: seconds spent breaking a rule, the hand-over's heading error beyond
-// the tolerance less kRobustSearchAngleMarginRad (10 units per rad), and the touchdown's miss of the area
-// (a unit per 10 m), as the smoother grades its own candidates.
+// the tolerance less kRobustSearchAngleMarginRad (10 units per rad), and
+// the touchdown's miss of the area (a unit per 10 m), as the smoother
+// grades its own candidates.
 double flightPenalty(const std::vector<FlightSample>& f, const FlightCheck& check, const FinalApproachRules& rules,
                      double final_heading) {
   if (f.size() < 2) return 1e4;
@@ -150,7 +151,6 @@ class RobustScore {
     sims_.push_back(std::make_unique<FlightSimulator>(canopy_, winds_.back(), rules_));
     checks_.push_back(std::make_unique<FlightCheck>(constraints_, *sims_.back()));
   }
-  size_t windCount() const { return winds_.size(); }
 
   double handoverTime(const BankSchedule& s) const {
     for (const FlightSample& f : nominal_sim_.trajectory(in_.start, s, kSearchStep))
