@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/units.h"
 #include "render/canvas.h"
 
@@ -262,7 +264,7 @@ std::vector<Area> labelClusters(const MapFrame& f, const Area& drawn, double lab
   return out;
 }
 
-void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
+size_t drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPlacer& placer) {
   constexpr double kMinLabelledPx = 6.0;
   constexpr size_t kMaxLabelVertices = 64;
   size_t unlabelled = 0;
@@ -276,15 +278,14 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
     if (feat.kind == FeatureKind::kLandingArea) landing.push_back(feat.drawn.centroid());
   auto boxAt = [&](const Point2& c) { return PageBox{f.px(c.x()) - width / 2, f.py(c.y()) - height / 2, width, height}; };
   cairo_save(cr);
-  // One label for each cluster of a feature's parts (labelClusters); `drawn` the cluster's.
-  auto labelOne = [&](const SiteFeature& feat, const Area& drawn) {
+  // One label for each cluster of a feature's parts (labelClusters); `drawn`
+  // the cluster's. Whether it got one.
+  auto labelOne = [&](const SiteFeature& feat, const Area& drawn) -> bool {
     const bool is_landing = feat.kind == FeatureKind::kLandingArea;
     const auto& bb = drawn.bbox();
     const double left = f.px(bb.xmin()), right = f.px(bb.xmax()), top = f.py(bb.ymax()), bottom = f.py(bb.ymin());
-    if (!is_landing && right - left < kMinLabelledPx && bottom - top < kMinLabelledPx) {
-      ++unlabelled;  // too small to read a label against
-      return;
-    }
+    if (!is_landing && right - left < kMinLabelledPx && bottom - top < kMinLabelledPx)
+      return false;  // too small to read a label against
     const Point2 c = drawn.centroid();
     std::vector<std::pair<double, Point2>> points{{is_landing ? 1e300 : 0.0, c}};
     for (const auto& part : drawn.parts()) {
@@ -365,20 +366,24 @@ void drawFeatureLabels(cairo_t* cr, const MapFrame& f, const Site& site, LabelPl
     const double name_h = drawTextLine(cr, b.x, b.y + size * 0.1, feat.name, size, is_landing, width, Align::kCentre);
     drawText(cr, b.x, b.y + size * 0.1 + name_h, is_landing ? landingLabel(feat) : "NO FLY " + bandLabel(feat.band),
              size, is_landing, Align::kCentre, width);
+    return true;
   };
   for (int pass = 0; pass < 2; ++pass)  // landing areas first: their labels matter most
     for (const auto& feat : site.map.features) {
       if ((feat.kind == FeatureKind::kLandingArea) != (pass == 0)) continue;
       const std::vector<Area> clusters = labelClusters(f, feat.drawn, width);
-      if (clusters.empty()) labelOne(feat, feat.drawn);
-      for (const Area& cluster : clusters) labelOne(feat, cluster);
+      bool labelled = clusters.empty() && labelOne(feat, feat.drawn);
+      for (const Area& cluster : clusters) labelled = labelOne(feat, cluster) || labelled;
+      if (!labelled) ++unlabelled;  // a feature, not a part: the count says how many names the sheet lacks
     }
   if (unlabelled > 0) {
     setColour(cr, {0.2, 0.2, 0.2});
-    drawTextLine(cr, f.x + f.w / 4, f.y + f.h - 22, std::to_string(unlabelled) + " no-fly features too small to label at this scale",
+    drawTextLine(cr, f.x + f.w / 4, f.y + f.h - 22,
+                 fmt::format("{} no-fly feature{} too small to label at this scale", unlabelled, unlabelled == 1 ? "" : "s"),
                  13, false, f.w / 2, Align::kCentre);
   }
   cairo_restore(cr);
+  return unlabelled;
 }
 
 void drawNorthArrow(cairo_t* cr, double x, double y, double size) {

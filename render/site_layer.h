@@ -91,8 +91,9 @@ void drawSiteLayer(cairo_t* cr, const MapFrame& frame, const Site& site, bool wi
 void avoidFeatureEdges(LabelPlacer& placer, const MapFrame& frame, const Site& site);
 /// Each feature's name and band, inside the feature where the placer allows;
 /// a feature of parts far apart on the page, once for each cluster of them
-/// (labelClusters).
-void drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, LabelPlacer& placer);
+/// (labelClusters). A count of the no-fly features too small on the page to
+/// be labelled at all is written at the map's foot; returns it.
+size_t drawFeatureLabels(cairo_t* cr, const MapFrame& frame, const Site& site, LabelPlacer& placer);
 /// The parts of `drawn` grouped so that parts more than `label_width_px`
 /// apart on the page are in different groups, each to get a label of its
 /// own; empty (one label for the whole) for a single part, for one group,

@@ -516,6 +516,40 @@ TEST(SheetLabels, EachFarPartOfAFeatureIsLabelledNearItAndNearPartsShareOne) {
   EXPECT_TRUE(labelClusters(f, Area(many), label_px).empty()) << "ten far parts keep one label";
 }
 
+// The count at the map's foot is of features without a name on the page,
+// not of the clusters of parts labelClusters groups them into: a feature of
+// two specks far apart is one feature without a label, not two.
+TEST(SheetLabels, TheTooSmallToLabelCountCountsFeaturesNotParts) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  const MapFrame f = siteRenderFrame(*site, 1600, 1200);
+  SiteFeature* farm = nullptr;
+  for (auto& feat : site->map.features)
+    if (feat.name == "Farm buildings") farm = &feat;
+  ASSERT_NE(farm, nullptr);
+  const Point2 at = farm->drawn.centroid();
+  auto speck = [&](double east_px) {  // 2 px square, east_px right of the farm
+    const double side = 2.0 / f.px_per_m, east = at.x() + east_px / f.px_per_m;
+    Polygon2 p;
+    for (const auto& [dx, dy] : {std::pair{0.0, 0.0}, {side, 0.0}, {side, side}, {0.0, side}})
+      p.push_back(Point2(east + dx, at.y() + dy));
+    return PolygonWithHoles2(p);
+  };
+  auto unlabelled = [&] {
+    size_t n = 0;
+    renderPng(1600, 1200, [&](cairo_t* cr) {
+      LabelPlacer placer(f);
+      n = drawFeatureLabels(cr, f, *site, placer);
+    });
+    return n;
+  };
+  farm->drawn = Area({speck(0)});
+  const size_t one_speck = unlabelled();
+  ASSERT_GE(one_speck, 1u) << "the speck is too small to label";
+  farm->drawn = Area({speck(0), speck(600)});
+  ASSERT_EQ(labelClusters(f, farm->drawn, 255).size(), 2u) << "the two specks are a label's width apart";
+  EXPECT_EQ(unlabelled(), one_speck);
+}
+
 TEST_F(Sheets, EachTurnIsNumberedOnTheMapWhereItStarts) {
   PlanOutcome o = planLanding(in_);
   ASSERT_TRUE(o.verified()) << o.reason;
