@@ -333,9 +333,10 @@ int runRobustBench(const std::string& site_path, const Args& args) {
   std::printf("%-16s %8s", "survived", fmt::format("{}/{}", planned, r.rows.size()).c_str());
   for (size_t b = 0; b < study.boxes.size(); ++b)
     std::printf(" %10s", fmt::format("{:.0f}%", planned ? 100.0 * survived[b] / planned : 0.0).c_str());
-  std::printf("\nrobust for %s: %zu of %zu plans; %zu of those pass the denser grid; median cost ratio %.2f; median "
+  std::printf("\nrobust for %s: %zu of %zu plans; %zu of those pass the denser grid; median cost ratio %s; median "
               "time %.2f s planning for the forecast, %.2f s more for the box\n",
-              study.spec.text().c_str(), robust, planned, dense, quantile(ratios, 0.5), quantile(nominal_s, 0.5),
+              study.spec.text().c_str(), robust, planned, dense,
+              ratios.empty() ? "none" : fmt::format("{:.2f}", quantile(ratios, 0.5)).c_str(), quantile(nominal_s, 0.5),
               quantile(robust_s, 0.5));
   folder->commit({{"robust.csv", r.csv}});
   progress("bench: results in " + args.required("out"));
