@@ -345,6 +345,21 @@ TEST(KeepingClear, APlanPressedAgainstABuildingSlidesAlongItToOneSteadyTurn) {
   EXPECT_LT(o.plan.cost, 1.03 * 0.400);  // 0.394 when recorded; 0.457 before
 }
 
+// Issue #16: Prairie Strip 090 deg 10 kt, seed 4. The first safe plans
+// cost 0.78 (a straight glide) and 0.83; the first two restarts' noise put
+// their descents where no round got back to a safe plan, and two rounds
+// that "took nothing off" ended the restarts. A round that never got safe
+// is not counted: the next restarts reach 0.40 (0.398 best known).
+TEST(Restarts, ARoundThatNeverGotSafeDoesNotEndThem) {
+  auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  PlanRequest in = oneSearchIn(*site, 90, 10);
+  in.settings.seed = 4;
+  in.settings.iterations = 2000;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  EXPECT_LT(o.plan.cost, 1.05 * 0.398);
+}
+
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
   PlanRequest in = PlanRequest::forSite(*site);

@@ -160,8 +160,9 @@ class Incumbent {
 
 /// Further rounds for the most promising stuck start, then smoother
 /// restarts, after the structured starts and before SST's first round (see
-/// searchAndPolish): at least two, and more until two in a row take less
-/// than kRestartGain off the incumbent's cost, up to kMaxRestartsBeforeSst.
+/// searchAndPolish): at least two, and more until two in a row that ended
+/// safe take less than kRestartGain off the incumbent's cost, up to
+/// kMaxRestartsBeforeSst.
 constexpr int kStuckContinuations = 2;
 constexpr int kRestartsBeforeSst = 2;
 constexpr int kMaxRestartsBeforeSst = 8;
@@ -218,12 +219,18 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   // against a runway, Prairie Strip 090 deg/5 kt), each restart still takes
   // several percent off, and more of them pay; where they stop paying, SST
   // gets the budget. The rule looks only at costs, never at the budget left.
+  // A restart whose descent never got back to a safe plan says nothing about
+  // whether the polish has converged: its noise put it somewhere the round
+  // could not repair, so it is not counted as unpaid (Prairie Strip
+  // 090 deg/10 kt, seed 4: two such rounds stopped the restarts at 0.779,
+  // and the third found 0.400; up to kMaxRestartsBeforeSst still).
   int unpaid_in_a_row = 0;
   for (int r = 0; r < kMaxRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
     const double before = out.verified() ? out.plan.cost : std::numeric_limits<double>::infinity();
-    polisher.restart();
+    const bool ended_safe = polisher.restart();
     incumbent.offerRound(polisher);
     const bool paid = out.verified() && out.plan.cost < (1.0 - kRestartGain) * before;
+    if (!ended_safe && !paid) continue;
     unpaid_in_a_row = paid ? 0 : unpaid_in_a_row + 1;
     if (r + 1 >= kRestartsBeforeSst && unpaid_in_a_row >= 2) break;
   }

@@ -226,7 +226,7 @@ class Polisher::Impl {
   std::optional<size_t> mostPromisingStuckStart() const;
   void fromStuckStart(size_t i);
   void from(const BankSchedule& initial);
-  void restart();
+  bool restart();
   const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
   unsigned evaluations() const { return evaluations_; }
   bool outOfBudget() const {
@@ -711,7 +711,7 @@ const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
   return aim;
 }
 
-void Polisher::Impl::restart() {
+bool Polisher::Impl::restart() {
   // A random gate while nothing is safe; then noise around the best
   // schedule so far, every other round aimed at the gate nearest its hand-over.
   const std::vector<Gate> none;
@@ -719,14 +719,13 @@ void Polisher::Impl::restart() {
   const unsigned round = restarts_++;
   if (!best_.found) {
     beginRound();
-    if (gates.empty()) return;
+    if (gates.empty()) return false;
     const Gate& g = gates[rng_() % gates.size()];
-    descend(knots_, std::vector<double>(n_, 0.0), share(1.0), &g);
-    return;
+    return descend(knots_, std::vector<double>(n_, 0.0), share(1.0), &g).second.safe;
   }
   beginRound(true);
   const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(best_.schedule) : nullptr;
-  descend(knots_, knotsOf(best_.schedule, degToRad(p_.restart_noise_deg)), share(1.0), aim);
+  return descend(knots_, knotsOf(best_.schedule, degToRad(p_.restart_noise_deg)), share(1.0), aim).second.safe;
 }
 Polisher::Polisher(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                    const SmoothOptions& options)
@@ -738,7 +737,7 @@ size_t Polisher::stuckStarts() const { return impl_->stuckStarts(); }
 std::optional<size_t> Polisher::mostPromisingStuckStart() const { return impl_->mostPromisingStuckStart(); }
 void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
-void Polisher::restart() { impl_->restart(); }
+bool Polisher::restart() { return impl_->restart(); }
 const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }
 bool Polisher::outOfBudget() const { return impl_->outOfBudget(); }
 unsigned Polisher::evaluations() const { return impl_->evaluations(); }

@@ -165,8 +165,9 @@ class Polisher {
   std::optional<size_t> mostPromisingStuckStart() const;
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
-  /// A round of restarts around the best schedule so far.
-  void restart();
+  /// A round of restarts around the best schedule so far. Returns whether
+  /// its descent ended safe.
+  bool restart();
   /// The round's improvements on the best so far, oldest first: the newest
   /// is the cheapest (see newestVerified).
   const std::vector<BankSchedule>& roundCandidates() const;
