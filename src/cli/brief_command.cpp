@@ -44,13 +44,16 @@ std::vector<BriefingCondition> windGridFlag(const std::string& spec) {
   if (c1 == std::string::npos || c1 == c2) throw InputError(what + ": directions must be FROM:TO:STEP, e.g. 0:315:45");
   const double from = parseNumber(what, d.substr(0, c1)), to = parseNumber(what, d.substr(c1 + 1, c2 - c1 - 1)),
                step = parseNumber(what, d.substr(c2 + 1));
-  if (from < 0 || to > 360 || from > to || !(step > 0)) throw InputError(what + ": need 0 <= FROM <= TO <= 360 and STEP > 0");
+  if (!(from >= 0 && to <= 360 && from <= to && step > 0))
+    throw InputError(what + ": \"" + d + "\": need 0 <= FROM <= TO <= 360 and STEP > 0");
   std::vector<double> dirs;
   for (double v = from; v <= to + 1e-9; v += step) dirs.push_back(v);
   if (dirs.size() > 72) throw InputError(what + ": more than 72 directions");
   const std::string speeds = spec.substr(at + 1);
   const size_t unit_pos = speeds.find_first_not_of("0123456789.,");
   if (unit_pos == std::string::npos) throw InputError(what + ": speeds need a unit, e.g. 5,10kt");
+  if (unit_pos == 0 || speeds.find_first_of("0123456789.,", unit_pos) != std::string::npos)
+    throw InputError(what + ": \"" + speeds + "\": speeds must be numbers of 0 or more, then one unit, e.g. 5,10kt");
   std::vector<double> values;
   for (const std::string& s : splitList(what, speeds.substr(0, unit_pos)))
     values.push_back(parseSpeed(what, s + speeds.substr(unit_pos)));

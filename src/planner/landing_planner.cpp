@@ -70,8 +70,9 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
   const double strongest = std::max({in.wind.maxSpeedBetween(0.0, top), spread.gust_ms, spread.variable_speed_ms});
   if (strongest >= airspeed)
     return fmt::format("the wind below the opening ({:.1f} kt, {:.1f} m/s, gusts included) is at or above the canopy's "
-                       "airspeed ({:.1f} kt, {:.1f} m/s): it cannot fly forward into it",
-               msToKnots(strongest), strongest, msToKnots(airspeed), airspeed);
+                       "airspeed ({:.1f} kt, {:.1f} m/s over the ground in still air; {:.1f} m/s along its glide): it "
+                       "cannot fly forward into it",
+               msToKnots(strongest), strongest, msToKnots(airspeed), airspeed, canopy.params().airspeed_ms);
   if (spread.any_direction && spread.variable_speed_ms > in.site->max_variable_wind_ms)
     return fmt::format("the surface wind is variable in direction at {:.0f} kt ({:.1f} m/s), above the site's limit of "
                        "{:.0f} kt for planning a variable wind as calm: no final direction can be chosen",
