@@ -251,6 +251,17 @@ TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
   EXPECT_NE(r.err.find("[2/2]"), std::string::npos);  // progress on stderr
 }
 
+// 0:360:180 reads as "all round", and 360 is 000 again: planned once.
+TEST(CliBrief, AWindGridToThreeSixtyPlansNorthOnce) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("brief -q --site " + kSample + " --out " + out.path() +
+                               " --wind-grid 0:360:180@5kt --iterations 200");
+  ASSERT_LE(r.status, 1) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(readAll(out.file("summary.json")))["conditions_total"], 2);
+  EXPECT_TRUE(fs::exists(out.file("wind-000-05kt.png")));
+  EXPECT_FALSE(fs::exists(out.file("wind-360-05kt.png")));
+}
+
 // #16: a condition whose plan a round from a neighbour's made cheaper says
 // so after the progress lines (which gave the first pass's cost), and in
 // summary.json. At Elsinore in 5 kt from 180 the first pass ends a little

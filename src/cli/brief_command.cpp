@@ -1,5 +1,7 @@
 // dzbrief brief: the day's briefing sheets, one per wind condition.
 
+#include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include <fmt/format.h>
@@ -46,8 +48,13 @@ std::vector<BriefingCondition> windGridFlag(const std::string& spec) {
                step = parseNumber(what, d.substr(c2 + 1));
   if (!(from >= 0 && to <= 360 && from <= to && step > 0))
     throw InputError(what + ": \"" + d + "\": need 0 <= FROM <= TO <= 360 and STEP > 0");
+  // 0:360:45 reads naturally, and 360 is north again: a direction the grid
+  // already has, modulo 360, is not planned twice.
   std::vector<double> dirs;
-  for (double v = from; v <= to + 1e-9; v += step) dirs.push_back(v);
+  for (double v = from; v <= to + 1e-9; v += step)
+    if (std::none_of(dirs.begin(), dirs.end(),
+                     [&](double had) { return std::abs(std::remainder(v - had, 360.0)) < 1e-9; }))
+      dirs.push_back(v);
   if (dirs.size() > 72) throw InputError(what + ": more than 72 directions");
   const std::string speeds = spec.substr(at + 1);
   const size_t unit_pos = speeds.find_first_not_of("0123456789.,");
