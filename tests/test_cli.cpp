@@ -127,6 +127,7 @@ TEST(Cli, BadFlagsAndValuesAreClearErrors) {
       {base + "--bogus 1", "unknown option --bogus"},
       {base + "--seed", "--seed needs a value"},
       {base + "--seed -3", "--seed: \"-3\" is not a whole number"},
+      {base + "--seed 4294967296", "--seed: \"4294967296\" is too large (at most 4000000000)"},
       {base + "--time 1 --iterations 10", "give --time or --iterations, not both"},
       {base + "--time nan", "--time: \"nan\" is not a finite number"},
       {base + "--time 0", "--time: must be more than 0"},

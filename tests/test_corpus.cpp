@@ -96,7 +96,7 @@ TEST(Corpus, StartsFlagsAndOutputs) {
       {"plan --site " + site + " --out OUT --start 0,0,200,0", 2, "inside no-fly volume 1"},
       {"plan --site " + site + " --out OUT --start nan,0,900,0", 2, "not a finite number"},
       {"plan --site " + site + " --out OUT --iterations", 2, "--iterations needs a value"},
-      {"plan --site " + site + " --out OUT --iterations 99999999999", 2, "is not a whole number"},
+      {"plan --site " + site + " --out OUT --iterations 99999999999", 2, "\"99999999999\" is too large"},
       {"plan --site " + site + " --out OUT --frobnicate", 2, "unknown option --frobnicate"},
       {"plan --site " + site + " --out /proc/version/plans", 2, "cannot create the directory"},
       {"plan --site " + site + " --out " + site, 2, "exists and is not a directory"},

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -119,10 +120,14 @@ std::optional<unsigned> Args::count(const std::string& name) const {
   auto v = get(name);
   if (!v) return std::nullopt;
   const std::string& t = *v;
-  bool digits = !t.empty() && t.size() <= 10;
+  bool digits = !t.empty();
   for (char c : t) digits = digits && std::isdigit(static_cast<unsigned char>(c));
-  unsigned long long n = digits ? std::strtoull(t.c_str(), nullptr, 10) : 0;
-  if (!digits || n > 4000000000ull) throw InputError("--" + name + ": \"" + t + "\" is not a whole number");
+  if (!digits) throw InputError("--" + name + ": \"" + t + "\" is not a whole number");
+  // More than 10 digits after leading zeros is too large whatever they are
+  // (and strtoull's range is not ours).
+  const size_t first = std::min(t.find_first_not_of('0'), t.size() - 1);
+  const unsigned long long n = t.size() - first <= 10 ? std::strtoull(t.c_str() + first, nullptr, 10) : ~0ull;
+  if (n > 4000000000ull) throw InputError("--" + name + ": \"" + t + "\" is too large (at most 4000000000)");
   return static_cast<unsigned>(n);
 }
 
