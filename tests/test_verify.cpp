@@ -303,6 +303,11 @@ TEST(VerifyCommand, AcceptsOwnPlansAndRejectsPlantedFaultsFromFiles) {
   r = runDzbrief("verify --site " + dir.write("bigger-site.json", site_text) + " --track " + csv);
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("(volume)"), std::string::npos) << r.err;
+  // The same track saved by a spreadsheet: a byte-order mark and CRLF line ends.
+  std::string excel = "\xEF\xBB\xBF";
+  for (char c : readAll(csv)) excel += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  r = runDzbrief("verify --site " + site + " --track " + dir.write("excel.csv", excel));
+  EXPECT_EQ(r.status, 0) << r.err;
   // Bad input: a missing column.
   const std::string bare = dir.write("bare.csv", "t_s,north_m\n0,0\n1,1\n");
   r = runDzbrief("verify --site " + site + " --track " + bare);

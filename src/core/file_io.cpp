@@ -62,6 +62,9 @@ bool readTextFile(const std::string& path, std::string& out, std::string& error,
     }
     out.append(buf, static_cast<size_t>(n));
   }
+  // Excel's "CSV UTF-8" and Notepad start a file with a UTF-8 byte-order
+  // mark; it is not part of the text (a header's first column would not match).
+  if (out.rfind("\xEF\xBB\xBF", 0) == 0) out.erase(0, 3);
   return true;
 }
 

@@ -8,7 +8,8 @@ namespace dzbrief {
 
 /// Reads a regular file of at most max_bytes (devices, FIFOs and sockets are
 /// refused without blocking; the cap holds whatever size the file reports).
-/// On failure returns false and sets `error` to a message naming the file and the reason.
+/// A leading UTF-8 byte-order mark is dropped. On failure returns false and
+/// sets `error` to a message naming the file and the reason.
 bool readTextFile(const std::string& path, std::string& out, std::string& error,
                   size_t max_bytes = 256u << 20);
 
