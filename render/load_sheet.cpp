@@ -127,10 +127,16 @@ void drawTracks(cairo_t* cr, const LoadSheetData& d, const MapFrame& f, LabelPla
   }
 }
 
+Rgb closestColour(const LoadSheetData& d) {
+  return d.separated ? Rgb{0.15, 0.15, 0.2} : Rgb{0.8, 0.05, 0.05};
+}
+
 void drawClosest(cairo_t* cr, const LoadSheetData& d, const MapFrame& f) {
   if (!d.has_closest) return;
   const double x = f.px(d.closest_east), y = f.py(d.closest_north);
-  cairo_set_source_rgb(cr, 0.85, 0.05, 0.05);
+  // Red is for danger: a closest approach that keeps the rule is marked in ink.
+  const Rgb mark = closestColour(d);
+  setColour(cr, mark);
   cairo_set_line_width(cr, 3);
   cairo_new_path(cr);
   cairo_arc(cr, x, y, 22, 0, 2 * kPi);
@@ -140,7 +146,7 @@ void drawClosest(cairo_t* cr, const LoadSheetData& d, const MapFrame& f) {
   cairo_stroke(cr);
   const double w = std::min(textWidth(cr, "closest approach", 14, true) + 10, 300.0);
   drawOverlayBox(cr, x + 40, y - 58, w, 22);
-  cairo_set_source_rgb(cr, 0.85, 0.05, 0.05);
+  setColour(cr, mark);
   drawTextLine(cr, x + 45, y - 55, "closest approach", 14, true, w - 10);
 }
 
@@ -296,7 +302,7 @@ void drawLoadSheet(cairo_t* cr, const Site& site, const LoadSheetData& d) {
                 15, false, Align::kLeft, kPanelW) +
        8;
   if (d.has_closest) {
-    setColour(cr, {0.75, 0.05, 0.05});
+    setColour(cr, closestColour(d));
     y += drawText(cr, kPanelX, y, "Closest approach: " + d.closest, 15, true, Align::kLeft, kPanelW) + 12;
   }
   y = drawJumperTable(cr, d, kPanelX, y, kPanelW) + 10;
