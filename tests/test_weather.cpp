@@ -129,6 +129,13 @@ TEST(Metar, ReadsTheWindGroupTimeAndGust) {
   EXPECT_THROW(parseMetar("KF70 121853Z 40012KT", "m", elsinore()), InputError);  // 400 deg
   EXPECT_THROW(parseMetar("KF70 121853Z 00012KT", "m", elsinore()), InputError);  // wind from 000
   EXPECT_THROW(parseMetar("KF70 121853Z 28018G12KT", "m", elsinore()), InputError);  // gust below the mean
+  // An automatic station whose wind sensor failed: said so, not "no wind group".
+  try {
+    parseMetar("METAR KF70 121853Z AUTO /////KT 10SM CLR", "m.txt", elsinore());
+    ADD_FAILURE() << "a report without its wind was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.txt: line 1: the report has no wind (\"/////KT\""), std::string::npos) << e.what();
+  }
 }
 
 TEST(Metar, VariableWindIsNeverSilentlyCalm) {

@@ -146,6 +146,10 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
     if (!time) fail(file, where + ": \"" + tok[k + 1] + "\" is not a day and time");
     size_t w = k + 2;
     if (w < tok.size() && (tok[w] == "AUTO" || tok[w] == "COR")) ++w;
+    if (w < tok.size() && tok[w].rfind("/////", 0) == 0)
+      fail(file, where + ": the report has no wind (\"" + tok[w] +
+                     "\": the station's wind sensor gave nothing); use another report, or give the wind with "
+                     "--wind-from and --wind-speed");
     if (w >= tok.size() || !std::regex_match(tok[w], kWind))
       fail(file, where + ": no wind group (dddffKT, dddffGggKT, VRBffKT) after the time");
     Report r{tok[k], tok[w], "", *time, i + 1};
