@@ -8,10 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <gdal_priv.h>
+#include <ogrsf_frmts.h>
 #include <gdal_utils.h>
 
 #include <cmath>
 #include <map>
+
+#include <nlohmann/json.hpp>
 
 #include "site/site.h"
 #include "site/site_map.h"
@@ -131,6 +134,37 @@ TEST(MapFormats, GdalsGeoJsonKmzAndGeoPackageCopiesReadTheSame) {
       EXPECT_NEAR(got.area.area_m2(), want.area.area_m2(), 1e-6 * want.area.area_m2()) << ext << " " << want.name;
     }
   }
+}
+
+// Points with a height (lon, lat, z), as Google Earth, GPS units and QGIS
+// export them: GDAL gives a GeoJSON layer of one 3D geometry type, without
+// a "crs" member (RFC 7946), WGS 84's 3D CRS (EPSG:4979), which was refused
+// as "not WGS 84". The heights are not read.
+TEST(MapFormats, GeoJsonWithHeightsOnEveryPointReadsTheSame) {
+  ScratchDir dir;
+  nlohmann::json map = nlohmann::json::parse(readAll(sourcePath("geojson/paper-sample.geojson")));
+  for (auto& feature : map["features"])
+    for (auto& ring : feature["geometry"]["coordinates"])
+      for (auto& point : ring) point.push_back(412.5);
+  const std::string map_file = dir.write("sample-z.geojson", map.dump());
+  {
+    GDALAllRegister();
+    GDALDatasetUniquePtr written(GDALDataset::Open(map_file.c_str(), GDAL_OF_VECTOR));
+    ASSERT_TRUE(written);
+    const OGRSpatialReference* srs = written->GetLayer(0)->GetSpatialRef();
+    ASSERT_TRUE(srs);
+    EXPECT_EQ(srs->GetAxesCount(), 3);  // what this test is about
+  }
+  std::string site = readAll(sourcePath("sites/paper-sample.json"));
+  const std::string key = "\"../geojson/paper-sample.geojson\"";
+  site.replace(site.find(key), key.size(), "\"" + map_file + "\"");
+  Loaded flat = load(sourcePath("sites/paper-sample.json"));
+  Loaded z = load(dir.write("site.json", site));
+  ASSERT_TRUE(flat.site && z.site) << z.warnings();
+  EXPECT_FALSE(z.diags.hasErrors()) << z.warnings();
+  ASSERT_EQ(z.site->map.features.size(), flat.site->map.features.size());
+  for (const auto& want : flat.site->map.features)
+    EXPECT_NEAR(named(*z.site, want.name).area.area_m2(), want.area.area_m2(), 1e-9 * want.area.area_m2()) << want.name;
 }
 
 TEST(MapFormats, ClockwiseGeoJsonIsWarnedAboutAndRewrittenByGdal) {

@@ -337,7 +337,15 @@ GDALDatasetUniquePtr openMap(const InMemoryFile& memory, const LocalFrame& frame
                            nullptr};
   for (OGRLayer* layer : ds->GetLayers()) {
     const OGRSpatialReference* srs = layer->GetSpatialRef();
-    if (srs && !srs->IsSame(&frame.geographic(), options)) {
+    // GDAL gives a GeoJSON layer whose points carry a height (lon, lat, z:
+    // Google Earth, GPS and QGIS exports) WGS 84's 3D CRS, EPSG:4979: the
+    // same longitudes and latitudes, and the heights are not read.
+    bool wgs84_3d = false;
+    if (srs && srs->IsGeographic() && srs->GetAxesCount() == 3) {
+      OGRSpatialReference flat(*srs);
+      wgs84_3d = flat.DemoteTo2D(nullptr) == OGRERR_NONE && flat.IsSame(&frame.geographic(), options);
+    }
+    if (srs && !wgs84_3d && !srs->IsSame(&frame.geographic(), options)) {
       const char* srs_name = srs->GetName();
       local.error(std::string("coordinates must be WGS84 longitude/latitude (EPSG:4326; RFC 7946 for GeoJSON), not ") +
                   (srs_name ? srs_name : "another CRS") + " (layer '" + layer->GetName() +
