@@ -12,6 +12,7 @@
 #include <gdal_utils.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -165,6 +166,33 @@ TEST(MapFormats, GeoJsonWithHeightsOnEveryPointReadsTheSame) {
   ASSERT_EQ(z.site->map.features.size(), flat.site->map.features.size());
   for (const auto& want : flat.site->map.features)
     EXPECT_NEAR(named(*z.site, want.name).area.area_m2(), want.area.area_m2(), 1e-9 * want.area.area_m2()) << want.name;
+}
+
+// A map written latitude first is told so: near the equator's degrees it
+// lands far outside the workspace, elsewhere off the globe (Elsinore's
+// longitude -117 read as a latitude).
+TEST(MapFormats, AMapWrittenLatitudeFirstIsToldSo) {
+  ScratchDir dir;
+  for (const char* site_name : {"paper-sample", "elsinore"}) {
+    nlohmann::json site = nlohmann::json::parse(readAll(sourcePath(std::string("sites/") + site_name + ".json")));
+    nlohmann::json map = nlohmann::json::parse(readAll(sourcePath("sites/" + site["map"].get<std::string>())));
+    std::function<void(nlohmann::json&)> swap = [&](nlohmann::json& c) {
+      if (c.at(0).is_number()) {
+        std::swap(c[0], c[1]);
+        return;
+      }
+      for (auto& inner : c) swap(inner);
+    };
+    for (auto& feature : map["features"]) swap(feature["geometry"]["coordinates"]);
+    site["map"] = dir.write(std::string(site_name) + "-swapped.geojson", map.dump());
+    site.erase("$schema");
+    const Loaded l = load(dir.write(std::string(site_name) + "-swapped.json", site.dump()));
+    EXPECT_FALSE(l.site) << site_name;
+    EXPECT_NE(l.warnings().find("so the map gives latitude first. GeoJSON, KML and GDAL want longitude first: [lon, lat]"),
+              std::string::npos)
+        << site_name << ": " << l.warnings();
+  }
+  EXPECT_EQ(latitudeFirstHint(35.0231, 32.7767, GeoPoint{32.7767, 35.0231}), "");  // the right way round
 }
 
 TEST(MapFormats, ClockwiseGeoJsonIsWarnedAboutAndRewrittenByGdal) {

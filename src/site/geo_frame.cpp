@@ -1,5 +1,6 @@
 #include "site/geo_frame.h"
 
+#include <fmt/format.h>
 #include <ogr_spatialref.h>
 
 #include <cmath>
@@ -39,6 +40,13 @@ GeoPoint LocalFrame::toGeo(LocalPoint p) const {
   double x = p.east, y = p.north;
   if (!inverse_->Transform(1, &x, &y)) throw std::runtime_error("GDAL could not unproject a point");
   return {y, x};
+}
+
+std::string latitudeFirstHint(double lon_deg, double lat_deg, const GeoPoint& origin) {
+  if (!(std::abs(lon_deg - origin.lat_deg) < 0.5 && std::abs(lat_deg - origin.lon_deg) < 0.5)) return "";
+  return fmt::format(": its coordinates read as longitude {:.4f}, latitude {:.4f}; swapped they are by the origin, so "
+                     "the map gives latitude first. GeoJSON, KML and GDAL want longitude first: [lon, lat]",
+                     lon_deg, lat_deg);
 }
 
 }  // namespace dzbrief

@@ -3,6 +3,7 @@
 // on the site origin (north/east metres), built with GDAL/OGR (PROJ).
 
 #include <memory>
+#include <string>
 
 class OGRCoordinateTransformation;
 class OGRSpatialReference;
@@ -40,5 +41,11 @@ class LocalFrame {
   std::unique_ptr<OGRSpatialReference> wgs84_, local_;
   std::unique_ptr<OGRCoordinateTransformation> forward_, inverse_;
 };
+
+/// For a map point read as longitude `lon_deg`, latitude `lat_deg` that is
+/// far from `origin` (or no longitude/latitude at all): when the two swapped
+/// lie within half a degree of the origin, words saying the map gives
+/// latitude first (as many tables and GPS readouts do); else "".
+std::string latitudeFirstHint(double lon_deg, double lat_deg, const GeoPoint& origin);
 
 }  // namespace dzbrief

@@ -355,6 +355,14 @@ std::unique_ptr<Site> squareLandingSite(const std::string& file, const std::stri
   return site;
 }
 
+namespace {
+std::string latitudeFirstHint(const Site& site, const CGAL::Bbox_2& b) {
+  if (!site.frame) return "";
+  const GeoPoint c = site.frame->toGeo({(b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2});
+  return latitudeFirstHint(c.lon_deg, c.lat_deg, site.origin);
+}
+}  // namespace
+
 void checkSiteConsistency(const Site& site, DiagnosticList& diags) {
   DiagnosticList local(site.map_path);
   const SiteFeature* landing = nullptr;
@@ -369,7 +377,8 @@ void checkSiteConsistency(const Site& site, DiagnosticList& diags) {
     double margin = std::max(ws.north_max - ws.north_min, ws.east_max - ws.east_min);
     if (b.xmin() > ws.east_max + margin || b.xmax() < ws.east_min - margin || b.ymin() > ws.north_max + margin ||
         b.ymax() < ws.north_min - margin)
-      local.error("lies far outside the workspace (is the origin or the map right?)", f.index, f.name);
+      local.error("lies far outside the workspace (is the origin or the map right?)" + latitudeFirstHint(site, b), f.index,
+                  f.name);
     if (f.kind == FeatureKind::kLandingArea) {
       if (b.xmin() < ws.east_min || b.xmax() > ws.east_max || b.ymin() < ws.north_min || b.ymax() > ws.north_max)
         local.error("landing area extends outside the workspace", f.index, f.name);

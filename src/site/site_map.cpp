@@ -549,7 +549,9 @@ std::vector<PolygonWithHoles2> readGeometry(const OGRGeometry* geom, const Local
   projected->getEnvelope(&env);
   if (!std::isfinite(env.MinX) || !std::isfinite(env.MaxX) || env.MinX < -180 || env.MaxX > 180 || env.MinY < -90 ||
       env.MaxY > 90) {
-    local.error("coordinates are not longitude/latitude in degrees", index, name);
+    local.error("coordinates are not longitude/latitude in degrees" +
+                    latitudeFirstHint((env.MinX + env.MaxX) / 2, (env.MinY + env.MaxY) / 2, frame.origin()),
+                index, name);
   } else if ((feature.edge_deviation_m = densifyGeometry(*projected, frame.forward(), kEdgeToleranceM)) < 0 ||
              projected->transform(&frame.forward()) != OGRERR_NONE) {
     local.error("GDAL could not project the geometry into the site frame", index, name);
