@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/json_reader.h"
 #include "core/time.h"
@@ -358,8 +359,12 @@ std::unique_ptr<Site> squareLandingSite(const std::string& file, const std::stri
 namespace {
 std::string latitudeFirstHint(const Site& site, const CGAL::Bbox_2& b) {
   if (!site.frame) return "";
-  const GeoPoint c = site.frame->toGeo({(b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2});
-  return latitudeFirstHint(c.lon_deg, c.lat_deg, site.origin);
+  try {
+    const GeoPoint c = site.frame->toGeo({(b.ymin() + b.ymax()) / 2, (b.xmin() + b.xmax()) / 2});
+    return latitudeFirstHint(c.lon_deg, c.lat_deg, site.origin);
+  } catch (const std::runtime_error&) {
+    return "";  // a hint only: the error stands without it
+  }
 }
 }  // namespace
 
