@@ -522,6 +522,19 @@ TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {
   EXPECT_EQ(s["conditions_verified"], 4);
   // Named by source and valid time in the site's zone (the sample is in Israel: 18:00Z is 20:00 there).
   EXPECT_TRUE(fs::exists(out.file("open-meteo-2026-12-12-2000.png")));
+  // A brief of forecasts plans for their own spread (here the hours either
+  // side) by default, and says so on every sheet; --robust none opts out.
+  for (const auto& c : s["conditions"]) {
+    ASSERT_TRUE(c.contains("robust")) << c["condition"];
+    EXPECT_TRUE(c["robust"]["from_forecast"].get<bool>()) << c["condition"];
+    EXPECT_GT(c["robust"]["speed_kt"].get<double>() + c["robust"]["direction_deg"].get<double>(), 0) << c["condition"];
+  }
+  ScratchDir alone;
+  r = runDzbrief("brief --site " + kSample + " --out " + alone.path() + " --iterations 800 --robust none --winds " +
+                 sourcePath("tests/data/winds/open-meteo.json"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const auto& c : nlohmann::json::parse(readAll(alone.file("summary.json")))["conditions"])
+    EXPECT_FALSE(c.contains("robust")) << c["condition"];
   ScratchDir out2;
   CommandResult bad = runDzbrief("plan --site " + kSample + " --out " + out2.path() + " --winds " +
                                  sourcePath("tests/data/winds/open-meteo.json"));

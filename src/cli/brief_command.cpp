@@ -112,6 +112,13 @@ int runBrief(const Args& args) {
   // One search per condition by default (not the core count), so that the
   // same brief gives the same sheets on every machine.
   if (!args.has("threads")) base.settings.threads = 1;
+  // A brief of forecasts plans for their own spread unless told otherwise:
+  // the gusts, a METAR's direction range and the hours either side are the
+  // day's own measure of how far the wind may be from the forecast, and a
+  // least-effort plan grazes its limits (#18). A forecast without spread
+  // costs nothing.
+  if (!winds.empty() && !args.has("robust") && !site->planner_section.contains("robust"))
+    base.settings.robust = parseRobustSpec("forecast");
   if (winds.empty() && base.settings.robust.pending() && args.has("robust"))
     throw InputError("--robust forecast: a grid of what-if winds has no forecast to take a spread from; give --winds "
                      "or --forecast, or a box such as --robust 4kt,20deg");

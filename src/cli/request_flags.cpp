@@ -65,7 +65,8 @@ void declarePlannerFlags(CLI::App& app) {
            "forecast's plan marked NOT ROBUST. forecast: the forecast's own\n"
            "spread (its gusts, a METAR's direction range and, in a brief, the\n"
            "forecasts within 90 min of it). none: the forecast alone (default:\n"
-           "the site's planner.robust, else none)",
+           "the site's planner.robust, else forecast for a brief of --winds or\n"
+           "--forecast, else none)",
            kPlanning);
 }
 
