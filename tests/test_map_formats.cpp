@@ -168,6 +168,34 @@ TEST(MapFormats, GeoJsonWithHeightsOnEveryPointReadsTheSame) {
     EXPECT_NEAR(named(*z.site, want.name).area.area_m2(), want.area.area_m2(), 1e-9 * want.area.area_m2()) << want.name;
 }
 
+// A ring whose last point is not its first (RFC 7946 asks for the first
+// repeated): GDAL closes it and warns without naming a feature; the site
+// check names it, and the area read is that of the closed ring.
+TEST(MapFormats, AnUnclosedRingIsReadClosedAndNamed) {
+  ScratchDir dir;
+  nlohmann::json map = nlohmann::json::parse(readAll(sourcePath("geojson/elsinore.geojson")));
+  size_t opened = 0;
+  for (auto& feature : map["features"])
+    if (feature["geometry"]["type"] == "Polygon") {
+      feature["geometry"]["coordinates"][0].erase(feature["geometry"]["coordinates"][0].size() - 1);
+      ++opened;
+    }
+  nlohmann::json site = nlohmann::json::parse(readAll(sourcePath("sites/elsinore.json")));
+  site["map"] = dir.write("elsinore-open-rings.geojson", map.dump());
+  site.erase("$schema");
+  const Loaded closed = load(sourcePath("sites/elsinore.json"));
+  const Loaded open = load(dir.write("site.json", site.dump()));
+  ASSERT_TRUE(closed.site && open.site) << open.warnings();
+  EXPECT_EQ(closed.warnings().find("not closed"), std::string::npos) << closed.warnings();
+  EXPECT_NE(open.warnings().find("feature 0 'Main landing area': a polygon ring is not closed"), std::string::npos)
+      << open.warnings();
+  ASSERT_EQ(opened, 5u);  // every feature but the Corydon Rd power line, a line
+  EXPECT_NE(open.warnings().find("(so do 4 more features)"), std::string::npos) << open.warnings();
+  for (const auto& want : closed.site->map.features)
+    EXPECT_NEAR(named(*open.site, want.name).area.area_m2(), want.area.area_m2(), 1e-9 * want.area.area_m2())
+        << want.name;
+}
+
 // A map written latitude first is told so: near the equator's degrees it
 // lands far outside the workspace, elsewhere off the globe (Elsinore's
 // longitude -117 read as a latitude).

@@ -22,6 +22,8 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/file_io.h"
 #include "core/units.h"
 
@@ -256,10 +258,15 @@ struct GdalMessages {
     CPLErrorReset();
   }
   ~GdalMessages() { CPLPopErrorHandler(); }
+  std::vector<std::string> warnings;  ///< GDAL's warnings, kept apart: they are not why a map failed
   static void CPL_STDCALL collect(CPLErr level, CPLErrorNum, const char* message) {
-    if (level < CE_Failure) return;
+    if (level < CE_Warning || !message || !*message) return;
     auto* self = static_cast<GdalMessages*>(CPLGetErrorHandlerUserData());
-    if (message && *message) self->messages.push_back(message);
+    (level < CE_Failure ? self->warnings : self->messages).push_back(message);
+  }
+  bool warned(const std::string& part) const {
+    return std::any_of(warnings.begin(), warnings.end(),
+                       [&](const std::string& w) { return w.find(part) != std::string::npos; });
   }
   std::string reason() const {
     std::string out;
@@ -612,6 +619,44 @@ bool errorsSince(const DiagnosticList& list, size_t first) {
   return false;
 }
 
+/// " (so does 1 more feature)", " (so do 3 more features)".
+std::string moreFeatures(size_t n) {
+  return n == 1 ? " (so does 1 more feature)" : " (so do " + std::to_string(n) + " more features)";
+}
+
+/// The features of a GeoJSON map with a polygon ring whose last point is not
+/// its first: (index, name). GDAL closes such a ring and says only "Non closed
+/// ring detected", naming no feature; the map's own JSON names them. Empty if
+/// the text is not JSON that nlohmann reads.
+std::vector<std::pair<int, std::string>> unclosedRingFeatures(const std::string& text) {
+  std::vector<std::pair<int, std::string>> out;
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object() || !doc.contains("features") || !doc["features"].is_array()) return out;
+  auto ringOpen = [](const nlohmann::json& ring) { return ring.is_array() && ring.size() >= 2 && ring.front() != ring.back(); };
+  auto polygonOpen = [&](const nlohmann::json& rings) {
+    return rings.is_array() && std::any_of(rings.begin(), rings.end(), ringOpen);
+  };
+  int index = 0;
+  for (const nlohmann::json& f : doc["features"]) {
+    const nlohmann::json* g = f.is_object() && f.contains("geometry") ? &f["geometry"] : nullptr;
+    bool open = false;
+    if (g && g->is_object() && g->contains("coordinates")) {
+      const nlohmann::json& c = (*g)["coordinates"];
+      const std::string type = g->value("type", "");
+      if (type == "Polygon") open = polygonOpen(c);
+      if (type == "MultiPolygon" && c.is_array()) open = std::any_of(c.begin(), c.end(), polygonOpen);
+    }
+    if (open) {
+      const nlohmann::json* props = f.contains("properties") && f["properties"].is_object() ? &f["properties"] : nullptr;
+      out.emplace_back(index, props && props->contains("name") && (*props)["name"].is_string()
+                                  ? (*props)["name"].get<std::string>()
+                                  : std::string());
+    }
+    ++index;
+  }
+  return out;
+}
+
 }  // namespace
 
 SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, DiagnosticList& diags) {
@@ -668,10 +713,18 @@ SiteMap loadSiteMap(const std::string& path, const LocalFrame& frame, Diagnostic
   if (!reoriented.empty() && std::string(ds->GetDriverName()) == "GeoJSON") {
     const size_t others = reoriented.size() - 1;
     local.warning("its outer rings run clockwise (or holes counter-clockwise), against RFC 7946 section 3.1.6" +
-                      (others ? " (so do " + std::to_string(others) + " more features)" : std::string()) +
+                      (others ? moreFeatures(others) : std::string()) +
                       "; dzbrief reads them either way, but other tools may not: `dzbrief site check SITE "
                       "--fix-orientation NEW.geojson` writes a copy in RFC 7946 orientation",
                   reoriented.front().first, reoriented.front().second);
+  }
+  if (std::string(ds->GetDriverName()) == "GeoJSON" && gdal.warned("Non closed ring")) {
+    const std::vector<std::pair<int, std::string>> open = unclosedRingFeatures(text);
+    const std::string others = open.size() > 1 ? moreFeatures(open.size() - 1) : std::string();
+    local.warning("a polygon ring is not closed: its last point is not its first, as RFC 7946 section 3.1.6 "
+                  "requires" + others + ". It is read closed by a straight edge back to its first point; check "
+                  "that no corner is missing, and repeat the first point at the end",
+                  open.empty() ? -1 : open.front().first, open.empty() ? std::string() : open.front().second);
   }
   if (index < 0)
     local.error(std::string(ds->GetDriverName()) == "GeoJSON" ? "the FeatureCollection has no features" : "the map has no features");
