@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -317,7 +319,16 @@ TEST(CliRobust, BriefTakesTheBoxFromTheForecastsSpread) {
     ASSERT_TRUE(c.contains("robust")) << c.dump();
     EXPECT_TRUE(c["robust"]["from_forecast"].get<bool>());
     EXPECT_GE(c["robust"]["speed_kt"].get<double>(), 1.0) << c["robust"].dump();  // the gusts (14 kt at noon over 9)
-    EXPECT_NE(c["robust"]["words"].get<std::string>().find("forecast's spread"), std::string::npos);
+    const std::string words = c["robust"]["words"];
+    EXPECT_NE(words.find("forecast's spread"), std::string::npos);
+    // The box as winds too, to set beside the sheet's wind envelope: "that is from 265–275° at 5–13 kt".
+    const double from = c["wind"]["from_deg"], kt = c["wind"]["speed_kt"];
+    const double dk = c["robust"]["speed_kt"], dd = c["robust"]["direction_deg"];
+    const std::string box =
+        dd > 0 ? fmt::format("that is from {:03.0f}\u2013{:03.0f}\u00b0 at ", std::fmod(from - dd + 360, 360), std::fmod(from + dd, 360))
+               : fmt::format("that is from {:03.0f}\u00b0 at ", from);
+    EXPECT_NE(words.find(box + fmt::format("{:.0f}\u2013{:.0f} kt", std::max(0.0, kt - dk), kt + dk)), std::string::npos)
+        << words << " / " << box;
     ++boxed;
   }
   EXPECT_GT(boxed, 0u);

@@ -383,6 +383,19 @@ RobustVerdict acceptUnderWindBox(const PlanRequest& in, const std::vector<Flight
   return v;
 }
 
+std::string RobustReport::boxWords() const {
+  const std::string speeds =
+      spec.speed_kt > 0 ? fmt::format("{:.0f}\u2013{:.0f} kt", std::max(0.0, forecast_speed_kt - spec.speed_kt),
+                                      forecast_speed_kt + spec.speed_kt)
+                        : fmt::format("{:.0f} kt", forecast_speed_kt);
+  if (forecast_speed_kt < 0.5) return "at " + speeds;  // a calm forecast has no direction to turn
+  auto from = [&](double d) { return std::fmod(forecast_from_deg + d + 720.0, 360.0); };
+  return (spec.direction_deg > 0 ? fmt::format("from {:03.0f}\u2013{:03.0f}\u00b0", from(-spec.direction_deg),
+                                               from(spec.direction_deg))
+                                 : fmt::format("from {:03.0f}\u00b0", forecast_from_deg)) +
+         " at " + speeds;
+}
+
 std::string RobustReport::words() const {
   if (!requested) return "";
   const std::string left_out =
@@ -391,13 +404,16 @@ std::string RobustReport::words() const {
           : fmt::format(" {} winds of the box are left out: in them the site's rules land on another direction or "
                         "not at all (see the other sheets).",
                         verdict.left_out);
+  // As many decimals as it takes for the two costs to differ ("0.46 against 0.46" said nothing), up to 4.
+  int decimals = 2;
+  while (decimals < 4 && fmt::format("{:.{}f}", cost, decimals) == fmt::format("{:.{}f}", nominal_cost, decimals)) ++decimals;
   if (robust)
-    return fmt::format("Planned for winds {} off the forecast: the pilot model, following the track, flies it safely "
-                       "in all {} winds of that box{}.{}",
-                       spec.words(), verdict.flights,
+    return fmt::format("Planned for winds {} off the forecast, that is {}: the pilot model, following the track, flies it "
+                       "safely in all {} winds of that box{}.{}",
+                       spec.words(), boxWords(), verdict.flights,
                        nominal_was_robust ? ""
-                                          : fmt::format(" (cost {:.2f} rad\u00b2s against {:.2f} for the forecast alone)",
-                                                        cost, nominal_cost),
+                                          : fmt::format(" (cost {:.{}f} rad\u00b2s against {:.{}f} for the forecast alone)",
+                                                        cost, decimals, nominal_cost, decimals),
                        left_out);
   std::string why;
   if (verdict.failed && verdict.between_grid_winds)
@@ -407,9 +423,9 @@ std::string RobustReport::words() const {
   else if (verdict.failed)
     why = fmt::format(": at {:03.0f}\u00b0 {:.0f} kt {}", verdict.failure_from_deg, verdict.failure_speed_kt,
                       ruleWords(verdict.failure));
-  return fmt::format("NOT ROBUST for winds {} off the forecast: no plan found flies safely in all of them{}. This is "
-                     "the plan for the forecast alone.{}",
-                     spec.words(), why, left_out);
+  return fmt::format("NOT ROBUST for winds {} off the forecast, that is {}: no plan found flies safely in all of them{}. "
+                     "This is the plan for the forecast alone.{}",
+                     spec.words(), boxWords(), why, left_out);
 }
 
 RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spread,
@@ -445,6 +461,8 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   if (report.spec.pending()) report.spec = forecastSpread(in.wind, in.surface_spread, {});
   if (report.spec.empty() || !outcome.verified()) return report;
   report.requested = true;
+  report.forecast_from_deg = surfaceFromDeg(in.wind);
+  report.forecast_speed_kt = msToKnots(in.wind.surface().speed());
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
   report.verdict = acceptUnderWindBox(in, outcome.plan.samples, report.spec);

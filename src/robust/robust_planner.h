@@ -91,6 +91,9 @@ struct RobustReport {
   unsigned winds_added = 0;  ///< winds acceptance failed in, which the search then flew too
   double time_s = 0.0;
   RobustVerdict verdict;  ///< of the plan in the outcome
+  double forecast_from_deg = 0.0, forecast_speed_kt = 0.0;  ///< the surface wind the box is around
+  /// The box as winds: "from 270–280° at 4–16 kt".
+  std::string boxWords() const;
   /// For the sheet: "Planned for winds ±4 kt ... (25 pilot flights pass)" or
   /// "NOT ROBUST for ...: at 290° 14 kt it ...".
   std::string words() const;
