@@ -533,8 +533,8 @@ TEST(CliWinds, ForecastHoursBecomeSheetsAndBadFilesAreErrors) {
   r = runDzbrief("brief --site " + kSample + " --out " + alone.path() + " --iterations 800 --robust none --winds " +
                  sourcePath("tests/data/winds/open-meteo.json"));
   EXPECT_EQ(r.status, 0) << r.err;
-  for (const auto& c : nlohmann::json::parse(readAll(alone.file("summary.json")))["conditions"])
-    EXPECT_FALSE(c.contains("robust")) << c["condition"];
+  const nlohmann::json forecast_alone = nlohmann::json::parse(readAll(alone.file("summary.json")));
+  for (const auto& c : forecast_alone["conditions"]) EXPECT_FALSE(c.contains("robust")) << c["condition"];
   ScratchDir out2;
   CommandResult bad = runDzbrief("plan --site " + kSample + " --out " + out2.path() + " --winds " +
                                  sourcePath("tests/data/winds/open-meteo.json"));
