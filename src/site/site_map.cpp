@@ -642,7 +642,7 @@ std::vector<std::pair<int, std::string>> unclosedRingFeatures(const std::string&
     bool open = false;
     if (g && g->is_object() && g->contains("coordinates")) {
       const nlohmann::json& c = (*g)["coordinates"];
-      const std::string type = g->value("type", "");
+      const std::string type = g->contains("type") && (*g)["type"].is_string() ? (*g)["type"].get<std::string>() : "";
       if (type == "Polygon") open = polygonOpen(c);
       if (type == "MultiPolygon" && c.is_array()) open = std::any_of(c.begin(), c.end(), polygonOpen);
     }
