@@ -42,7 +42,8 @@ TEST(RobustSpec, ReadsASpeedAndADirectionSpreadInEitherOrder) {
 // Expected failures: each is refused with a message that shows the form.
 TEST(RobustSpec, RefusesWhatItCannotRead) {
   for (const char* bad : {"", "4", "4kts", "4 knots", "4kt,4kt", "20deg,10deg", "4kt,20deg,3kt", "-4kt", "nankt", "infkt",
-                          "4kt;20deg", "25kt", "100deg", "4kt,", ",20deg", "4kt,20\xc2\xb0"}) {
+                          "4kt;20deg", "25kt", "100deg", "4kt,", ",20deg", "4kt,20\xc2\xb0", "0kt,0deg", "0kt",
+                          "0.0deg"}) {
     try {
       parseRobustSpec(bad);
       ADD_FAILURE() << "accepted \"" << bad << "\"";

@@ -74,6 +74,12 @@ RobustSpec parseRobustSpec(const std::string& text) {
     if (comma == std::string::npos) break;
     from = comma + 1;
   }
+  // "0kt,0deg" used to be taken quietly as the forecast alone, which a user
+  // who meant a box would not notice on the sheet.
+  if (spec.speed_kt <= 0.0 && spec.direction_deg <= 0.0)
+    throw InputError(fmt::format("\"{}\": a box of no width is the forecast alone; give \"none\" for that, or a "
+                                 "spread such as \"4kt,20deg\" (±4 kt, ±20°)",
+                                 text));
   if (spec.speed_kt > kMaxRobustSpeedKt)
     throw InputError(fmt::format("\"{}\": a speed spread of {:g} kt is more than {:g} kt; no pattern is flown that way",
                                  text, spec.speed_kt, kMaxRobustSpeedKt));

@@ -56,8 +56,9 @@ struct RobustSpec {
 constexpr double kMaxRobustSpeedKt = 20.0;
 constexpr double kMaxRobustDirectionDeg = 90.0;
 /// Parses "4kt,20deg" (either order; either part alone; "forecast" for the
-/// forecast's own spread; "none" or "0" for empty). Throws InputError that
-/// says what is wrong and shows the form.
+/// forecast's own spread; "none" or "0" for empty, while a box of no width
+/// such as "0kt,0deg" is refused). Throws InputError that says what is wrong
+/// and shows the form.
 RobustSpec parseRobustSpec(const std::string& text);
 
 /// The planner's configuration. A site file's "planner" section sets the
