@@ -169,6 +169,43 @@ TEST(Metar, FormatIsDetectedByStructureAndTheNewestReportWins) {
   expectWind(first.wind.surface(), 270, 10);
 }
 
+// A day's file of hourly reports in which one lacks its wind (a sensor
+// outage, a report cut short) is still read: an older one without a wind is
+// skipped; when the newest has none, the newest with one is used, and the
+// warning says how much older it is.
+TEST(Metar, AReportWithoutItsWindDoesNotSinkTheFile) {
+  WindCondition old_gap =
+      parseMetar("KF70 121653Z AUTO /////KT 10SM\nKF70 121753Z 09005KT\nKF70 121853Z 27010KT\n", "m.txt", elsinore());
+  expectWind(old_gap.wind.surface(), 270, 10);
+  EXPECT_TRUE(mentions(old_gap.warnings, "holds 3 reports: the newest (line 3) is used"));
+
+  WindCondition new_gap =
+      parseMetar("KF70 121753Z 09005KT 10SM\nKF70 121853Z AUTO /////KT 10SM\n", "m.txt", elsinore());
+  expectWind(new_gap.wind.surface(), 90, 5);
+  EXPECT_EQ(*new_gap.valid_utc, utc("2026-12-12T17:53"));
+  EXPECT_NE(new_gap.source.find("observed 2026-12-12 17:53Z"), std::string::npos) << new_gap.source;
+  EXPECT_TRUE(mentions(new_gap.warnings, "the newest report (line 2, 18:53Z) gives no wind: the report has no wind "
+                                         "(\"/////KT\""))
+      << new_gap.warnings.front();
+  EXPECT_TRUE(mentions(new_gap.warnings, "(line 1, 60 min older) is used"));
+
+  // A report cut short after its time has no wind group either.
+  WindCondition cut = parseMetar("KF70 121753Z 09005KT\nKF70 121853Z\n", "m.txt", elsinore());
+  expectWind(cut.wind.surface(), 90, 5);
+  EXPECT_TRUE(mentions(cut.warnings, "gives no wind: no wind group"));
+
+  // Expected failure: no report gives a wind.
+  try {
+    parseMetar("KF70 121753Z AUTO /////KT\nKF70 121853Z AUTO /////KT\n", "m.txt", elsinore());
+    ADD_FAILURE() << "a file without a wind was read";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("m.txt: line 2: the report has no wind"), std::string::npos) << m;
+    EXPECT_NE(m.find("no other report in the file gives one"), std::string::npos) << m;
+    EXPECT_NE(m.find("--wind-from and --wind-speed"), std::string::npos) << m;
+  }
+}
+
 TEST(WindsAloft, DecodesTheStationLineAndItsTimes) {
   auto w = loadWinds(sourcePath(kData + "fb-winds-aloft.txt"), elsinore("ONT"));
   ASSERT_EQ(w.size(), 1u);

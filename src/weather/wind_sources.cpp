@@ -1,12 +1,15 @@
 #include "weather/wind_sources.h"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -126,6 +129,7 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
     std::string station, wind, variable;
     UtcTime time;
     size_t line;
+    std::string no_wind;  ///< why the report gives no wind ("" when it does)
   };
   std::vector<Report> reports;
   const std::vector<std::string> rows = lines(text);
@@ -139,35 +143,57 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
     size_t k = (tok[0] == "METAR" || tok[0] == "SPECI") ? 1 : 0;
     const std::string where = "line " + std::to_string(i + 1);
     std::smatch m;
-    if (tok.size() < k + 3 || !std::regex_match(tok[k], kStation) || !std::regex_match(tok[k + 1], m, kTime))
+    if (tok.size() < k + 2 || !std::regex_match(tok[k], kStation) || !std::regex_match(tok[k + 1], m, kTime))
       fail(file, where + ": not a METAR report (expected [METAR] STATION DDHHMMZ dddffKT ..., e.g. "
                          "\"METAR KF70 121853Z 28012G18KT\")");
     auto time = resolveDayTime(std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), o.reference_utc);
     if (!time) fail(file, where + ": \"" + tok[k + 1] + "\" is not a day and time");
     size_t w = k + 2;
     if (w < tok.size() && (tok[w] == "AUTO" || tok[w] == "COR")) ++w;
-    if (w < tok.size() && tok[w].rfind("/////", 0) == 0)
-      fail(file, where + ": the report has no wind (\"" + tok[w] +
-                     "\": the station's wind sensor gave nothing); use another report, or give the wind with "
-                     "--wind-from and --wind-speed");
-    if (w >= tok.size() || !std::regex_match(tok[w], kWind))
-      fail(file, where + ": no wind group (dddffKT, dddffGggKT, VRBffKT) after the time");
-    Report r{tok[k], tok[w], "", *time, i + 1};
+    // A report without its wind is kept as such: a day's file of hourly
+    // reports stays usable when one of them lacks it (see below).
+    if (w < tok.size() && tok[w].rfind("/////", 0) == 0) {
+      reports.push_back({tok[k], "", "", *time, i + 1,
+                         "the report has no wind (\"" + tok[w] + "\": the station's wind sensor gave nothing)"});
+      continue;
+    }
+    if (w >= tok.size() || !std::regex_match(tok[w], kWind)) {
+      reports.push_back({tok[k], "", "", *time, i + 1, "no wind group (dddffKT, dddffGggKT, VRBffKT) after the time"});
+      continue;
+    }
+    Report r{tok[k], tok[w], "", *time, i + 1, ""};
     if (w + 1 < tok.size() && std::regex_match(tok[w + 1], kVariable)) r.variable = tok[w + 1];
     reports.push_back(r);
   }
   if (reports.empty()) fail(file, "no METAR report found");
-  auto newest = std::max_element(reports.begin(), reports.end(),
-                                 [](const Report& a, const Report& b) { return a.time < b.time; });
+  auto older = [](const Report& a, const Report& b) { return a.time < b.time; };
+  const Report& latest = *std::max_element(reports.begin(), reports.end(), older);
+  // The newest report that gives a wind; an older one only with a warning
+  // that says how much older, which the sheet prints beside its time.
+  std::vector<Report> with_wind;
+  std::copy_if(reports.begin(), reports.end(), std::back_inserter(with_wind),
+               [](const Report& r) { return r.no_wind.empty(); });
+  if (with_wind.empty())
+    fail(file, "line " + std::to_string(latest.line) + ": " + latest.no_wind +
+                   (reports.size() > 1 ? ", and no other report in the file gives one" : "") +
+                   "; use a report with a wind, or give the wind with --wind-from and --wind-speed");
+  auto newest = std::max_element(with_wind.begin(), with_wind.end(), older);
   WindCondition c;
   c.coverage = WindCoverage::kSurface;
   c.surface_measured = true;
   c.valid_utc = newest->time;
   c.label = "metar-" + newest->station + "-" + localStamp(newest->time, o.time_zone);
   c.source = "METAR " + newest->station + " observed " + utcAndLocal(newest->time, o.time_zone);
-  if (reports.size() > 1)
+  if (latest.time > newest->time) {
+    const auto minutes = std::chrono::duration_cast<std::chrono::minutes>(latest.time - newest->time).count();
+    c.warnings.push_back(fmt::format("the newest report (line {}, {}) gives no wind: {}. The newest one that does "
+                                     "(line {}, {} min older) is used",
+                                     latest.line, formatInZone(latest.time, "UTC", "%H:%MZ"), latest.no_wind,
+                                     newest->line, minutes));
+  } else if (reports.size() > 1) {
     c.warnings.push_back(baseName(file) + " holds " + std::to_string(reports.size()) +
                          " reports: the newest (line " + std::to_string(newest->line) + ") is used");
+  }
   std::smatch m;
   std::regex_match(newest->wind, m, kWind);
   const std::string where = "line " + std::to_string(newest->line) + ", wind group " + newest->wind;
