@@ -180,6 +180,50 @@ TEST_F(ElsinoreRobust, TheEnvelopeLeavesOutTheWindsInWhichTheSiteLandsTheOtherWa
   if (env.failed) EXPECT_TRUE(landsOnFinal(*site_, from(env.failure_from_deg, env.failure_speed_kt), final_rad));
 }
 
+// The envelope's box reaches as far as it can on each side, in speed and
+// direction apart: Elsinore 000 deg/5 kt was "safe only for the planned
+// wind" as a square (a 2 kt stronger wind fails), yet it is safe from
+// 330 to 030 deg at up to 5 kt. Every wind of the box is flown again here,
+// and on each side one more step of the grid holds an unsafe flight (or is
+// beyond the grid).
+TEST_F(ElsinoreRobust, TheEnvelopesBoxReachesAsFarAsItCanOnEachSide) {
+  wind(0, 5);
+  const PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const EnvelopeGrid grid;
+  const WindEnvelope env = windEnvelope(in_, outcome, grid);
+  ASSERT_GE(env.level, 0) << env.words();
+  const int n = grid.levels;
+  const double final_rad = site_->final_approach.finalHeading(in_.wind.surface());
+  // Whether the wind i speed steps and j direction steps off is flown and unsafe.
+  auto unsafe = [&](int i, int j) {
+    const WindProfile w = perturbedWind(in_.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
+    if ((i != 0 || j != 0) && !landsOnFinal(*site_, w, final_rad)) return false;  // left out, as the envelope does
+    return !judgePilotFlight(in_, outcome.plan.samples, w).verified;
+  };
+  auto anyUnsafe = [&](int s_lo, int s_hi, int d_lo, int d_hi) {
+    for (int i = s_lo; i <= s_hi; ++i)
+      for (int j = d_lo; j <= d_hi; ++j)
+        if (unsafe(i, j)) return true;
+    return false;
+  };
+  const int s_lo = env.speed_steps_lo, s_hi = env.speed_steps_hi, d_lo = env.direction_steps_lo, d_hi = env.direction_steps_hi;
+  EXPECT_FALSE(anyUnsafe(s_lo, s_hi, d_lo, d_hi)) << env.words();
+  EXPECT_TRUE(s_lo == -n || anyUnsafe(s_lo - 1, s_lo - 1, d_lo, d_hi)) << env.words();
+  EXPECT_TRUE(s_hi == n || anyUnsafe(s_hi + 1, s_hi + 1, d_lo, d_hi)) << env.words();
+  EXPECT_TRUE(d_lo == -n || anyUnsafe(s_lo, s_hi, d_lo - 1, d_lo - 1)) << env.words();
+  EXPECT_TRUE(d_hi == n || anyUnsafe(s_lo, s_hi, d_hi + 1, d_hi + 1)) << env.words();
+  // Wider than the square box, and said in words with its ends.
+  EXPECT_GT((s_hi - s_lo + 1) * (d_hi - d_lo + 1), (2 * env.level + 1) * (2 * env.level + 1)) << env.words();
+  EXPECT_NE(env.words().find(fmt::format("from {:03.0f}\u2013{:03.0f}\u00b0", env.fromLo(), env.fromHi())),
+            std::string::npos)
+      << env.words();
+  ASSERT_TRUE(env.failed);
+  EXPECT_TRUE(landsOnFinal(*site_, WindProfile(WindVector::fromDirection(degToRad(env.failure_from_deg),
+                                                                          knotsToMs(env.failure_speed_kt))),
+                           final_rad));
+}
+
 // The planner's own plan for the site with tightened rules (volumes further
 // off, the touchdown deeper inside the area, the hand-over better lined up)
 // is robust at 270 deg/10 kt for 4kt,20deg without a single candidate of the

@@ -282,6 +282,8 @@ json windEnvelopeSummary(const WindEnvelope& e) {
   return {{"from_deg", e.level >= 0 ? json::array({e.fromLo(), e.fromHi()}) : json(nullptr)},
           {"speed_kt", e.level >= 0 ? json::array({e.speedLo(), e.speedHi()}) : json(nullptr)},
           {"level", e.level},
+          {"box_steps",
+           {{"speed", {e.speed_steps_lo, e.speed_steps_hi}}, {"direction", {e.direction_steps_lo, e.direction_steps_hi}}}},
           {"speed_step_kt", e.speed_step_kt},
           {"direction_step_deg", e.direction_step_deg},
           {"flights", e.flights},

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <tuple>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -92,10 +95,10 @@ std::string WindEnvelope::stressWords() const {
                      shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor, other_direction);
 }
 
-double WindEnvelope::fromLo() const { return std::fmod(from_deg - std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
-double WindEnvelope::fromHi() const { return std::fmod(from_deg + std::max(level, 0) * direction_step_deg + 360.0, 360.0); }
-double WindEnvelope::speedLo() const { return std::max(0.0, speed_kt - std::max(level, 0) * speed_step_kt); }
-double WindEnvelope::speedHi() const { return speed_kt + std::max(level, 0) * speed_step_kt; }
+double WindEnvelope::fromLo() const { return std::fmod(from_deg + direction_steps_lo * direction_step_deg + 360.0, 360.0); }
+double WindEnvelope::fromHi() const { return std::fmod(from_deg + direction_steps_hi * direction_step_deg + 360.0, 360.0); }
+double WindEnvelope::speedLo() const { return std::max(0.0, speed_kt + speed_steps_lo * speed_step_kt); }
+double WindEnvelope::speedHi() const { return speed_kt + speed_steps_hi * speed_step_kt; }
 
 std::string ruleWords(const SafetyViolation& v) {
   switch (v.rule) {
@@ -129,14 +132,18 @@ std::string WindEnvelope::words() const {
   if (level < 0)
     return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.{}", beyond,
                        others);
-  if (level == 0)
+  if (speed_steps_lo == 0 && speed_steps_hi == 0 && direction_steps_lo == 0 && direction_steps_hi == 0)
     return fmt::format("Safe only for the planned wind (pilot model following the track): {:.0f} kt or {:.0f}\u00b0 off "
                        "it already fails{}.{}",
                        speed_step_kt, direction_step_deg, beyond, others);
-  return fmt::format("Safe for winds from {:03.0f}\u2013{:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt (pilot model following the "
-                     "track, {} flights){}.{}",
-                     fromLo(), fromHi(), speedLo(), speedHi(), flights, failed ? beyond : "; the whole grid is safe",
-                     others);
+  const std::string from = direction_steps_lo == direction_steps_hi
+                               ? fmt::format("{:03.0f}\u00b0 only", fromLo())
+                               : fmt::format("{:03.0f}\u2013{:03.0f}\u00b0", fromLo(), fromHi());
+  const std::string speeds = speed_steps_lo == speed_steps_hi
+                                 ? fmt::format("{:.0f} kt only", speedLo())
+                                 : fmt::format("{:.0f}\u2013{:.0f} kt", speedLo(), speedHi());
+  return fmt::format("Safe for winds from {} at {} (pilot model following the track, {} flights){}.{}", from, speeds,
+                     flights, failed ? beyond : "; the whole grid is safe", others);
 }
 
 std::vector<TrackRow> pilotTrack(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind,
@@ -164,29 +171,93 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   env.speed_step_kt = grid.speed_step_kt;
   env.direction_step_deg = grid.direction_step_deg;
   const double final_rad = in.site->final_approach.finalHeading(surface);
-  // Each flight's result, by level (the larger of its two offsets, in steps).
-  env.level = grid.levels;
-  for (int k = 0; k <= grid.levels && env.level >= k; ++k)
+  // Each wind of the grid is flown at most once (a flight of the pilot model
+  // and the independent check is the envelope's whole cost). A wind the
+  // site lands the other way in is left out: it neither bounds the box nor
+  // counts as flown.
+  const int n = std::max(grid.levels, 0);
+  const int side = 2 * n + 1;
+  enum class Cell : char { kUnknown, kSafe, kUnsafe, kLeftOut };
+  std::vector<Cell> cells(static_cast<size_t>(side * side), Cell::kUnknown);
+  struct Failure {
+    int ring;
+    SafetyViolation rule;
+    double from_deg, speed_kt;
+  };
+  std::optional<Failure> nearest_failure;  // the unsafe flight nearest the forecast
+  auto fly = [&](int i, int j) {
+    Cell& c = cells[static_cast<size_t>((i + n) * side + (j + n))];
+    if (c != Cell::kUnknown) return c;
+    const WindProfile wind =
+        perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
+    const int ring = std::max(std::abs(i), std::abs(j));
+    if (ring > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
+      ++env.left_out;
+      return c = Cell::kLeftOut;
+    }
+    ++env.flights;
+    const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
+    if (v.verified) return c = Cell::kSafe;
+    if (v.failure && (!nearest_failure || ring < nearest_failure->ring)) {
+      const WindVector w = wind.surface();
+      nearest_failure = Failure{ring, *v.failure, w.isCalm() ? 0.0 : headingDeg(w.fromRad()), msToKnots(w.speed())};
+    }
+    return c = Cell::kUnsafe;
+  };
+  // The largest square box, ring by ring (level k: the larger of a wind's
+  // two offsets is k steps) to the first ring with an unsafe flight.
+  env.level = n;
+  for (int k = 0; k <= n && env.level >= k; ++k)
     for (int i = -k; i <= k; ++i)
-      for (int j = -k; j <= k; ++j) {
-        if (std::max(std::abs(i), std::abs(j)) != k) continue;  // the ring of level k
-        const WindProfile wind =
-            perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
-        if (k > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
-          ++env.left_out;
-          continue;
+      for (int j = -k; j <= k; ++j)
+        if (std::max(std::abs(i), std::abs(j)) == k && fly(i, j) == Cell::kUnsafe) env.level = std::min(env.level, k - 1);
+  // Then the box of most winds with no unsafe flight in it (ties: the
+  // squarer, then the more even about the forecast), each side reaching as
+  // far as it can. The candidates, best first; the first whose winds all fly
+  // safely is it. A candidate's winds already known unsafe are looked at
+  // first, then those nearest the forecast, so that few new flights are needed.
+  if (env.level >= 0) {
+    struct Box {
+      int s_lo, s_hi, d_lo, d_hi;
+      std::tuple<int, int, int> rank;  // winds, squareness, -unevenness
+    };
+    std::vector<Box> boxes;
+    for (int s_lo = -n; s_lo <= 0; ++s_lo)
+      for (int s_hi = 0; s_hi <= n; ++s_hi)
+        for (int d_lo = -n; d_lo <= 0; ++d_lo)
+          for (int d_hi = 0; d_hi <= n; ++d_hi)
+            boxes.push_back({s_lo, s_hi, d_lo, d_hi,
+                             {(s_hi - s_lo + 1) * (d_hi - d_lo + 1), std::min(s_hi - s_lo, d_hi - d_lo),
+                              -(std::abs(s_lo + s_hi) + std::abs(d_lo + d_hi))}});
+    std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.rank > b.rank; });
+    auto known = [&](int i, int j) { return cells[static_cast<size_t>((i + n) * side + (j + n))]; };
+    for (const Box& b : boxes) {
+      std::vector<std::pair<int, int>> winds;
+      bool known_unsafe = false;
+      for (int i = b.s_lo; i <= b.s_hi && !known_unsafe; ++i)
+        for (int j = b.d_lo; j <= b.d_hi; ++j) {
+          if (known(i, j) == Cell::kUnsafe) known_unsafe = true;
+          if (known(i, j) == Cell::kUnknown) winds.emplace_back(i, j);
         }
-        ++env.flights;
-        const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
-        if (!v.verified && v.failure && !env.failed) {
-          env.failed = true;
-          env.failure = *v.failure;
-          const WindVector w = wind.surface();
-          env.failure_from_deg = w.isCalm() ? 0.0 : headingDeg(w.fromRad());
-          env.failure_speed_kt = msToKnots(w.speed());
-          env.level = k - 1;
-        }
-      }
+      if (known_unsafe) continue;
+      std::stable_sort(winds.begin(), winds.end(), [](const auto& a, const auto& b) {
+        return std::max(std::abs(a.first), std::abs(a.second)) < std::max(std::abs(b.first), std::abs(b.second));
+      });
+      if (std::any_of(winds.begin(), winds.end(), [&](const auto& w) { return fly(w.first, w.second) == Cell::kUnsafe; }))
+        continue;
+      env.speed_steps_lo = b.s_lo;
+      env.speed_steps_hi = b.s_hi;
+      env.direction_steps_lo = b.d_lo;
+      env.direction_steps_hi = b.d_hi;
+      break;
+    }
+  }
+  if (nearest_failure) {
+    env.failed = true;
+    env.failure = nearest_failure->rule;
+    env.failure_from_deg = nearest_failure->from_deg;
+    env.failure_speed_kt = nearest_failure->speed_kt;
+  }
   // Winds that change with height: a shear each way over the whole descent,
   // a gust and a lull below the hand-over.
   const double top_m = o.plan.samples.front().state.h;

@@ -2,8 +2,10 @@
 // The wind envelope of a plan: the pilot model (pilot/pilot_model.h) flies
 // the plan's track under a grid of winds off the forecast, and the
 // independent check (verify/) judges every flight by the site's rules. The
-// envelope is the largest box of that grid, centred on the forecast, inside
-// which every flight is safe. Beyond the box, which turns and offsets the
+// envelope is the largest box of that grid that holds the forecast and
+// inside which every flight is safe; its speeds and directions each reach
+// as far as they can on either side (a plan may take 6 kt more wind but not
+// 10 degrees of turn). Beyond the box, which turns and offsets the
 // whole profile alike, four flights try winds that change with height: a
 // shear each way between the opening and the ground, and a gust and a lull
 // below the hand-over.
@@ -42,9 +44,14 @@ struct StressFlight {
 
 struct WindEnvelope {
   bool computed = false;  ///< false without a verified plan
-  /// The largest level whose whole box is safe: -1 when even the forecast
-  /// wind, flown by the pilot model, breaks a rule; 0 for the forecast alone.
+  /// The largest level whose whole square box is safe: -1 when even the
+  /// forecast wind, flown by the pilot model, breaks a rule; 0 for the
+  /// forecast alone.
   int level = -1;
+  /// The safe box, in grid steps off the forecast (lo <= 0 <= hi): the one
+  /// of most winds in which every flight is safe (ties: the squarer, then
+  /// the more even about the forecast). All 0 when level is -1.
+  int speed_steps_lo = 0, speed_steps_hi = 0, direction_steps_lo = 0, direction_steps_hi = 0;
   double from_deg = 0, speed_kt = 0;  ///< the forecast's surface wind
   double speed_step_kt = 0, direction_step_deg = 0;
   size_t flights = 0;
@@ -53,8 +60,8 @@ struct WindEnvelope {
   /// failures of this plan, as in the robust check.
   size_t left_out = 0;
   double time_s = 0;
-  /// The first unsafe flight outside the envelope (nearest the forecast),
-  /// if any: its wind and what it broke.
+  /// The unsafe flight of the grid nearest the forecast (in steps), if any:
+  /// its wind and what it broke.
   bool failed = false;
   double failure_from_deg = 0, failure_speed_kt = 0;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
