@@ -169,6 +169,35 @@ TEST(Metar, FormatIsDetectedByStructureAndTheNewestReportWins) {
   expectWind(first.wind.surface(), 270, 10);
 }
 
+// A file fetched for several airports: the newest report of any of them is
+// no measure of the site's wind, so the station is named, or it is an error
+// that lists them. A single station's file ignores the option, which may
+// name an FB bulletin's station.
+TEST(Metar, AFileOfSeveralStationsNeedsTheSitesNamed) {
+  const std::string two = "KRAL 121853Z 09015KT 10SM\nKF70 121753Z 27010KT 10SM\nKF70 121653Z 27008KT 10SM\n";
+  WindSourceOptions o = elsinore();
+  try {
+    parseMetar(two, "m.txt", o);
+    ADD_FAILURE() << "the newest of two stations was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.txt: holds reports from 2 stations (KRAL, KF70) and does not say which"),
+              std::string::npos)
+        << e.what();
+  }
+  o.station = "KF70";
+  WindCondition f70 = parseMetar(two, "m.txt", o);
+  expectWind(f70.wind.surface(), 270, 10);
+  EXPECT_EQ(f70.label, "metar-KF70-2026-12-12-0953");
+  o.station = "ONT";
+  try {
+    parseMetar(two, "m.txt", o);
+    ADD_FAILURE() << "a station not in the file was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none of them ONT"), std::string::npos) << e.what();
+  }
+  expectWind(parseMetar("KF70 121753Z 27010KT 10SM\n", "m.txt", o).wind.surface(), 270, 10);
+}
+
 // A day's file of hourly reports in which one lacks its wind (a sensor
 // outage, a report cut short) is still read: an older one without a wind is
 // skipped; when the newest has none, the newest with one is used, and the

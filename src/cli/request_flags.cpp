@@ -94,7 +94,7 @@ void declareForecastWindFlags(CLI::App& app, bool forecast) {
     addValueFlag(app, "forecast-url", "URL", "The forecast server (default: $DZBRIEF_OPEN_METEO_URL, else Open-Meteo's)",
              kWind);
   }
-  addValueFlag(app, "station", "ID", "The FB bulletin's station, e.g. ONT", kWind);
+  addValueFlag(app, "station", "ID", "The FB bulletin's station, e.g. ONT; for a METAR file of several stations, the site's, e.g. KF70", kWind);
   addValueFlag(app, "hour", "H", "The forecast for H:00 on --date (or the forecast's first day), site time", kWind);
   addValueFlag(app, "from", "T", "Forecast times from T (YYYY-MM-DDTHH:MM, the site's time zone)", kWind);
   addValueFlag(app, "to", "T", "Forecast times up to T", kWind);

@@ -166,6 +166,26 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
     reports.push_back(r);
   }
   if (reports.empty()) fail(file, "no METAR report found");
+  // A file fetched for several airports (aviationweather.gov takes a list)
+  // holds several stations: the newest report of any of them is no
+  // measure of the site's wind, so the station must be named. A single
+  // station's file ignores the option (it may name an FB bulletin's station).
+  std::vector<std::string> stations;
+  for (const Report& r : reports)
+    if (std::find(stations.begin(), stations.end(), r.station) == stations.end()) stations.push_back(r.station);
+  if (stations.size() > 1) {
+    std::string list;
+    for (const std::string& st : stations) list += (list.empty() ? "" : ", ") + st;
+    if (o.station.empty())
+      fail(file, fmt::format("holds reports from {} stations ({}) and does not say which is the site's{}", stations.size(),
+                             list, o.station_advice));
+    if (std::find(stations.begin(), stations.end(), o.station) == stations.end())
+      fail(file, fmt::format("holds reports from {} stations ({}), none of them {}: name one of these, or keep only the "
+                             "site's reports in the file",
+                             stations.size(), list, o.station));
+    reports.erase(std::remove_if(reports.begin(), reports.end(), [&](const Report& r) { return r.station != o.station; }),
+                  reports.end());
+  }
   auto older = [](const Report& a, const Report& b) { return a.time < b.time; };
   const Report& latest = *std::max_element(reports.begin(), reports.end(), older);
   // The newest report that gives a wind; an older one only with a warning
