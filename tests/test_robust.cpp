@@ -213,6 +213,14 @@ TEST_F(ElsinoreRobust, TheEnvelopesBoxReachesAsFarAsItCanOnEachSide) {
   EXPECT_TRUE(s_hi == n || anyUnsafe(s_hi + 1, s_hi + 1, d_lo, d_hi)) << env.words();
   EXPECT_TRUE(d_lo == -n || anyUnsafe(s_lo, s_hi, d_lo - 1, d_lo - 1)) << env.words();
   EXPECT_TRUE(d_hi == n || anyUnsafe(s_lo, s_hi, d_hi + 1, d_hi + 1)) << env.words();
+  // The forecast's direction alone in speed, and its speed alone in
+  // direction: at least the box's, safe, and as far as they go.
+  const int a_lo = env.speed_steps_alone_lo, a_hi = env.speed_steps_alone_hi;
+  const int b_lo = env.direction_steps_alone_lo, b_hi = env.direction_steps_alone_hi;
+  EXPECT_TRUE(a_lo <= s_lo && a_hi >= s_hi && b_lo <= d_lo && b_hi >= d_hi) << env.words();
+  EXPECT_FALSE(anyUnsafe(a_lo, a_hi, 0, 0) || anyUnsafe(0, 0, b_lo, b_hi)) << env.words();
+  EXPECT_TRUE((a_lo == -n || unsafe(a_lo - 1, 0)) && (a_hi == n || unsafe(a_hi + 1, 0))) << env.words();
+  EXPECT_TRUE((b_lo == -n || unsafe(0, b_lo - 1)) && (b_hi == n || unsafe(0, b_hi + 1))) << env.words();
   // Wider than the square box, and said in words with its ends.
   EXPECT_GT((s_hi - s_lo + 1) * (d_hi - d_lo + 1), (2 * env.level + 1) * (2 * env.level + 1)) << env.words();
   EXPECT_NE(env.words().find(fmt::format("from {:03.0f}\u2013{:03.0f}\u00b0", env.fromLo(), env.fromHi())),

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/units.h"
 #include "pilot/pilot_model.h"
@@ -142,8 +143,18 @@ std::string WindEnvelope::words() const {
   const std::string speeds = speed_steps_lo == speed_steps_hi
                                  ? fmt::format("{:.0f} kt only", speedLo())
                                  : fmt::format("{:.0f}\u2013{:.0f} kt", speedLo(), speedHi());
-  return fmt::format("Safe for winds from {} at {} (pilot model following the track, {} flights){}.{}", from, speeds,
-                     flights, failed ? beyond : "; the whole grid is safe", others);
+  std::vector<std::string> alone;
+  if (speed_steps_alone_lo < speed_steps_lo || speed_steps_alone_hi > speed_steps_hi)
+    alone.push_back(fmt::format("from {:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt", from_deg,
+                                std::max(0.0, speed_kt + speed_steps_alone_lo * speed_step_kt),
+                                speed_kt + speed_steps_alone_hi * speed_step_kt));
+  if (direction_steps_alone_lo < direction_steps_lo || direction_steps_alone_hi > direction_steps_hi)
+    alone.push_back(fmt::format("at {:.0f} kt from {:03.0f}\u2013{:03.0f}\u00b0", speed_kt,
+                                std::fmod(from_deg + direction_steps_alone_lo * direction_step_deg + 360.0, 360.0),
+                                std::fmod(from_deg + direction_steps_alone_hi * direction_step_deg + 360.0, 360.0)));
+  const std::string also = alone.empty() ? "" : "; also " + fmt::format("{}", fmt::join(alone, " and "));
+  return fmt::format("Safe for winds from {} at {}{} (pilot model following the track, {} flights){}.{}", from, speeds,
+                     also, flights, failed ? beyond : "; the whole grid is safe", others);
 }
 
 std::vector<TrackRow> pilotTrack(const PlanRequest& in, const std::vector<FlightSample>& plan, const WindProfile& wind,
@@ -251,6 +262,17 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
       env.direction_steps_hi = b.d_hi;
       break;
     }
+    // The forecast's direction alone may take a wider range of speeds than
+    // the box (a METAR's 280 deg at 6-18 kt, beside a box of 270-290 deg at
+    // 6-14 kt), and its speed a wider range of directions; a robust plan's
+    // box is often that narrow, so the sheet gives them too.
+    auto reach = [&](int& lo, int& hi, bool speeds) {
+      auto safe = [&](int k) { return (speeds ? fly(k, 0) : fly(0, k)) != Cell::kUnsafe; };
+      for (lo = 0; lo > -n && safe(lo - 1);) --lo;
+      for (hi = 0; hi < n && safe(hi + 1);) ++hi;
+    };
+    reach(env.speed_steps_alone_lo, env.speed_steps_alone_hi, true);
+    reach(env.direction_steps_alone_lo, env.direction_steps_alone_hi, false);
   }
   if (nearest_failure) {
     env.failed = true;

@@ -52,6 +52,9 @@ struct WindEnvelope {
   /// of most winds in which every flight is safe (ties: the squarer, then
   /// the more even about the forecast). All 0 when level is -1.
   int speed_steps_lo = 0, speed_steps_hi = 0, direction_steps_lo = 0, direction_steps_hi = 0;
+  /// How far the forecast's direction alone reaches in speed, and its
+  /// speed alone in direction, in steps (at least the box's).
+  int speed_steps_alone_lo = 0, speed_steps_alone_hi = 0, direction_steps_alone_lo = 0, direction_steps_alone_hi = 0;
   double from_deg = 0, speed_kt = 0;  ///< the forecast's surface wind
   double speed_step_kt = 0, direction_step_deg = 0;
   size_t flights = 0;
