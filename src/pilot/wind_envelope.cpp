@@ -96,10 +96,12 @@ std::string WindEnvelope::stressWords() const {
                      shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor, other_direction);
 }
 
-double WindEnvelope::fromLo() const { return std::fmod(from_deg + direction_steps_lo * direction_step_deg + 360.0, 360.0); }
-double WindEnvelope::fromHi() const { return std::fmod(from_deg + direction_steps_hi * direction_step_deg + 360.0, 360.0); }
-double WindEnvelope::speedLo() const { return std::max(0.0, speed_kt + speed_steps_lo * speed_step_kt); }
-double WindEnvelope::speedHi() const { return speed_kt + speed_steps_hi * speed_step_kt; }
+double WindEnvelope::fromAt(int steps) const { return std::fmod(from_deg + steps * direction_step_deg + 360.0, 360.0); }
+double WindEnvelope::speedAt(int steps) const { return std::max(0.0, speed_kt + steps * speed_step_kt); }
+double WindEnvelope::fromLo() const { return fromAt(direction_steps_lo); }
+double WindEnvelope::fromHi() const { return fromAt(direction_steps_hi); }
+double WindEnvelope::speedLo() const { return speedAt(speed_steps_lo); }
+double WindEnvelope::speedHi() const { return speedAt(speed_steps_hi); }
 
 std::string ruleWords(const SafetyViolation& v) {
   switch (v.rule) {
@@ -145,14 +147,12 @@ std::string WindEnvelope::words() const {
                                  : fmt::format("{:.0f}\u2013{:.0f} kt", speedLo(), speedHi());
   std::vector<std::string> alone;
   if (speed_steps_alone_lo < speed_steps_lo || speed_steps_alone_hi > speed_steps_hi)
-    alone.push_back(fmt::format("from {:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt", from_deg,
-                                std::max(0.0, speed_kt + speed_steps_alone_lo * speed_step_kt),
-                                speed_kt + speed_steps_alone_hi * speed_step_kt));
+    alone.push_back(fmt::format("from {:03.0f}\u00b0 at {:.0f}\u2013{:.0f} kt", from_deg, speedAt(speed_steps_alone_lo),
+                                speedAt(speed_steps_alone_hi)));
   if (direction_steps_alone_lo < direction_steps_lo || direction_steps_alone_hi > direction_steps_hi)
     alone.push_back(fmt::format("at {:.0f} kt from {:03.0f}\u2013{:03.0f}\u00b0", speed_kt,
-                                std::fmod(from_deg + direction_steps_alone_lo * direction_step_deg + 360.0, 360.0),
-                                std::fmod(from_deg + direction_steps_alone_hi * direction_step_deg + 360.0, 360.0)));
-  const std::string also = alone.empty() ? "" : "; also " + fmt::format("{}", fmt::join(alone, " and "));
+                                fromAt(direction_steps_alone_lo), fromAt(direction_steps_alone_hi)));
+  const std::string also = alone.empty() ? "" : fmt::format("; also {}", fmt::join(alone, " and "));
   return fmt::format("Safe for winds from {} at {}{} (pilot model following the track, {} flights){}.{}", from, speeds,
                      also, flights, failed ? beyond : "; the whole grid is safe", others);
 }
@@ -190,6 +190,7 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   const int side = 2 * n + 1;
   enum class Cell : char { kUnknown, kSafe, kUnsafe, kLeftOut };
   std::vector<Cell> cells(static_cast<size_t>(side * side), Cell::kUnknown);
+  auto at = [&](int i, int j) -> Cell& { return cells[static_cast<size_t>((i + n) * side + (j + n))]; };
   struct Failure {
     int ring;
     SafetyViolation rule;
@@ -197,7 +198,7 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   };
   std::optional<Failure> nearest_failure;  // the unsafe flight nearest the forecast
   auto fly = [&](int i, int j) {
-    Cell& c = cells[static_cast<size_t>((i + n) * side + (j + n))];
+    Cell& c = at(i, j);
     if (c != Cell::kUnknown) return c;
     const WindProfile wind =
         perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
@@ -241,14 +242,13 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
                              {(s_hi - s_lo + 1) * (d_hi - d_lo + 1), std::min(s_hi - s_lo, d_hi - d_lo),
                               -(std::abs(s_lo + s_hi) + std::abs(d_lo + d_hi))}});
     std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.rank > b.rank; });
-    auto known = [&](int i, int j) { return cells[static_cast<size_t>((i + n) * side + (j + n))]; };
     for (const Box& b : boxes) {
       std::vector<std::pair<int, int>> winds;
       bool known_unsafe = false;
       for (int i = b.s_lo; i <= b.s_hi && !known_unsafe; ++i)
         for (int j = b.d_lo; j <= b.d_hi; ++j) {
-          if (known(i, j) == Cell::kUnsafe) known_unsafe = true;
-          if (known(i, j) == Cell::kUnknown) winds.emplace_back(i, j);
+          if (at(i, j) == Cell::kUnsafe) known_unsafe = true;
+          if (at(i, j) == Cell::kUnknown) winds.emplace_back(i, j);
         }
       if (known_unsafe) continue;
       std::stable_sort(winds.begin(), winds.end(), [](const auto& a, const auto& b) {

@@ -72,6 +72,9 @@ struct WindEnvelope {
   std::vector<StressFlight> stresses;
   double shear_kt = 0, gust_factor = 0;
   bool stressesSafe() const;
+  /// The direction and the speed `steps` grid steps off the forecast.
+  double fromAt(int steps) const;
+  double speedAt(int steps) const;
   /// [lo, hi] of the safe box.
   double fromLo() const;
   double fromHi() const;

@@ -1,6 +1,7 @@
 #include "weather/wind_sources.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -174,8 +175,7 @@ WindCondition parseMetar(const std::string& text, const std::string& file, const
   for (const Report& r : reports)
     if (std::find(stations.begin(), stations.end(), r.station) == stations.end()) stations.push_back(r.station);
   if (stations.size() > 1) {
-    std::string list;
-    for (const std::string& st : stations) list += (list.empty() ? "" : ", ") + st;
+    const std::string list = fmt::format("{}", fmt::join(stations, ", "));
     if (o.station.empty())
       fail(file, fmt::format("holds reports from {} stations ({}) and does not say which is the site's{}", stations.size(),
                              list, o.station_advice));
