@@ -232,6 +232,38 @@ TEST_F(ElsinoreRobust, TheEnvelopesBoxReachesAsFarAsItCanOnEachSide) {
                            final_rad));
 }
 
+// A calm forecast (a METAR's 00000KT) has no direction to turn: its
+// envelope adds a wind from every 30 deg, step by step in speed. It read
+// "Safe for winds from 330–030° at 0–0 kt", turning calm air into north
+// winds only.
+TEST_F(ElsinoreRobust, ACalmForecastsEnvelopeTriesAWindFromEveryDirection) {
+  in_.setWind(WindProfile(WindVector{}));
+  const PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const EnvelopeGrid grid;
+  const WindEnvelope env = windEnvelope(in_, outcome, grid);
+  ASSERT_GE(env.level, 0) << env.words();
+  EXPECT_TRUE(env.calm);
+  EXPECT_NE(env.words().find("calm air"), std::string::npos) << env.words();
+  EXPECT_EQ(env.words().find("330"), std::string::npos) << env.words();
+  // Every ring up to the first with a failure is flown whole, 12 directions
+  // each; then the shears, the gust and the lull.
+  const size_t stresses = std::count_if(env.stresses.begin(), env.stresses.end(), [](const StressFlight& f) { return !f.left_out; });
+  EXPECT_EQ(env.flights + env.left_out,
+            1u + 12u * static_cast<size_t>(std::min(env.level + 1, grid.levels)) + stresses);
+  const double final_rad = site_->final_approach.finalHeading(WindVector{});
+  for (int k = 1; k <= env.level; ++k)
+    for (int d = 0; d < 12; ++d) {
+      const WindProfile w = addedWind(in_.wind, degToRad(30.0 * d), knotsToMs(k * grid.speed_step_kt));
+      if (landsOnFinal(*site_, w, final_rad))
+        EXPECT_TRUE(judgePilotFlight(in_, outcome.plan.samples, w).verified) << 30 * d << " deg " << k << " steps";
+    }
+  if (env.failed) {
+    const WindProfile w = addedWind(in_.wind, degToRad(env.failure_from_deg), knotsToMs(env.failure_speed_kt));
+    EXPECT_FALSE(judgePilotFlight(in_, outcome.plan.samples, w).verified) << env.words();
+  }
+}
+
 // The planner's own plan for the site with tightened rules (volumes further
 // off, the touchdown deeper inside the area, the hand-over better lined up)
 // is robust at 270 deg/10 kt for 4kt,20deg without a single candidate of the

@@ -69,6 +69,13 @@ WindProfile gustedWind(const WindProfile& wind, double factor, double below_m) {
                    [&](double h, double speed) { return h <= below_m ? speed * factor : speed; });
 }
 
+WindProfile addedWind(const WindProfile& wind, double from_rad, double speed_ms) {
+  const WindVector extra = WindVector::fromDirection(from_rad, speed_ms);
+  std::vector<WindLevel> levels = wind.levels();
+  for (WindLevel& l : levels) l.wind = {l.wind.north + extra.north, l.wind.east + extra.east};
+  return WindProfile(levels);
+}
+
 bool landsOnFinal(const Site& site, const WindProfile& w, double final_rad) {
   if (site.final_approach.landing_headings_rad.empty()) return true;
   const WindVector surface = w.surface();
@@ -135,6 +142,13 @@ std::string WindEnvelope::words() const {
   if (level < 0)
     return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.{}", beyond,
                        others);
+  if (calm && speed_steps_hi == 0)
+    return fmt::format("Safe only in calm air (pilot model following the track): a wind of {:.0f} kt already fails{}.{}",
+                       speed_step_kt, beyond, others);
+  if (calm)
+    return fmt::format("Safe in calm air and in winds of up to {:.0f} kt from any direction (pilot model following the "
+                       "track, {} flights){}.{}",
+                       speedHi(), flights, failed ? beyond : "; the whole grid is safe", others);
   if (speed_steps_lo == 0 && speed_steps_hi == 0 && direction_steps_lo == 0 && direction_steps_hi == 0)
     return fmt::format("Safe only for the planned wind (pilot model following the track): {:.0f} kt or {:.0f}\u00b0 off "
                        "it already fails{}.{}",
@@ -142,7 +156,7 @@ std::string WindEnvelope::words() const {
   const std::string from = direction_steps_lo == direction_steps_hi
                                ? fmt::format("{:03.0f}\u00b0 only", fromLo())
                                : fmt::format("{:03.0f}\u2013{:03.0f}\u00b0", fromLo(), fromHi());
-  const std::string speeds = speed_steps_lo == speed_steps_hi
+  const std::string speeds = speedLo() == speedHi()
                                  ? fmt::format("{:.0f} kt only", speedLo())
                                  : fmt::format("{:.0f}\u2013{:.0f} kt", speedLo(), speedHi());
   std::vector<std::string> alone;
@@ -216,10 +230,37 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
     }
     return c = Cell::kUnsafe;
   };
+  // A calm forecast has no direction to turn or wind to strengthen: the
+  // winds off it add a wind from every direction (every 30 deg), step by
+  // step in speed, to every level, up to the first step with an unsafe
+  // flight. (Turning calm air would give winds from north only.)
+  if (surface.isCalm()) {
+    env.calm = true;
+    env.level = n;
+    for (int k = 0; k <= n && env.level >= k; ++k)
+      for (int d = 0; d < (k == 0 ? 1 : 12); ++d) {
+        const WindProfile wind = k == 0 ? in.wind : addedWind(in.wind, degToRad(30.0 * d), knotsToMs(k * grid.speed_step_kt));
+        if (k > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
+          ++env.left_out;
+          continue;
+        }
+        ++env.flights;
+        const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
+        if (v.verified) continue;
+        env.level = std::min(env.level, k - 1);
+        if (v.failure && !env.failed) {
+          env.failed = true;
+          env.failure = *v.failure;
+          env.failure_from_deg = 30.0 * d;
+          env.failure_speed_kt = msToKnots(wind.surface().speed());
+        }
+      }
+    env.speed_steps_hi = env.speed_steps_alone_hi = std::max(env.level, 0);
+  }
   // The largest square box, ring by ring (level k: the larger of a wind's
   // two offsets is k steps) to the first ring with an unsafe flight.
-  env.level = n;
-  for (int k = 0; k <= n && env.level >= k; ++k)
+  if (!env.calm) env.level = n;
+  for (int k = 0; k <= n && env.level >= k && !env.calm; ++k)
     for (int i = -k; i <= k; ++i)
       for (int j = -k; j <= k; ++j)
         if (std::max(std::abs(i), std::abs(j)) == k && fly(i, j) == Cell::kUnsafe) env.level = std::min(env.level, k - 1);
@@ -228,7 +269,7 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   // far as it can. The candidates, best first; the first whose winds all fly
   // safely is it. A candidate's winds already known unsafe are looked at
   // first, then those nearest the forecast, so that few new flights are needed.
-  if (env.level >= 0) {
+  if (env.level >= 0 && !env.calm) {
     struct Box {
       int s_lo, s_hi, d_lo, d_hi;
       std::tuple<int, int, int> rank;  // winds, squareness, -unevenness

@@ -44,6 +44,10 @@ struct StressFlight {
 
 struct WindEnvelope {
   bool computed = false;  ///< false without a verified plan
+  /// The forecast is calm at the surface: the winds off it add a wind from
+  /// every direction to every level (see addedWind), and the box is those
+  /// up to speedHi() from any direction.
+  bool calm = false;
   /// The largest level whose whole square box is safe: -1 when even the
   /// forecast wind, flown by the pilot model, breaks a rule; 0 for the
   /// forecast alone.
@@ -113,6 +117,9 @@ IndependentVerdict judgePilotFlight(const PlanRequest& in, const std::vector<Fli
 /// A profile turned by `turn_rad` (the direction winds come from grows) and
 /// with `offset_ms` added to every level's speed (never below calm).
 WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms);
+
+/// A profile with a wind from `from_rad` at `speed_ms` added to every level.
+WindProfile addedWind(const WindProfile& wind, double from_rad, double speed_ms);
 
 /// A profile whose speed is `shear_ms` stronger at `top_m` and as much
 /// weaker at the ground, the offset linear in height between (and beyond
