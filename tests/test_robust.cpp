@@ -264,6 +264,35 @@ TEST_F(ElsinoreRobust, ACalmForecastsEnvelopeTriesAWindFromEveryDirection) {
   }
 }
 
+// A calm forecast's robust box (a VRB03KT METAR's default) is calm air plus
+// a wind from any direction: it turned and strengthened calm air, which
+// gave winds from north only, and the sheet said "robust ... at 0–3 kt".
+// Judged again here by the pilot model, in a 2 kt wind from every 45 deg.
+TEST_F(ElsinoreRobust, ACalmForecastsRobustBoxHoldsWindsFromEveryDirection) {
+  in_.setWind(WindProfile(WindVector{}));
+  in_.settings.robust = parseRobustSpec("2kt");
+  in_.settings.robust_evaluations = 0;  // the tightened plans only
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_TRUE(report.requested);
+  EXPECT_NE(report.words().find("in calm air and in winds of up to 2 kt from any direction"), std::string::npos)
+      << report.words();
+  const double final_rad = site_->final_approach.finalHeading(WindVector{});
+  std::vector<double> unsafe_from;
+  for (int d = 0; d < 360; d += 45) {
+    const WindProfile w = addedWind(in_.wind, degToRad(d), knotsToMs(2));
+    if (landsOnFinal(*site_, w, final_rad) && !judgePilotFlight(in_, outcome.plan.samples, w).verified)
+      unsafe_from.push_back(d);
+  }
+  if (report.robust) {
+    EXPECT_TRUE(unsafe_from.empty()) << "called robust, yet unsafe in 2 kt from " << unsafe_from.front() << " deg";
+  } else {
+    ASSERT_TRUE(report.verdict.failed);
+    EXPECT_FALSE(judgePilotFlight(in_, outcome.plan.samples, report.verdict.failure_wind).verified) << report.words();
+  }
+}
+
 // The planner's own plan for the site with tightened rules (volumes further
 // off, the touchdown deeper inside the area, the hand-over better lined up)
 // is robust at 270 deg/10 kt for 4kt,20deg without a single candidate of the

@@ -56,11 +56,21 @@ struct BoxWind {
   bool left_out = false;
 };
 
+/// A calm forecast has no direction to turn: turning and strengthening
+/// calm air gave winds from north only, and the sheet said "at 0–3 kt". Its
+/// box is calm air plus a wind of up to spec.speed_kt from any direction
+/// (see addedWind): the speed steps run from calm to the spread, the turn
+/// steps once round the compass (-n and n both north, so that bridging
+/// between neighbours closes the circle).
+WindProfile boxProfile(const WindProfile& forecast, const RobustSpec& spec, int n, double speed_steps, double turn_steps) {
+  if (forecast.surface().isCalm())
+    return addedWind(forecast, degToRad(180.0 * (turn_steps + n) / n), knotsToMs(spec.speed_kt * (speed_steps + n) / (2 * n)));
+  return perturbedWind(forecast, degToRad(spec.direction_deg * turn_steps / n), knotsToMs(spec.speed_kt * speed_steps / n));
+}
+
 BoxWind boxWind(const Site& site, const WindProfile& forecast, const RobustSpec& spec, int n, double speed_steps,
                 double turn_steps) {
-  BoxWind b{speed_steps, turn_steps,
-            perturbedWind(forecast, degToRad(spec.direction_deg * turn_steps / n), knotsToMs(spec.speed_kt * speed_steps / n)),
-            false};
+  BoxWind b{speed_steps, turn_steps, boxProfile(forecast, spec, n, speed_steps, turn_steps), false};
   b.left_out = (speed_steps != 0 || turn_steps != 0) &&
                !landsOnFinal(site, b.wind, site.final_approach.finalHeading(forecast.surface()));
   return b;
@@ -388,7 +398,9 @@ std::string RobustReport::boxWords() const {
       spec.speed_kt > 0 ? fmt::format("{:.0f}\u2013{:.0f} kt", std::max(0.0, forecast_speed_kt - spec.speed_kt),
                                       forecast_speed_kt + spec.speed_kt)
                         : fmt::format("{:.0f} kt", forecast_speed_kt);
-  if (forecast_speed_kt < 0.5) return "at " + speeds;  // a calm forecast has no direction to turn
+  if (forecast_calm)  // see boxProfile
+    return spec.speed_kt > 0 ? fmt::format("in calm air and in winds of up to {:.0f} kt from any direction", spec.speed_kt)
+                             : "in calm air only";
   auto from = [&](double d) { return std::fmod(forecast_from_deg + d + 720.0, 360.0); };
   return (spec.direction_deg > 0 ? fmt::format("from {:03.0f}\u2013{:03.0f}\u00b0", from(-spec.direction_deg),
                                                from(spec.direction_deg))
@@ -463,6 +475,7 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   report.requested = true;
   report.forecast_from_deg = surfaceFromDeg(in.wind);
   report.forecast_speed_kt = msToKnots(in.wind.surface().speed());
+  report.forecast_calm = in.wind.surface().isCalm();
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
   report.verdict = acceptUnderWindBox(in, outcome.plan.samples, report.spec);

@@ -92,6 +92,7 @@ struct RobustReport {
   double time_s = 0.0;
   RobustVerdict verdict;  ///< of the plan in the outcome
   double forecast_from_deg = 0.0, forecast_speed_kt = 0.0;  ///< the surface wind the box is around
+  bool forecast_calm = false;  ///< then the box adds a wind from any direction (boxWords says so)
   /// The box as winds: "from 270–280° at 4–16 kt".
   std::string boxWords() const;
   /// For the sheet: "Planned for winds ±4 kt ... (25 pilot flights pass)" or
