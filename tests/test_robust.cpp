@@ -243,7 +243,7 @@ TEST_F(ElsinoreRobust, ACalmForecastsEnvelopeTriesAWindFromEveryDirection) {
   const EnvelopeGrid grid;
   const WindEnvelope env = windEnvelope(in_, outcome, grid);
   ASSERT_GE(env.level, 0) << env.words();
-  EXPECT_TRUE(env.calm);
+  EXPECT_TRUE(env.calm());
   EXPECT_NE(env.words().find("calm air"), std::string::npos) << env.words();
   EXPECT_EQ(env.words().find("330"), std::string::npos) << env.words();
   // Every ring up to the first with a failure is flown whole, 12 directions

@@ -279,9 +279,9 @@ json windEnvelopeSummary(const WindEnvelope& e) {
                         {"left_out", s.left_out},
                         {"rule", s.safe ? json(nullptr) : json(safetyRuleName(s.failure.rule))},
                         {"detail", s.safe ? json(nullptr) : json(s.failure.describe())}});
-  const json from_deg = e.level < 0 ? json(nullptr) : e.calm ? json::array({0, 360}) : json::array({e.fromLo(), e.fromHi()});
+  const json from_deg = e.level < 0 ? json(nullptr) : e.calm() ? json::array({0, 360}) : json::array({e.fromLo(), e.fromHi()});
   return {{"from_deg", from_deg},
-          {"any_direction", e.calm},
+          {"any_direction", e.calm()},
           {"speed_kt", e.level >= 0 ? json::array({e.speedLo(), e.speedHi()}) : json(nullptr)},
           {"level", e.level},
           {"box_steps",

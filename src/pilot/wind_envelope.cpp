@@ -42,6 +42,67 @@ WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Chan
   return WindProfile(levels);
 }
 
+/// A wind of the envelope's grid: not flown yet, flown safe or unsafe, or
+/// left out (the site lands the other way in it).
+enum class Cell : char { kUnknown, kSafe, kUnsafe, kLeftOut };
+
+/// Sets env's box: of the boxes of the grid (n steps each side) that hold the
+/// forecast, the one of most winds with no unsafe flight in it (ties: the
+/// squarer, then the more even about the forecast), each side reaching as
+/// far as it can; then how far the forecast's direction alone reaches in
+/// speed, and its speed alone in direction. `known(i, j)` is a wind's cell
+/// so far; `fly(i, j)` flies it if need be. The candidates are tried best
+/// first, the first whose winds all fly safely winning; a candidate's winds
+/// already known unsafe are looked at first, then those nearest the
+/// forecast, so that few new flights are needed.
+template <typename Known, typename Fly>
+void setLargestSafeBox(WindEnvelope& env, int n, Known known, Fly fly) {
+  struct Box {
+    int s_lo, s_hi, d_lo, d_hi;
+    std::tuple<int, int, int> rank;  // winds, squareness, -unevenness
+  };
+  std::vector<Box> boxes;
+  for (int s_lo = -n; s_lo <= 0; ++s_lo)
+    for (int s_hi = 0; s_hi <= n; ++s_hi)
+      for (int d_lo = -n; d_lo <= 0; ++d_lo)
+        for (int d_hi = 0; d_hi <= n; ++d_hi)
+          boxes.push_back({s_lo, s_hi, d_lo, d_hi,
+                           {(s_hi - s_lo + 1) * (d_hi - d_lo + 1), std::min(s_hi - s_lo, d_hi - d_lo),
+                            -(std::abs(s_lo + s_hi) + std::abs(d_lo + d_hi))}});
+  std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.rank > b.rank; });
+  for (const Box& b : boxes) {
+    std::vector<std::pair<int, int>> winds;
+    bool known_unsafe = false;
+    for (int i = b.s_lo; i <= b.s_hi && !known_unsafe; ++i)
+      for (int j = b.d_lo; j <= b.d_hi; ++j) {
+        if (known(i, j) == Cell::kUnsafe) known_unsafe = true;
+        if (known(i, j) == Cell::kUnknown) winds.emplace_back(i, j);
+      }
+    if (known_unsafe) continue;
+    std::stable_sort(winds.begin(), winds.end(), [](const auto& a, const auto& b) {
+      return std::max(std::abs(a.first), std::abs(a.second)) < std::max(std::abs(b.first), std::abs(b.second));
+    });
+    if (std::any_of(winds.begin(), winds.end(), [&](const auto& w) { return fly(w.first, w.second) == Cell::kUnsafe; }))
+      continue;
+    env.speed_steps_lo = b.s_lo;
+    env.speed_steps_hi = b.s_hi;
+    env.direction_steps_lo = b.d_lo;
+    env.direction_steps_hi = b.d_hi;
+    break;
+  }
+  // The forecast's direction alone may take a wider range of speeds than
+  // the box (a METAR's 280 deg at 6-18 kt, beside a box of 270-290 deg at
+  // 6-14 kt), and its speed a wider range of directions; a robust plan's
+  // box is often that narrow, so the sheet gives them too.
+  auto reach = [&](int& lo, int& hi, bool speeds) {
+    auto safe = [&](int k) { return (speeds ? fly(k, 0) : fly(0, k)) != Cell::kUnsafe; };
+    for (lo = 0; lo > -n && safe(lo - 1);) --lo;
+    for (hi = 0; hi < n && safe(hi + 1);) ++hi;
+  };
+  reach(env.speed_steps_alone_lo, env.speed_steps_alone_hi, true);
+  reach(env.direction_steps_alone_lo, env.direction_steps_alone_hi, false);
+}
+
 }  // namespace
 
 WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offset_ms) {
@@ -84,6 +145,8 @@ bool landsOnFinal(const Site& site, const WindProfile& w, double final_rad) {
   const WindOnFinal on_final = windOnFinal(final_rad, surface.fromRad(), surface.speed());
   return !on_final.tailwind && on_final.crosswind_ms <= site.landing_rules.max_crosswind_ms;
 }
+
+bool WindEnvelope::calm() const { return speed_kt <= msToKnots(kCalmWindMs); }
 
 bool WindEnvelope::stressesSafe() const {
   return std::all_of(stresses.begin(), stresses.end(), [](const StressFlight& s) { return s.safe; });
@@ -142,10 +205,10 @@ std::string WindEnvelope::words() const {
   if (level < 0)
     return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.{}", beyond,
                        others);
-  if (calm && speed_steps_hi == 0)
+  if (calm() && speed_steps_hi == 0)
     return fmt::format("Safe only in calm air (pilot model following the track): a wind of {:.0f} kt already fails{}.{}",
                        speed_step_kt, beyond, others);
-  if (calm)
+  if (calm())
     return fmt::format("Safe in calm air and in winds of up to {:.0f} kt from any direction (pilot model following the "
                        "track, {} flights){}.{}",
                        speedHi(), flights, failed ? beyond : "; the whole grid is safe", others);
@@ -202,7 +265,6 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   // counts as flown.
   const int n = std::max(grid.levels, 0);
   const int side = 2 * n + 1;
-  enum class Cell : char { kUnknown, kSafe, kUnsafe, kLeftOut };
   std::vector<Cell> cells(static_cast<size_t>(side * side), Cell::kUnknown);
   auto at = [&](int i, int j) -> Cell& { return cells[static_cast<size_t>((i + n) * side + (j + n))]; };
   struct Failure {
@@ -211,109 +273,48 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
     double from_deg, speed_kt;
   };
   std::optional<Failure> nearest_failure;  // the unsafe flight nearest the forecast
-  auto fly = [&](int i, int j) {
-    Cell& c = at(i, j);
-    if (c != Cell::kUnknown) return c;
-    const WindProfile wind =
-        perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt));
-    const int ring = std::max(std::abs(i), std::abs(j));
+  // One wind off the forecast, `ring` steps out: left out, or flown and judged.
+  auto judge = [&](const WindProfile& wind, int ring) {
     if (ring > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
       ++env.left_out;
-      return c = Cell::kLeftOut;
+      return Cell::kLeftOut;
     }
     ++env.flights;
     const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
-    if (v.verified) return c = Cell::kSafe;
+    if (v.verified) return Cell::kSafe;
     if (v.failure && (!nearest_failure || ring < nearest_failure->ring)) {
       const WindVector w = wind.surface();
       nearest_failure = Failure{ring, *v.failure, w.isCalm() ? 0.0 : headingDeg(w.fromRad()), msToKnots(w.speed())};
     }
-    return c = Cell::kUnsafe;
+    return Cell::kUnsafe;
   };
-  // A calm forecast has no direction to turn or wind to strengthen: the
-  // winds off it add a wind from every direction (every 30 deg), step by
-  // step in speed, to every level, up to the first step with an unsafe
-  // flight. (Turning calm air would give winds from north only.)
-  if (surface.isCalm()) {
-    env.calm = true;
-    env.level = n;
+  auto fly = [&](int i, int j) {
+    Cell& c = at(i, j);
+    if (c == Cell::kUnknown)
+      c = judge(perturbedWind(in.wind, degToRad(j * grid.direction_step_deg), knotsToMs(i * grid.speed_step_kt)),
+                std::max(std::abs(i), std::abs(j)));
+    return c;
+  };
+  env.level = n;
+  if (env.calm()) {
+    // A calm forecast has no direction to turn or wind to strengthen: the
+    // winds off it add a wind from every direction (every 30 deg), step by
+    // step in speed, to every level, up to the first step with an unsafe
+    // flight. (Turning calm air would give winds from north only.)
     for (int k = 0; k <= n && env.level >= k; ++k)
       for (int d = 0; d < (k == 0 ? 1 : 12); ++d) {
         const WindProfile wind = k == 0 ? in.wind : addedWind(in.wind, degToRad(30.0 * d), knotsToMs(k * grid.speed_step_kt));
-        if (k > 0 && !landsOnFinal(*in.site, wind, final_rad)) {
-          ++env.left_out;
-          continue;
-        }
-        ++env.flights;
-        const IndependentVerdict v = judgePilotFlight(in, o.plan.samples, wind);
-        if (v.verified) continue;
-        env.level = std::min(env.level, k - 1);
-        if (v.failure && !env.failed) {
-          env.failed = true;
-          env.failure = *v.failure;
-          env.failure_from_deg = 30.0 * d;
-          env.failure_speed_kt = msToKnots(wind.surface().speed());
-        }
+        if (judge(wind, k) == Cell::kUnsafe) env.level = std::min(env.level, k - 1);
       }
     env.speed_steps_hi = env.speed_steps_alone_hi = std::max(env.level, 0);
-  }
-  // The largest square box, ring by ring (level k: the larger of a wind's
-  // two offsets is k steps) to the first ring with an unsafe flight.
-  if (!env.calm) env.level = n;
-  for (int k = 0; k <= n && env.level >= k && !env.calm; ++k)
-    for (int i = -k; i <= k; ++i)
-      for (int j = -k; j <= k; ++j)
-        if (std::max(std::abs(i), std::abs(j)) == k && fly(i, j) == Cell::kUnsafe) env.level = std::min(env.level, k - 1);
-  // Then the box of most winds with no unsafe flight in it (ties: the
-  // squarer, then the more even about the forecast), each side reaching as
-  // far as it can. The candidates, best first; the first whose winds all fly
-  // safely is it. A candidate's winds already known unsafe are looked at
-  // first, then those nearest the forecast, so that few new flights are needed.
-  if (env.level >= 0 && !env.calm) {
-    struct Box {
-      int s_lo, s_hi, d_lo, d_hi;
-      std::tuple<int, int, int> rank;  // winds, squareness, -unevenness
-    };
-    std::vector<Box> boxes;
-    for (int s_lo = -n; s_lo <= 0; ++s_lo)
-      for (int s_hi = 0; s_hi <= n; ++s_hi)
-        for (int d_lo = -n; d_lo <= 0; ++d_lo)
-          for (int d_hi = 0; d_hi <= n; ++d_hi)
-            boxes.push_back({s_lo, s_hi, d_lo, d_hi,
-                             {(s_hi - s_lo + 1) * (d_hi - d_lo + 1), std::min(s_hi - s_lo, d_hi - d_lo),
-                              -(std::abs(s_lo + s_hi) + std::abs(d_lo + d_hi))}});
-    std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.rank > b.rank; });
-    for (const Box& b : boxes) {
-      std::vector<std::pair<int, int>> winds;
-      bool known_unsafe = false;
-      for (int i = b.s_lo; i <= b.s_hi && !known_unsafe; ++i)
-        for (int j = b.d_lo; j <= b.d_hi; ++j) {
-          if (at(i, j) == Cell::kUnsafe) known_unsafe = true;
-          if (at(i, j) == Cell::kUnknown) winds.emplace_back(i, j);
-        }
-      if (known_unsafe) continue;
-      std::stable_sort(winds.begin(), winds.end(), [](const auto& a, const auto& b) {
-        return std::max(std::abs(a.first), std::abs(a.second)) < std::max(std::abs(b.first), std::abs(b.second));
-      });
-      if (std::any_of(winds.begin(), winds.end(), [&](const auto& w) { return fly(w.first, w.second) == Cell::kUnsafe; }))
-        continue;
-      env.speed_steps_lo = b.s_lo;
-      env.speed_steps_hi = b.s_hi;
-      env.direction_steps_lo = b.d_lo;
-      env.direction_steps_hi = b.d_hi;
-      break;
-    }
-    // The forecast's direction alone may take a wider range of speeds than
-    // the box (a METAR's 280 deg at 6-18 kt, beside a box of 270-290 deg at
-    // 6-14 kt), and its speed a wider range of directions; a robust plan's
-    // box is often that narrow, so the sheet gives them too.
-    auto reach = [&](int& lo, int& hi, bool speeds) {
-      auto safe = [&](int k) { return (speeds ? fly(k, 0) : fly(0, k)) != Cell::kUnsafe; };
-      for (lo = 0; lo > -n && safe(lo - 1);) --lo;
-      for (hi = 0; hi < n && safe(hi + 1);) ++hi;
-    };
-    reach(env.speed_steps_alone_lo, env.speed_steps_alone_hi, true);
-    reach(env.direction_steps_alone_lo, env.direction_steps_alone_hi, false);
+  } else {
+    // The largest square box, ring by ring (level k: the larger of a wind's
+    // two offsets is k steps) to the first ring with an unsafe flight.
+    for (int k = 0; k <= n && env.level >= k; ++k)
+      for (int i = -k; i <= k; ++i)
+        for (int j = -k; j <= k; ++j)
+          if (std::max(std::abs(i), std::abs(j)) == k && fly(i, j) == Cell::kUnsafe) env.level = std::min(env.level, k - 1);
+    if (env.level >= 0) setLargestSafeBox(env, n, at, fly);
   }
   if (nearest_failure) {
     env.failed = true;

@@ -44,10 +44,6 @@ struct StressFlight {
 
 struct WindEnvelope {
   bool computed = false;  ///< false without a verified plan
-  /// The forecast is calm at the surface: the winds off it add a wind from
-  /// every direction to every level (see addedWind), and the box is those
-  /// up to speedHi() from any direction.
-  bool calm = false;
   /// The largest level whose whole square box is safe: -1 when even the
   /// forecast wind, flown by the pilot model, breaks a rule; 0 for the
   /// forecast alone.
@@ -75,6 +71,10 @@ struct WindEnvelope {
   /// The shear, gust and lull flights (after the box's), and their sizes.
   std::vector<StressFlight> stresses;
   double shear_kt = 0, gust_factor = 0;
+  /// The forecast is calm at the surface: the winds off it add a wind from
+  /// every direction to every level (see addedWind), and the box is those
+  /// up to speedHi() from any direction.
+  bool calm() const;
   bool stressesSafe() const;
   /// The direction and the speed `steps` grid steps off the forecast.
   double fromAt(int steps) const;

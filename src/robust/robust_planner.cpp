@@ -398,7 +398,7 @@ std::string RobustReport::boxWords() const {
       spec.speed_kt > 0 ? fmt::format("{:.0f}\u2013{:.0f} kt", std::max(0.0, forecast_speed_kt - spec.speed_kt),
                                       forecast_speed_kt + spec.speed_kt)
                         : fmt::format("{:.0f} kt", forecast_speed_kt);
-  if (forecast_calm)  // see boxProfile
+  if (forecastCalm())  // see boxProfile
     return spec.speed_kt > 0 ? fmt::format("in calm air and in winds of up to {:.0f} kt from any direction", spec.speed_kt)
                              : "in calm air only";
   auto from = [&](double d) { return std::fmod(forecast_from_deg + d + 720.0, 360.0); };
@@ -475,7 +475,6 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   report.requested = true;
   report.forecast_from_deg = surfaceFromDeg(in.wind);
   report.forecast_speed_kt = msToKnots(in.wind.surface().speed());
-  report.forecast_calm = in.wind.surface().isCalm();
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
   report.verdict = acceptUnderWindBox(in, outcome.plan.samples, report.spec);

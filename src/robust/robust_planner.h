@@ -33,6 +33,7 @@
 
 #include <string>
 
+#include "core/units.h"
 #include "planner/landing_planner.h"
 #include "verify/independent_check.h"
 
@@ -92,7 +93,8 @@ struct RobustReport {
   double time_s = 0.0;
   RobustVerdict verdict;  ///< of the plan in the outcome
   double forecast_from_deg = 0.0, forecast_speed_kt = 0.0;  ///< the surface wind the box is around
-  bool forecast_calm = false;  ///< then the box adds a wind from any direction (boxWords says so)
+  /// Then the box adds a wind from any direction (boxWords says so).
+  bool forecastCalm() const { return forecast_speed_kt <= msToKnots(kCalmWindMs); }
   /// The box as winds: "from 270–280° at 4–16 kt".
   std::string boxWords() const;
   /// For the sheet: "Planned for winds ±4 kt ... (25 pilot flights pass)" or
