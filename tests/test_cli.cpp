@@ -230,6 +230,35 @@ TEST(CliBench, QualityComparesEveryConditionWithTheBestKnown) {
   EXPECT_FALSE(fs::exists(out.file("q2")));
 }
 
+// The long runs go --threads at a time; each condition's best known is the
+// cheapest of its runs, so it is never above the measured run's cost.
+TEST(CliBench, QualityRunsSeveralPlansAtATime) {
+  ScratchDir out;
+  CommandResult r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " +
+                               out.file("q") + " --budgets 0.1 --best-runs 1 --best-time 0.1 --skip-brief --threads 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("2 plans at a time"), std::string::npos) << r.err;
+  std::istringstream csv(readAll(out.file("q/quality.csv")));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 5u) << line;
+    if (!cells[3].empty()) EXPECT_LE(std::stod(cells[4]), std::stod(cells[3])) << line;
+  }
+  EXPECT_EQ(rows, 16);
+
+  r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " + out.file("q2") +
+                 " --best-runs 1 --threads 0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--threads: must be from 1 to 64"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out.file("q2")));
+}
+
 TEST(CliBrief, WritesSheetsPdfIndexAndSummary) {
   ScratchDir out;
   CommandResult r = runDzbrief("brief --site " + kSample + " --out " + out.path() +

@@ -128,15 +128,18 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   if (!(study.best_time_s > 0 && study.best_time_s <= 600)) throw InputError("--best-time: must be in (0, 600] seconds");
   const BestKnown known = args.has("best-known") ? readBestKnown(*args.get("best-known")) : BestKnown{};
   study.brief_jobs = args.has("skip-brief") ? 0 : std::max(1u, std::thread::hardware_concurrency());
+  study.jobs = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
+  if (study.jobs < 1 || study.jobs > 64) throw InputError("--threads: must be from 1 to 64");
   if (study.best_runs == 0 && known.empty())
     throw InputError("--best-runs 0 needs --best-known FILE: there is nothing else to compare with");
   auto folder = outputFolderFlag(args, "bench-quality");
   const PlanRequest base = PlanRequest::forSite(*site);
   const std::vector<BriefingCondition> grid = windGridConditions({0, 45, 90, 135, 180, 225, 270, 315},
                                                                  {knotsToMs(5), knotsToMs(10)});
-  progress(fmt::format("bench: plan quality on {}, {} conditions, one search thread per plan; best known from {} "
-                       "runs of {:g} s{}",
-                       site->name, grid.size(), study.best_runs, study.best_time_s,
+  progress(fmt::format("bench: plan quality on {}, {} conditions, one search thread per plan, {} plan{} at a time; "
+                       "best known from {} runs of {:g} s{}",
+                       site->name, grid.size(), study.jobs, study.jobs == 1 ? "" : "s", study.best_runs,
+                       study.best_time_s,
                        known.empty() ? "" : " and " + *args.get("best-known")));
   const QualityResult r = runQualityStudy(base, grid, study, known);
 
@@ -395,7 +398,8 @@ Subcommand declareBenchCommand(CLI::App& root) {
   addValueFlag(*app, "runs", "N", "Seeds per budget (default 20)", "Bench");
   addValueFlag(*app, "sensitivity-time", "SECONDS", "Budget for each sensitivity run (default 1)", "Bench");
   app->add_flag("--skip-sensitivity", "Runtime analysis only")->group("Bench");
-  addValueFlag(*app, "threads", "N", "Parallel searches per plan, for every method (default: the CPU count)", "Bench");
+  addValueFlag(*app, "threads", "N", "Parallel searches per plan, for every method; with --quality, plans at a time, each one "
+               "search thread (default: the CPU count)", "Bench");
   app->add_flag("--maps",
                 "Instead: how the work grows with the map. Site check, render and plan\n"
                 "(seed 1, 2000 iterations) on the sample's map, on a 100,000-vertex\n"

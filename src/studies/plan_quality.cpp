@@ -7,6 +7,7 @@
 
 #include "core/diagnostics.h"
 #include "core/file_io.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "planner/landing_planner.h"
 
@@ -76,17 +77,25 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
     return cost && best ? fmt::format("{:.4f}", *cost / *best) : std::string();
   };
   auto costText = [](const std::optional<double>& cost) { return cost ? fmt::format("{:.6f}", *cost) : std::string(); };
+  // Every run of every condition at once, `study.jobs` at a time: run 0 of a
+  // condition is the measured one, runs 1… the long ones.
+  const size_t runs_per_condition = 1 + study.best_runs;
+  std::vector<PlanOutcome> outcomes(conditions.size() * runs_per_condition);
+  forEachIndex(outcomes.size(), std::max(1u, study.jobs), [&](size_t i) {
+    const size_t run = i % runs_per_condition;
+    outcomes[i] = runFor(base, conditions[i / runs_per_condition], study.seed + static_cast<unsigned>(run),
+                         run == 0 ? longest : study.best_time_s);
+  });
   r.csv = "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct\n";
   for (size_t ci = 0; ci < conditions.size(); ++ci) {
     const BriefingCondition& c = conditions[ci];
-    const PlanOutcome measured = runFor(base, c, study.seed, longest);
-    auto improve = [&](const PlanOutcome& o) {
-      if (!o.verified()) return;
+    const PlanOutcome& measured = outcomes[ci * runs_per_condition];
+    for (size_t run = 0; run < runs_per_condition; ++run) {
+      const PlanOutcome& o = outcomes[ci * runs_per_condition + run];
+      if (!o.verified()) continue;
       auto it = r.best.find(c.name);
       if (it == r.best.end() || o.plan.cost < it->second) r.best[c.name] = o.plan.cost;
-    };
-    improve(measured);
-    for (unsigned k = 1; k <= study.best_runs; ++k) improve(runFor(base, c, study.seed + k, study.best_time_s));
+    }
 
     QualityRow row;
     row.condition = c.name;

@@ -19,6 +19,9 @@ struct QualityStudy {
   /// Long runs per condition for the best known, with seeds after `seed`.
   unsigned best_runs = 2;
   double best_time_s = 30.0;
+  /// Runs at a time (each one search thread): with two cores, two runs take
+  /// the time of one, and ten 60 s runs of 16 conditions 80 min, not 160.
+  unsigned jobs = 1;
   /// Also run the brief itself (the site's budget, its warm starts) with
   /// this many conditions at a time; 0: no brief.
   unsigned brief_jobs = 0;
