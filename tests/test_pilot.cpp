@@ -230,6 +230,31 @@ TEST(WindEnvelope, ShearAndGustChangeTheSpeedWithHeightAndKeepTheDirection) {
   }
 }
 
+// A calm level has no direction to shear: it takes that of the nearest level
+// with a wind. It took the surface's, and a calm surface's is north.
+TEST(WindEnvelope, AShearOfACalmSurfaceTakesTheDirectionAloft) {
+  const WindProfile calm_below({{0.0, WindVector{}}, {900.0, WindVector::fromDirection(degToRad(250), 6.0)}});
+  const WindProfile sheared = shearedWind(calm_below, -2.0, 1000.0);
+  EXPECT_NEAR(sheared.at(0.0).speed(), 2.0, 1e-9);
+  EXPECT_NEAR(headingDeg(sheared.at(0.0).fromRad()), 250.0, 1e-9);
+}
+
+// Golden values, to 1e-9 m/s: the added wind is linear in height between
+// the ground and the top, held above it, and added to each level's vector.
+TEST(WindEnvelope, AnAddedShearGrowsFromTheGroundToItsTop) {
+  const WindProfile still{WindVector{}};
+  const WindProfile rising = addedShear(still, degToRad(180), 0.0, 2.0, 1000.0);
+  const double heights[] = {0.0, 250.0, 500.0, 1000.0, 3000.0};
+  const double speeds[] = {0.0, 0.5, 1.0, 2.0, 2.0};
+  for (size_t i = 0; i < std::size(heights); ++i) EXPECT_NEAR(rising.at(heights[i]).speed(), speeds[i], 1e-9);
+  EXPECT_NEAR(headingDeg(rising.at(500.0).fromRad()), 180.0, 1e-9);
+  const WindProfile falling = addedShear(WindProfile(WindVector::fromDirection(0.0, 1.0)), degToRad(180), 3.0, 0.0, 1000.0);
+  EXPECT_NEAR(falling.at(0.0).speed(), 2.0, 1e-9);  // 1 m/s from north and 3 from south
+  EXPECT_NEAR(headingDeg(falling.at(0.0).fromRad()), 180.0, 1e-9);
+  EXPECT_NEAR(falling.at(1000.0).speed(), 1.0, 1e-9);
+  EXPECT_NEAR(headingDeg(falling.at(1000.0).fromRad()), 0.0, 1e-9);
+}
+
 // A gust far beyond the default's is flown, fails, and is named in red words.
 TEST_F(PaperSamplePlan, AStrongGustOnFinalIsFlownAndItsFailureNamed) {
   EnvelopeGrid grid;

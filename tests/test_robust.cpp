@@ -262,6 +262,18 @@ TEST_F(ElsinoreRobust, ACalmForecastsEnvelopeTriesAWindFromEveryDirection) {
     const WindProfile w = addedWind(in_.wind, degToRad(env.failure_from_deg), knotsToMs(env.failure_speed_kt));
     EXPECT_FALSE(judgePilotFlight(in_, outcome.plan.samples, w).verified) << env.words();
   }
+  // Still air has no direction to shear: the stresses are a wind from every
+  // 30 deg rising with height and one falling (they were north winds only).
+  EXPECT_TRUE(env.stresses_any_direction);
+  ASSERT_EQ(env.stresses.size(), 24u);
+  EXPECT_NE(env.stresses[6].what.find("from 180\u00b0 that rises from calm"), std::string::npos) << env.stresses[6].what;
+  EXPECT_NE(env.stresses[12].what.find("from 000\u00b0 that falls from 4 kt"), std::string::npos)
+      << env.stresses[12].what;
+  EXPECT_EQ(env.stressWords().find("times the forecast"), std::string::npos) << env.stressWords();
+  const double top_m = outcome.plan.samples.front().state.h;
+  const WindProfile south_rising = addedShear(in_.wind, degToRad(180), 0.0, knotsToMs(4), top_m);
+  if (!env.stresses[6].left_out)
+    EXPECT_EQ(env.stresses[6].safe, judgePilotFlight(in_, outcome.plan.samples, south_rising).verified);
 }
 
 // A calm forecast's robust box (a VRB03KT METAR's default) is calm air plus

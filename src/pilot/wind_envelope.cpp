@@ -34,12 +34,29 @@ WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Chan
   std::vector<WindLevel> levels;
   for (const double h : heights) {
     const WindVector w = wind.at(h);
-    // A calm level has no direction of its own: it takes the surface's
-    // (north when that is calm too).
-    const WindVector dir = w.isCalm() ? wind.surface() : w;
+    // A calm level has no direction of its own: it takes that of the
+    // nearest level with a wind (windEnvelope gives air calm at every level
+    // winds from every direction instead).
+    WindVector dir = w;
+    double nearest_m = INFINITY;
+    if (w.isCalm())
+      for (const WindLevel& l : wind.levels())
+        if (!l.wind.isCalm() && std::abs(l.height_m - h) < nearest_m) {
+          nearest_m = std::abs(l.height_m - h);
+          dir = l.wind;
+        }
     levels.push_back({h, windAt(dir.fromRad(), change(h, w.speed()))});
   }
   return WindProfile(levels);
+}
+
+/// Heights every 50 m from the ground to top_m: a change of speed linear in
+/// height is not linear in the wind vector, which the profile interpolates.
+std::vector<double> heightsTo(double top_m) {
+  std::vector<double> heights;
+  for (double h = 0.0; h < top_m; h += 50.0) heights.push_back(h);
+  heights.push_back(top_m);
+  return heights;
 }
 
 /// A wind of the envelope's grid: not flown yet, flown safe or unsafe, or
@@ -114,14 +131,24 @@ WindProfile perturbedWind(const WindProfile& wind, double turn_rad, double offse
 }
 
 WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m) {
-  // Levels every 50 m: the offset is linear in height, the profile between
-  // its levels is linear in the wind vector, and these are not the same.
-  std::vector<double> heights;
-  for (double h = 0.0; h < top_m; h += 50.0) heights.push_back(h);
-  heights.push_back(top_m);
-  return respeeded(wind, heights, [&](double h, double speed) {
+  return respeeded(wind, heightsTo(top_m), [&](double h, double speed) {
     return speed + shear_ms * (2.0 * std::min(h, top_m) / top_m - 1.0);
   });
+}
+
+WindProfile addedShear(const WindProfile& wind, double from_rad, double ground_ms, double top_ms, double top_m) {
+  std::vector<double> heights = heightsTo(top_m);
+  for (const WindLevel& l : wind.levels()) heights.push_back(l.height_m);
+  std::sort(heights.begin(), heights.end());
+  heights.erase(std::unique(heights.begin(), heights.end(), [](double a, double b) { return std::abs(a - b) < 0.5; }),
+                heights.end());
+  std::vector<WindLevel> levels;
+  for (const double h : heights) {
+    const double f = std::min(h, top_m) / top_m;
+    const WindVector w = wind.at(h), extra = WindVector::fromDirection(from_rad, ground_ms + f * (top_ms - ground_ms));
+    levels.push_back({h, {w.north + extra.north, w.east + extra.east}});
+  }
+  return WindProfile(levels);
 }
 
 WindProfile gustedWind(const WindProfile& wind, double factor, double below_m) {
@@ -154,16 +181,28 @@ bool WindEnvelope::stressesSafe() const {
 
 std::string WindEnvelope::stressWords() const {
   if (stresses.empty()) return "";
-  std::string other_direction;
+  std::vector<const StressFlight*> left;
   for (const StressFlight& s : stresses)
-    if (s.left_out)
-      other_direction += fmt::format(" In {}, the site's rules land on another direction: that sheet's plan covers it.",
-                                     s.what);
+    if (s.left_out) left.push_back(&s);
+  // A brief of one forecast has no other sheet to point to.
+  const std::string other_direction =
+      left.empty()       ? ""
+      : left.size() == 1 ? fmt::format(" In {}, the site's rules land on another direction, which needs a plan of its "
+                                       "own.",
+                                       left.front()->what)
+                         : fmt::format(" {} of the {} winds that change with height are left out: in them the "
+                                       "site's rules land on another direction, which needs a plan of its own.",
+                                       left.size(), stresses.size());
   for (const StressFlight& s : stresses)
     if (!s.safe) return fmt::format("Not safe in {}: {}.{}", s.what, ruleWords(s.failure), other_direction);
-  return fmt::format("Also safe in a shear of \u00b1{:.0f} kt ({:.1f} m/s) between the opening and the ground, and "
-                     "with the wind below the hand-over {:.1f} or {:.2f} times the forecast's.{}",
-                     shear_kt, knotsToMs(shear_kt), gust_factor, 1.0 / gust_factor, other_direction);
+  const std::string shear = fmt::format("{:.0f} kt ({:.1f} m/s)", shear_kt, knotsToMs(shear_kt));
+  if (stresses_any_direction)
+    return fmt::format("Also safe in a wind from any direction (every 30\u00b0) that rises from calm at the ground to "
+                       "{} at the opening, or falls from {} at the ground to calm at the opening.{}",
+                       shear, shear, other_direction);
+  return fmt::format("Also safe in a shear of \u00b1{} between the opening and the ground, and with the wind below the "
+                     "hand-over {:.1f} or {:.2f} times the forecast's.{}",
+                     shear, gust_factor, 1.0 / gust_factor, other_direction);
 }
 
 double WindEnvelope::fromAt(int steps) const { return std::fmod(from_deg + steps * direction_step_deg + 360.0, 360.0); }
@@ -200,7 +239,7 @@ std::string WindEnvelope::words() const {
   const std::string others =
       left_out == 0 ? ""
                     : fmt::format(" {} winds of the grid are left out: in them the site's rules land on another "
-                                  "direction or not at all (see the other sheets).",
+                                  "direction, which needs a plan of its own, or not at all.",
                                   left_out);
   if (level < 0)
     return fmt::format("NOT SAFE even in the planned wind when flown by following the track (pilot model){}.{}", beyond,
@@ -328,18 +367,33 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   const double handover_m = in.site->final_approach.handover_m;
   env.shear_kt = grid.shear_kt;
   env.gust_factor = grid.gust_factor;
+  const double shear_ms = knotsToMs(grid.shear_kt);
   const std::string shear = fmt::format("{:.0f} kt ({:.1f} m/s)", grid.shear_kt, knotsToMs(grid.shear_kt));
   const std::string below = fmt::format("the wind below the hand-over ({:.0f} ft)", metresToFeet(handover_m));
   // Each `what` follows "Not safe in ": it names the wind without a colon.
-  const std::pair<std::string, WindProfile> stresses[] = {
-      {"a wind " + shear + " stronger at the opening and as much weaker at the ground",
-       shearedWind(in.wind, knotsToMs(grid.shear_kt), top_m)},
-      {"a wind " + shear + " weaker at the opening and as much stronger at the ground",
-       shearedWind(in.wind, -knotsToMs(grid.shear_kt), top_m)},
-      {fmt::format("a gust to {:.1f} times {}", grid.gust_factor, below),
-       gustedWind(in.wind, grid.gust_factor, handover_m)},
-      {fmt::format("a lull to {:.2f} times {}", 1.0 / grid.gust_factor, below),
-       gustedWind(in.wind, 1.0 / grid.gust_factor, handover_m)}};
+  std::vector<std::pair<std::string, WindProfile>> stresses;
+  env.stresses_any_direction = in.wind.maxSpeed() <= kCalmWindMs;
+  if (env.stresses_any_direction) {
+    // Still air has no direction to shear, and a gust of it is still air: a
+    // wind from every 30 degrees that grows with height, and one that fades.
+    for (int deg = 0; deg < 360; deg += 30)
+      stresses.push_back({fmt::format("a wind from {:03d}\u00b0 that rises from calm at the ground to {} at the opening",
+                                      deg, shear),
+                          addedShear(in.wind, degToRad(deg), 0.0, shear_ms, top_m)});
+    for (int deg = 0; deg < 360; deg += 30)
+      stresses.push_back({fmt::format("a wind from {:03d}\u00b0 that falls from {} at the ground to calm at the opening",
+                                      deg, shear),
+                          addedShear(in.wind, degToRad(deg), shear_ms, 0.0, top_m)});
+  } else {
+    stresses = {{"a wind " + shear + " stronger at the opening and as much weaker at the ground",
+                 shearedWind(in.wind, shear_ms, top_m)},
+                {"a wind " + shear + " weaker at the opening and as much stronger at the ground",
+                 shearedWind(in.wind, -shear_ms, top_m)},
+                {fmt::format("a gust to {:.1f} times {}", grid.gust_factor, below),
+                 gustedWind(in.wind, grid.gust_factor, handover_m)},
+                {fmt::format("a lull to {:.2f} times {}", 1.0 / grid.gust_factor, below),
+                 gustedWind(in.wind, 1.0 / grid.gust_factor, handover_m)}};
+  }
   for (const auto& [what, wind] : stresses) {
     if (!landsOnFinal(*in.site, wind, final_rad)) {
       env.stresses.push_back({what, true, true, {SafetyRule::kModel, 0, 0, 0, 0, {}}});

@@ -8,7 +8,8 @@
 // 10 degrees of turn). Beyond the box, which turns and offsets the
 // whole profile alike, four flights try winds that change with height: a
 // shear each way between the opening and the ground, and a gust and a lull
-// below the hand-over.
+// below the hand-over (for air calm at every level, a wind from every 30
+// degrees rising with height, and one falling).
 
 #include <string>
 
@@ -37,7 +38,7 @@ struct StressFlight {
   std::string what;  ///< "a wind 4 kt (2.1 m/s) stronger at the opening and as much weaker at the ground"
   bool safe = true;
   /// Not flown: in this wind the site's rules land on another direction
-  /// (see landsOnFinal), which another sheet's plan covers.
+  /// (see landsOnFinal), which needs a plan of its own.
   bool left_out = false;
   SafetyViolation failure{SafetyRule::kModel, 0, 0, 0, 0, {}};
 };
@@ -71,6 +72,10 @@ struct WindEnvelope {
   /// The shear, gust and lull flights (after the box's), and their sizes.
   std::vector<StressFlight> stresses;
   double shear_kt = 0, gust_factor = 0;
+  /// The forecast is calm at every level: the stresses are a wind from every
+  /// 30 degrees that rises with height from calm to shear_kt, and one that
+  /// falls (a gust or a lull of calm air is calm air).
+  bool stresses_any_direction = false;
   /// The forecast is calm at the surface: the winds off it add a wind from
   /// every direction to every level (see addedWind), and the box is those
   /// up to speedHi() from any direction.
@@ -125,6 +130,10 @@ WindProfile addedWind(const WindProfile& wind, double from_rad, double speed_ms)
 /// weaker at the ground, the offset linear in height between (and beyond
 /// top_m, held), never below calm; directions are the profile's.
 WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m);
+
+/// A profile with a wind from `from_rad` added to every level, `ground_ms`
+/// at the ground and `top_ms` at `top_m` (and above), linear in height between.
+WindProfile addedShear(const WindProfile& wind, double from_rad, double ground_ms, double top_ms, double top_m);
 
 /// A profile `factor` times as strong below `below_m`, as it is from
 /// `below_m` + 10 m up.

@@ -413,8 +413,8 @@ std::string RobustReport::words() const {
   const std::string left_out =
       verdict.left_out == 0
           ? ""
-          : fmt::format(" {} winds of the box are left out: in them the site's rules land on another direction or "
-                        "not at all (see the other sheets).",
+          : fmt::format(" {} winds of the box are left out: in them the site's rules land on another direction, "
+                        "which needs a plan of its own, or not at all.",
                         verdict.left_out);
   // As many decimals as it takes for the two costs to differ ("0.46 against 0.46" said nothing), up to 4.
   int decimals = 2;
