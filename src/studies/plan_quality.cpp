@@ -1,6 +1,7 @@
 #include "studies/plan_quality.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -81,10 +82,14 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
   // condition is the measured one, runs 1… the long ones.
   const size_t runs_per_condition = 1 + study.best_runs;
   std::vector<PlanOutcome> outcomes(conditions.size() * runs_per_condition);
+  std::atomic<size_t> finished{0};
   forEachIndex(outcomes.size(), std::max(1u, study.jobs), [&](size_t i) {
     const size_t run = i % runs_per_condition;
-    outcomes[i] = runFor(base, conditions[i / runs_per_condition], study.seed + static_cast<unsigned>(run),
-                         run == 0 ? longest : study.best_time_s);
+    const BriefingCondition& c = conditions[i / runs_per_condition];
+    outcomes[i] = runFor(base, c, study.seed + static_cast<unsigned>(run), run == 0 ? longest : study.best_time_s);
+    progress(fmt::format("bench: [{}/{}] {} seed {}: {}", ++finished, outcomes.size(), c.name,
+                         study.seed + run,
+                         outcomes[i].verified() ? fmt::format("cost {:.4f}", outcomes[i].plan.cost) : "no plan"));
   });
   r.csv = "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct\n";
   for (size_t ci = 0; ci < conditions.size(); ++ci) {
