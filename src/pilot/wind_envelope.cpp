@@ -23,16 +23,22 @@ WindVector windAt(double from_rad, double speed_ms) {
   return speed_ms <= kCalmWindMs ? WindVector{} : WindVector::fromDirection(from_rad, speed_ms);
 }
 
-/// The profile at the given heights and at its own levels, each level's
-/// speed changed by `change(height, speed)`.
-template <typename Change>
-WindProfile respeeded(const WindProfile& wind, std::vector<double> heights, Change change) {
+/// `heights` and the profile's own levels, sorted, those within 0.5 m of
+/// another once.
+std::vector<double> withLevelsOf(const WindProfile& wind, std::vector<double> heights) {
   for (const WindLevel& l : wind.levels()) heights.push_back(l.height_m);
   std::sort(heights.begin(), heights.end());
   heights.erase(std::unique(heights.begin(), heights.end(), [](double a, double b) { return std::abs(a - b) < 0.5; }),
                 heights.end());
+  return heights;
+}
+
+/// The profile at the given heights and at its own levels, each level's
+/// speed changed by `change(height, speed)`.
+template <typename Change>
+WindProfile respeeded(const WindProfile& wind, const std::vector<double>& heights, Change change) {
   std::vector<WindLevel> levels;
-  for (const double h : heights) {
+  for (const double h : withLevelsOf(wind, heights)) {
     const WindVector w = wind.at(h);
     // A calm level has no direction of its own: it takes that of the
     // nearest level with a wind (windEnvelope gives air calm at every level
@@ -137,13 +143,8 @@ WindProfile shearedWind(const WindProfile& wind, double shear_ms, double top_m) 
 }
 
 WindProfile addedShear(const WindProfile& wind, double from_rad, double ground_ms, double top_ms, double top_m) {
-  std::vector<double> heights = heightsTo(top_m);
-  for (const WindLevel& l : wind.levels()) heights.push_back(l.height_m);
-  std::sort(heights.begin(), heights.end());
-  heights.erase(std::unique(heights.begin(), heights.end(), [](double a, double b) { return std::abs(a - b) < 0.5; }),
-                heights.end());
   std::vector<WindLevel> levels;
-  for (const double h : heights) {
+  for (const double h : withLevelsOf(wind, heightsTo(top_m))) {
     const double f = std::min(h, top_m) / top_m;
     const WindVector w = wind.at(h), extra = WindVector::fromDirection(from_rad, ground_ms + f * (top_ms - ground_ms));
     levels.push_back({h, {w.north + extra.north, w.east + extra.east}});
