@@ -952,25 +952,41 @@ void drawBriefingMap(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, c
 
 std::string renderIndexPng(const std::string& title, const std::vector<IndexCell>& cells,
                            const std::function<void(cairo_t*, size_t)>& draw_map) {
-  constexpr double kScale = 0.36, kCaptionH = 34, kGap = 12, kTitleH = 56;
-  const double cell_w = kMapPixelsW * kScale, cell_h = kMapPixelsH * kScale + kCaptionH;
+  constexpr double kScale = 0.36, kGap = 12, kCaptionPx = 18, kLabelPx = 16;
+  const double cell_w = kMapPixelsW * kScale;
   int rows = 1, cols = 1;
   for (const IndexCell& c : cells) {
     rows = std::max(rows, c.row + 1);
     cols = std::max(cols, c.col + 1);
   }
+  const double title_px = cols >= 3 ? 26 : 20;
   const int width = static_cast<int>(kGap + cols * (cell_w + kGap));
-  const int height = static_cast<int>(kTitleH + rows * (cell_h + kGap));
+  // The title and the captions wrap rather than lose their ends (a one-
+  // condition brief's index is one thumbnail wide: the date, the count of
+  // verified plans and the METAR's time were cut off), so the page's height
+  // waits on their measure, taken on a scratch surface.
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+  cairo_t* measure = cairo_create(scratch);
+  const double label_w = textWidth(measure, "NO SAFE PLAN", kLabelPx, true) + 10;
+  const double caption_w = cell_w - label_w;
+  const double title_h = measureText(measure, title, title_px, true, width - 2 * kGap);
+  double caption_text_h = 0;
+  for (const IndexCell& c : cells) caption_text_h = std::max(caption_text_h, measureText(measure, c.caption, kCaptionPx, true, caption_w));
+  cairo_destroy(measure);
+  cairo_surface_destroy(scratch);
+  const double title_band = 12 + title_h + 12, caption_h = std::max(34.0, 4 + caption_text_h + 6);
+  const double cell_h = kMapPixelsH * kScale + caption_h;
+  const int height = static_cast<int>(title_band + rows * (cell_h + kGap));
   return renderPng(width, height, [&](cairo_t* cr) {
     setColour(cr, {0.1, 0.1, 0.1});
-    drawTextLine(cr, kGap, 12, title, 26, true, width - 2 * kGap);
+    drawText(cr, kGap, 12, title, title_px, true, Align::kLeft, width - 2 * kGap);
     for (size_t i = 0; i < cells.size(); ++i) {
-      const double x = kGap + cells[i].col * (cell_w + kGap), y = kTitleH + cells[i].row * (cell_h + kGap);
+      const double x = kGap + cells[i].col * (cell_w + kGap), y = title_band + cells[i].row * (cell_h + kGap);
       setColour(cr, cells[i].verified ? Rgb{0.1, 0.1, 0.1} : Rgb{0.75, 0.05, 0.05});
-      drawTextLine(cr, x, y + 4, cells[i].caption, 18, true, cell_w * 0.62);
-      drawText(cr, x + cell_w, y + 6, cells[i].verified ? "VERIFIED" : "NO SAFE PLAN", 16, true, Align::kRight);
+      drawText(cr, x, y + 4, cells[i].caption, kCaptionPx, true, Align::kLeft, caption_w);
+      drawText(cr, x + cell_w, y + 6, cells[i].verified ? "VERIFIED" : "NO SAFE PLAN", kLabelPx, true, Align::kRight);
       cairo_save(cr);
-      cairo_translate(cr, x, y + kCaptionH);
+      cairo_translate(cr, x, y + caption_h);
       cairo_scale(cr, kScale, kScale);
       cairo_rectangle(cr, 0, 0, kMapPixelsW, kMapPixelsH);
       cairo_clip(cr);
@@ -978,7 +994,7 @@ std::string renderIndexPng(const std::string& title, const std::vector<IndexCell
       cairo_restore(cr);
       setColour(cr, cells[i].verified ? Rgb{0.3, 0.3, 0.3} : Rgb{0.75, 0.05, 0.05});
       cairo_set_line_width(cr, cells[i].verified ? 1.5 : 4);
-      cairo_rectangle(cr, x, y + kCaptionH, cell_w, cell_h - kCaptionH);
+      cairo_rectangle(cr, x, y + caption_h, cell_w, cell_h - caption_h);
       cairo_stroke(cr);
     }
   });

@@ -106,9 +106,9 @@ struct IndexCell {
   bool verified = false;
 };
 
-/// The index of a briefing: a title line, then a grid of map thumbnails
+/// The index of a briefing: a title (wrapped to the page), then a grid of map thumbnails
 /// (rows and columns as the cells say, e.g. speeds by directions), each with
-/// its caption and its verdict; draw_map(cr, i) draws cell i's map at full
+/// its caption (wrapped) and its verdict; draw_map(cr, i) draws cell i's map at full
 /// size (see drawBriefingMap).
 std::string renderIndexPng(const std::string& title, const std::vector<IndexCell>& cells,
                            const std::function<void(cairo_t*, size_t)>& draw_map);

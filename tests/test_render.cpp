@@ -617,3 +617,30 @@ TEST(WindBox, GoesToTheTopCornerWhereItHidesLessOfTheNoFlyAreas) {
   EXPECT_FALSE(wind.contains(x, y)) << x << "," << y;
   EXPECT_GT(wind.x, 20 + kMapPixelsW / 2);
 }
+
+// A one-condition brief's index is one thumbnail wide: its title ("... —
+// DATE: 1 of 1 conditions have a verified plan") and a METAR's caption
+// wrap instead of losing their ends to an ellipsis, and the page grows to
+// hold them with the thumbnail whole below.
+TEST(IndexPage, ALongTitleAndCaptionWrapAndTheThumbnailStaysWhole) {
+  auto render = [](const std::string& title, const std::string& caption) {
+    IndexCell cell;
+    cell.caption = caption;
+    cell.verified = true;
+    return Image(renderIndexPng(title, {cell}, [](cairo_t* cr, size_t) {
+      cairo_set_source_rgb(cr, 0, 0, 1);
+      cairo_paint(cr);
+    }));
+  };
+  const Image short_one = render("Site", "calm");
+  const Image long_one = render("Skydive Elsinore (Skylark Field, Lake Elsinore, CA) \u2014 2026-12-12: 1 of 1 conditions "
+                                "have a verified plan",
+                                "metar-KF70-2026-12-12-1053  calm");
+  EXPECT_EQ(long_one.width(), short_one.width());
+  EXPECT_GE(long_one.height(), short_one.height() + 3 * 20);  // at least three more lines of title and caption
+  for (const Image* img : {&short_one, &long_one}) {  // the thumbnail's last rows are the map's, not cut off
+    const Rgb c = img->at(img->width() / 2, img->height() - 12 - 3);
+    EXPECT_NEAR(c.b, 1.0, 0.01);
+    EXPECT_NEAR(c.r, 0.0, 0.01);
+  }
+}
