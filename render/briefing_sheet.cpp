@@ -555,11 +555,8 @@ std::string noPlanMarkup(const PlanRequest& in, const PlanOutcome& o) {
 
 void sheetMapPoint(const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx, double north, double east,
                    double& x, double& y) {
-  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
-  cairo_t* cr = cairo_create(scratch);
-  const double wind_h = windBoxHeight(cr, windBoxText(in, ctx));
-  cairo_destroy(cr);
-  cairo_surface_destroy(scratch);
+  double wind_h = 0;
+  withScratchContext([&](cairo_t* cr) { wind_h = windBoxHeight(cr, windBoxText(in, ctx)); });
   MapFrame f = sheetFrame(in, o, wind_h);
   x = f.px(east);
   y = f.py(north);
@@ -964,16 +961,14 @@ std::string renderIndexPng(const std::string& title, const std::vector<IndexCell
   // The title and the captions wrap rather than lose their ends (a one-
   // condition brief's index is one thumbnail wide: the date, the count of
   // verified plans and the METAR's time were cut off), so the page's height
-  // waits on their measure, taken on a scratch surface.
-  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
-  cairo_t* measure = cairo_create(scratch);
-  const double label_w = textWidth(measure, "NO SAFE PLAN", kLabelPx, true) + 10;
-  const double caption_w = cell_w - label_w;
-  const double title_h = measureText(measure, title, title_px, true, width - 2 * kGap);
-  double caption_text_h = 0;
-  for (const IndexCell& c : cells) caption_text_h = std::max(caption_text_h, measureText(measure, c.caption, kCaptionPx, true, caption_w));
-  cairo_destroy(measure);
-  cairo_surface_destroy(scratch);
+  // waits on their measure.
+  double caption_w = 0, title_h = 0, caption_text_h = 0;
+  withScratchContext([&](cairo_t* measure) {
+    caption_w = cell_w - textWidth(measure, "NO SAFE PLAN", kLabelPx, true) - 10;
+    title_h = measureText(measure, title, title_px, true, width - 2 * kGap);
+    for (const IndexCell& c : cells)
+      caption_text_h = std::max(caption_text_h, measureText(measure, c.caption, kCaptionPx, true, caption_w));
+  });
   const double title_band = 12 + title_h + 12, caption_h = std::max(34.0, 4 + caption_text_h + 6);
   const double cell_h = kMapPixelsH * kScale + caption_h;
   const int height = static_cast<int>(title_band + rows * (cell_h + kGap));

@@ -100,6 +100,14 @@ double measureText(cairo_t* cr, const std::string& text, double size_px, bool bo
   return h;
 }
 
+void withScratchContext(const std::function<void(cairo_t*)>& use) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+  cairo_t* cr = cairo_create(scratch);
+  use(cr);
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+}
+
 double textWidth(cairo_t* cr, const std::string& text, double size_px, bool bold) {
   PangoLayout* layout = makeLayout(cr, text, {size_px, bold, Align::kLeft, -1, false, false});
   int w, h;

@@ -38,6 +38,10 @@ double drawTextLine(cairo_t* cr, double x, double y, const std::string& text, do
 double measureText(cairo_t* cr, const std::string& text, double size_px, bool bold, double max_width,
                    bool markup = false);
 
+/// Calls `use` with a context on a small scratch surface, for measuring
+/// text before the page it goes on exists (its size may wait on the measure).
+void withScratchContext(const std::function<void(cairo_t*)>& use);
+
 /// Width in pixels of one line of plain text, as Pango lays it out.
 double textWidth(cairo_t* cr, const std::string& text, double size_px, bool bold);
 

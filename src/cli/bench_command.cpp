@@ -84,6 +84,13 @@ std::vector<double> numberListFlag(const Args& args, const std::string& name, st
   return out;
 }
 
+/// --threads: searches per plan, or (--quality) plans at a time.
+unsigned threadsFlag(const Args& args) {
+  const unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
+  return threads;
+}
+
 std::vector<double> budgetsFlag(const Args& args) {
   const std::vector<double> budgets = numberListFlag(args, "budgets", {1, 5});
   for (double v : budgets)
@@ -128,8 +135,7 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   if (!(study.best_time_s > 0 && study.best_time_s <= 600)) throw InputError("--best-time: must be in (0, 600] seconds");
   const BestKnown known = args.has("best-known") ? readBestKnown(*args.get("best-known")) : BestKnown{};
   study.brief_jobs = args.has("skip-brief") ? 0 : std::max(1u, std::thread::hardware_concurrency());
-  study.jobs = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
-  if (study.jobs < 1 || study.jobs > 64) throw InputError("--threads: must be from 1 to 64");
+  study.jobs = threadsFlag(args);
   if (study.best_runs == 0 && known.empty())
     throw InputError("--best-runs 0 needs --best-known FILE: there is nothing else to compare with");
   auto folder = outputFolderFlag(args, "bench-quality");
@@ -361,8 +367,7 @@ int runBench(const Args& args) {
   if (study.runs < 1 || study.runs > 1000) throw InputError("--runs: must be from 1 to 1000");
   const double sensitivity_s = args.number("sensitivity-time").value_or(1.0);
   if (!(sensitivity_s > 0 && sensitivity_s <= 600)) throw InputError("--sensitivity-time: must be in (0, 600] seconds");
-  const unsigned threads = args.count("threads").value_or(std::max(1u, std::thread::hardware_concurrency()));
-  if (threads < 1 || threads > 64) throw InputError("--threads: must be from 1 to 64");
+  const unsigned threads = threadsFlag(args);
   auto folder = outputFolderFlag(args, "bench");
   progress(fmt::format("bench: {} search thread{} per plan, every method alike", threads, threads == 1 ? "" : "s"));
 

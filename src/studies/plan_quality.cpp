@@ -45,6 +45,13 @@ BestKnown readBestKnown(const std::string& path) {
 
 namespace {
 
+/// Keeps `o`'s cost as the condition's best known when it is verified and cheaper.
+void keepCheaper(BestKnown& best, const std::string& condition, const PlanOutcome& o) {
+  if (!o.verified()) return;
+  auto it = best.find(condition);
+  if (it == best.end() || o.plan.cost < it->second) best[condition] = o.plan.cost;
+}
+
 PlanOutcome runFor(PlanRequest in, const BriefingCondition& c, unsigned seed, double time_s) {
   in.setWind(c.wind.wind, c.wind.spread);
   in.settings.threads = 1;
@@ -67,10 +74,8 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
     r.brief_wall_s = brief.wall_s;
     for (size_t i = 0; i < conditions.size(); ++i) {
       const PlanOutcome& o = brief.plans[i].outcome;
-      if (!o.verified()) continue;
-      brief_costs[i] = o.plan.cost;
-      auto it = r.best.find(conditions[i].name);
-      if (it == r.best.end() || o.plan.cost < it->second) r.best[conditions[i].name] = o.plan.cost;
+      if (o.verified()) brief_costs[i] = o.plan.cost;
+      keepCheaper(r.best, conditions[i].name, o);
     }
     progress(fmt::format("bench: the brief took {:.1f} s", brief.wall_s));
   }
@@ -95,12 +100,7 @@ QualityResult runQualityStudy(const PlanRequest& base, const std::vector<Briefin
   for (size_t ci = 0; ci < conditions.size(); ++ci) {
     const BriefingCondition& c = conditions[ci];
     const PlanOutcome& measured = outcomes[ci * runs_per_condition];
-    for (size_t run = 0; run < runs_per_condition; ++run) {
-      const PlanOutcome& o = outcomes[ci * runs_per_condition + run];
-      if (!o.verified()) continue;
-      auto it = r.best.find(c.name);
-      if (it == r.best.end() || o.plan.cost < it->second) r.best[c.name] = o.plan.cost;
-    }
+    for (size_t run = 0; run < runs_per_condition; ++run) keepCheaper(r.best, c.name, outcomes[ci * runs_per_condition + run]);
 
     QualityRow row;
     row.condition = c.name;
