@@ -259,8 +259,9 @@ TEST(Elsinore, MoreIterationsNeverGiveACostlierPlan) {
 // Issue #16: nearby winds give nearby plans. A costly verified plan for
 // Elsinore at 180 deg 5 kt (sst-gate's, unpolished: whatever the smoother
 // finds on its own, this one stays costly) polished from the plan for
-// 180 deg 10 kt becomes a cheaper verified one, and a start that cannot
-// help leaves the plan as it was.
+// 135 deg 5 kt becomes a cheaper verified one, and a start that cannot
+// help leaves the plan as it was. (Not 180 deg 10 kt's: its plan now goes
+// round the runways' far ends, and no descent from it in 5 kt ended safe.)
 TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   auto request = [&](double from_deg, double kt) {
@@ -274,7 +275,7 @@ TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   unpolished.settings.method = Method::kSstGate;
   unpolished.settings.iterations = 10000;  // its first solution comes after 5000
   const PlanOutcome own = planLanding(unpolished);
-  const PlanOutcome neighbour = planLanding(request(180, 10));
+  const PlanOutcome neighbour = planLanding(request(135, 5));
   ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
   const PlanOutcome warm = polishFrom(here, own, {neighbour.search.schedule});
   ASSERT_TRUE(warm.verified());

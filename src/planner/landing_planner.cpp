@@ -163,17 +163,21 @@ class Incumbent {
 /// restarts, after the structured starts and before SST's first round (see
 /// searchAndPolish): at least two, and more until two in a row that ended
 /// safe take less than kRestartGain off the incumbent's cost, up to
-/// kMaxRestartsBeforeSst.
+/// kMaxRestartsBeforeSst. (A smoothed restart often takes off under 1%,
+/// and the next noisy one more: at 1% the restarts stopped at Elsinore
+/// 180 deg/5 kt seed 2's 0.578, and at 0.5% they go on to 0.536. Prairie
+/// Strip 090 deg/5 kt was still paying at the eighth.)
 constexpr int kStuckContinuations = 2;
 constexpr int kRestartsBeforeSst = 2;
-constexpr int kMaxRestartsBeforeSst = 8;
-constexpr double kRestartGain = 0.01;
+constexpr int kMaxRestartsBeforeSst = 12;
+constexpr double kRestartGain = 0.005;
 
 // sst-smooth: rounds of the smoother and SST in turn, keeping the cheapest
 // plan the dense verifier passes (the incumbent). First one round from each
 // structured start (and a second from each that ended unsafe, and two more
-// for the most promising of those), then restarts around the best (two or
-// more, see kMaxRestartsBeforeSst);
+// for the most promising of those), then the rounds round the ends of what
+// the stuck starts crossed (Polisher::roundTheEnds), then restarts around
+// the best (two or more, see kMaxRestartsBeforeSst);
 // then, in turn, SST grows its tree by settings.sst_round_iterations and
 // the smoother runs one round, from SST's plan when it improved, else
 // around the best so far. No round's work depends on the budget left, so a
@@ -210,6 +214,7 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
     polisher.fromStuckStart(*i);
     incumbent.offerRound(polisher);
   }
+  while (!polisher.outOfBudget() && polisher.roundTheEnds()) incumbent.offerRound(polisher);
   // A descent stops where its Gauss-Newton steps and small random moves
   // stall, a few percent above the optimum nearby (on the paper sample 0.389
   // against 0.356; continuing from there without noise stalls at once). The

@@ -107,6 +107,12 @@ StepSize::StepSize(const SmoothParams& p)
 void StepSize::success() { sigma_ = std::min(sigma_ * grow_, max_); }
 void StepSize::failure() { sigma_ = std::max(sigma_ * shrink_, min_); }
 
+std::vector<double> smoothedKnots(const std::vector<double>& knots) {
+  std::vector<double> out = knots;
+  for (size_t i = 1; i + 1 < knots.size(); ++i) out[i] = (knots[i - 1] + 2 * knots[i] + knots[i + 1]) / 4;
+  return out;
+}
+
 const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
                                    const std::function<bool(const BankSchedule&)>& passes) {
   for (auto it = kept.rbegin(); it != kept.rend(); ++it)
@@ -225,6 +231,7 @@ class Polisher::Impl {
   size_t stuckStarts() const { return stuck_.size(); }
   std::optional<size_t> mostPromisingStuckStart() const;
   void fromStuckStart(size_t i);
+  bool roundTheEnds();
   void from(const BankSchedule& initial);
   bool restart();
   const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
@@ -320,6 +327,8 @@ class Polisher::Impl {
   struct StuckStart {
     std::vector<double> knots;
     Score score;
+    std::vector<double> first_knots;  ///< where its structured round ended (roundTheEnds starts there)
+    double first_cost = 0.0;
   };
   std::vector<StuckStart> stuck_;
   /// A way round the no-fly volumes a stuck start crossed: from where it
@@ -331,6 +340,7 @@ class Polisher::Impl {
     std::vector<const SiteFeature*> around;   ///< the volume each waypoint leads round
     double reach_m = 0.0;                     ///< the newest waypoint's corner from the crossing
     bool flown = false;
+    bool to_ends = false;  ///< round the ends of what it crosses (roundTheEnds), not past the nearest corner
   };
   std::vector<Detour> detours_;
   /// The waypoints of the round under way: a detour's, else none.
@@ -342,12 +352,32 @@ class Polisher::Impl {
   /// before lack the new volumes' clearances).
   bool watchVolumesNear(const Parametrization& param, const std::vector<double>& x);
   /// Adds, for the flight of `knots` (stuck start `stuck`'s), a detour each
-  /// way round the first no-fly volume it crosses, after `earlier`'s waypoints (if any).
-  void addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier);
+  /// way round the first no-fly volume it crosses, after `earlier`'s
+  /// waypoints (if any): past its corner nearest the crossing, or with
+  /// `to_ends` past the one furthest across it.
+  void addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier, bool to_ends);
   /// The next detour for stuck start i: one that goes on from another first,
   /// then the nearest corner. None when it has none left.
   std::optional<size_t> nextDetour(size_t i) const;
   void fromDetour(size_t j);
+  /// roundTheEnds' state: whether its detours were added, its random
+  /// stream, the detours that ended nearly safe, and the cheapest safe plan
+  /// they found with the rounds it has had.
+  bool ends_added_ = false;
+  std::mt19937_64 ends_rng_;
+  std::normal_distribution<double> ends_normal_{0.0, 1.0};
+  std::vector<std::vector<double>> ends_to_repair_;
+  struct {
+    bool found = false;
+    std::vector<double> knots;
+    double cost = 0.0;
+    int rounds = 0;
+    bool stalled = false;
+  } other_way_;
+  void offerOtherWay(const std::vector<double>& knots, const Score& end) {
+    if (end.safe && (!other_way_.found || end.cost < other_way_.cost)) other_way_ = {true, knots, end.cost, 0, false};
+  }
+  void roundOtherWay();
   unsigned evaluations_ = 0;
   unsigned round_end_ = 0;  ///< the round stops at this many evaluations
   unsigned restarts_ = 0;
@@ -563,8 +593,8 @@ void Polisher::Impl::fromStructuredStart(size_t k) {
   auto [x, sc] = descend(coarse_, patterns_.at(k), share(0.4));
   auto [fine, fine_score] = descend(knots_, knotsOf(coarse_.schedule(x), 0.0), share(1.0));
   if (!fine_score.safe) {
-    addDetours(stuck_.size(), fine, nullptr);
-    stuck_.push_back({std::move(fine), fine_score});
+    addDetours(stuck_.size(), fine, nullptr, false);
+    stuck_.push_back({fine, fine_score, fine, fine_score.cost});
   }
 }
 
@@ -585,11 +615,13 @@ void Polisher::Impl::fromStuckStart(size_t i) {
   beginRound();
   grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
   auto [knots, end] = descend(knots_, stuck_.at(i).knots, share(1.0));
-  stuck_[i] = {std::move(knots), end};
+  stuck_[i].knots = std::move(knots);
+  stuck_[i].score = end;
   grading_ = {};
 }
 
-void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier) {
+void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier,
+                                bool to_ends) {
   if (earlier && earlier->waypoints.size() >= p_.detour_max_waypoints) return;
   // The first no-fly volume the flight crosses, where it enters and leaves.
   const SiteFeature* crossed = nullptr;
@@ -617,15 +649,17 @@ void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, 
   const double dx = exit.x() - entry.x(), dy = exit.y() - entry.y();
   const Point2 centre = crossed->area.centroid();
   // Each side of the crossing: the volume's corner nearest the crossing on
-  // that side (within detour_reach_m), pushed out from the volume's centroid.
+  // that side (within detour_reach_m), or the one furthest across it,
+  // pushed out from the volume's centroid.
   for (const double side : {1.0, -1.0}) {
-    double nearest = p_.detour_reach_m;
+    double nearest = to_ends ? 0.0 : p_.detour_reach_m;  // to_ends: less is further across
     std::optional<Point2> waypoint;
     for (const PolygonWithHoles2& part : crossed->area.parts())
       for (auto v = part.outer_boundary().vertices_begin(); v != part.outer_boundary().vertices_end(); ++v) {
         const double vx = CGAL::to_double(v->x()), vy = CGAL::to_double(v->y());
-        if (side * (dx * (vy - mid.y()) - dy * (vx - mid.x())) <= 0) continue;
-        const double d = std::hypot(vx - mid.x(), vy - mid.y());
+        const double across = side * (dx * (vy - mid.y()) - dy * (vx - mid.x()));
+        if (across <= 0) continue;
+        const double d = to_ends ? -across : std::hypot(vx - mid.x(), vy - mid.y());
         if (d >= nearest) continue;
         nearest = d;
         const double ox = vx - CGAL::to_double(centre.x()), oy = vy - CGAL::to_double(centre.y());
@@ -634,7 +668,7 @@ void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, 
       }
     if (!waypoint) continue;
     Detour d{stuck, knots, earlier ? earlier->waypoints : std::vector<Point2>{},
-             earlier ? earlier->around : std::vector<const SiteFeature*>{}, nearest, false};
+             earlier ? earlier->around : std::vector<const SiteFeature*>{}, nearest, false, to_ends};
     d.waypoints.push_back(*waypoint);
     d.around.push_back(crossed);
     detours_.push_back(std::move(d));
@@ -645,7 +679,7 @@ std::optional<size_t> Polisher::Impl::nextDetour(size_t i) const {
   std::optional<size_t> pick;
   for (size_t j = 0; j < detours_.size(); ++j) {
     const Detour& d = detours_[j];
-    if (d.flown || d.stuck != i) continue;
+    if (d.flown || d.stuck != i || d.to_ends) continue;
     if (!pick) {
       pick = j;
       continue;
@@ -667,10 +701,67 @@ void Polisher::Impl::fromDetour(size_t j) {
   std::vector<double> steered = descend(knots_, detours_[j].knots, share(0.5)).first;
   waypoints_.clear();
   auto [knots, end] = descend(knots_, std::move(steered), share(1.0));
-  if (end.safe) return;  // the stuck start keeps its place, for its other ways round
   const Detour earlier = detours_[j];  // a copy: addDetours grows detours_
-  addDetours(earlier.stuck, knots, &earlier);
-  stuck_[earlier.stuck] = {std::move(knots), end};
+  if (earlier.to_ends) {
+    offerOtherWay(knots, end);
+    if (!end.safe && end.penalty < p_.repair_penalty) ends_to_repair_.push_back(knots);
+  }
+  if (end.safe) return;  // the stuck start keeps its place, for its other ways round
+  addDetours(earlier.stuck, knots, &earlier, earlier.to_ends);
+  if (earlier.to_ends) return;  // the stuck start stays where its own rounds left it
+  stuck_[earlier.stuck].knots = std::move(knots);
+  stuck_[earlier.stuck].score = end;
+}
+
+bool Polisher::Impl::roundTheEnds() {
+  if (!ends_added_) {
+    ends_added_ = true;
+    ends_rng_.seed(0xE4D5ull * 1000003ull + options_.seed);
+    for (size_t i = 0; i < stuck_.size(); ++i)
+      if (!best_.found || stuck_[i].first_cost < p_.promising_cost_fraction * best_.cost)
+        addDetours(i, stuck_[i].first_knots, nullptr, true);
+  }
+  // A detour that goes on from another first, so that it meets the next volume where the last left it.
+  std::optional<size_t> detour;
+  for (size_t j = 0; j < detours_.size(); ++j)
+    if (detours_[j].to_ends && !detours_[j].flown &&
+        (!detour || detours_[j].waypoints.size() > detours_[*detour].waypoints.size()))
+      detour = j;
+  const bool other_way_rounds = other_way_.found && !other_way_.stalled &&
+                                other_way_.rounds < p_.other_way_rounds &&
+                                other_way_.cost < p_.other_way_cost_fraction * best_.cost;
+  if (!detour && ends_to_repair_.empty() && !other_way_rounds) return false;
+  std::swap(rng_, ends_rng_);
+  std::swap(normal_, ends_normal_);
+  if (detour) {
+    fromDetour(*detour);
+  } else if (!ends_to_repair_.empty()) {
+    beginRound();
+    grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
+    auto [knots, end] = descend(knots_, std::move(ends_to_repair_.back()), share(1.0));
+    grading_ = {};
+    ends_to_repair_.pop_back();
+    offerOtherWay(knots, end);
+  } else {
+    roundOtherWay();
+  }
+  std::swap(rng_, ends_rng_);
+  std::swap(normal_, ends_normal_);
+  return true;
+}
+
+void Polisher::Impl::roundOtherWay() {
+  // From where its last round ended, without noise: noise knocks a plan
+  // that threads between a strip's end and the next volume off its way
+  // round (Elsinore 180 deg/10 kt: every restart around 0.650 ended unsafe).
+  beginRound(true);
+  ++other_way_.rounds;
+  auto [knots, end] = descend(knots_, other_way_.knots, share(1.0));
+  other_way_.stalled = !(end.safe && end.cost < (1.0 - p_.other_way_min_gain) * other_way_.cost);
+  if (end.safe && end.cost < other_way_.cost) {
+    other_way_.knots = std::move(knots);
+    other_way_.cost = end.cost;
+  }
 }
 
 std::optional<size_t> Polisher::Impl::mostPromisingStuckStart() const {
@@ -712,8 +803,9 @@ const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
 }
 
 bool Polisher::Impl::restart() {
-  // A random gate while nothing is safe; then noise around the best
-  // schedule so far, every other round aimed at the gate nearest its hand-over.
+  // A random gate while nothing is safe; then around the best schedule so
+  // far, in turn with noise and smoothed (smoothedKnots), the smoothed
+  // rounds aimed at the gate nearest its hand-over.
   const std::vector<Gate> none;
   const std::vector<Gate>& gates = options_.gates ? *options_.gates : none;
   const unsigned round = restarts_++;
@@ -724,8 +816,11 @@ bool Polisher::Impl::restart() {
     return descend(knots_, std::vector<double>(n_, 0.0), share(1.0), &g).second.safe;
   }
   beginRound(true);
-  const Gate* aim = round % 2 && !gates.empty() ? gateNearestHandover(best_.schedule) : nullptr;
-  return descend(knots_, knotsOf(best_.schedule, degToRad(p_.restart_noise_deg)), share(1.0), aim).second.safe;
+  const bool smoothed = round % 2;
+  const Gate* aim = smoothed && !gates.empty() ? gateNearestHandover(best_.schedule) : nullptr;
+  std::vector<double> knots = knotsOf(best_.schedule, smoothed ? 0.0 : degToRad(p_.restart_noise_deg));
+  if (smoothed) knots = smoothedKnots(knots);
+  return descend(knots_, std::move(knots), share(1.0), aim).second.safe;
 }
 Polisher::Polisher(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
                    const SmoothOptions& options)
@@ -736,6 +831,7 @@ void Polisher::fromStructuredStart(size_t k) { impl_->fromStructuredStart(k); }
 size_t Polisher::stuckStarts() const { return impl_->stuckStarts(); }
 std::optional<size_t> Polisher::mostPromisingStuckStart() const { return impl_->mostPromisingStuckStart(); }
 void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
+bool Polisher::roundTheEnds() { return impl_->roundTheEnds(); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
 bool Polisher::restart() { return impl_->restart(); }
 const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }

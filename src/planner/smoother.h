@@ -53,7 +53,7 @@ struct SmoothParams {
   double min_sigma_deg = 0.2;
   double sigma_grow = 1.5;    ///< after a successful move (the 1/5 rule)
   double sigma_shrink = 0.92; ///< after a failed one
-  double restart_noise_deg = 3.0;  ///< knot noise of the restarts around the best schedule
+  double restart_noise_deg = 3.0;  ///< knot noise of every other restart around the best schedule
   /// A structured start that ends unsafe gets a second round (see
   /// Polisher::fromStuckStart) that also grades the hand-over's heading
   /// error beyond the rule, at this weight per degree against a metre of
@@ -84,6 +84,16 @@ struct SmoothParams {
   double detour_min_lead_s = 20.0;
   double detour_push_m = 40.0;
   size_t detour_max_waypoints = 2;
+  /// Rounds the other way round (Polisher::roundTheEnds): a detour there
+  /// that ends this nearly safe (a second of a rule broken) gets a graded
+  /// round to repair it, ...
+  double repair_penalty = 1.0;
+  /// ... and the cheapest safe plan they find gets up to other_way_rounds
+  /// rounds of its own while it costs less than other_way_cost_fraction of
+  /// the best and each round takes other_way_min_gain off it.
+  int other_way_rounds = 8;
+  double other_way_cost_fraction = 1.25;
+  double other_way_min_gain = 0.01;
   /// In the rounds that start from a safe plan (the restarts, and polishing
   /// a given plan), the Gauss-Newton step also keeps the flight clear of
   /// every no-fly volume it passes within watch_margin_m of (beyond the
@@ -127,9 +137,12 @@ struct SmoothOptions {
 ///                      promising of them;
 ///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
 ///                      own pieces first, then on the fine knots;
-///   restart            noise around the best schedule so far, alternately
-///                      aimed at the gate nearest its hand-over, or at a
-///                      random gate while nothing is safe.
+///   round the ends     detours the other way round what a stuck start
+///                      crossed, and rounds of their own (roundTheEnds);
+///   restart            around the best schedule so far, alternately with
+///                      noise and smoothed, the smoothed ones aimed at the
+///                      gate nearest its hand-over; or at a random gate
+///                      while nothing is safe.
 /// The random stream and each round's work depend only on the seed and the
 /// rounds before, never on the budget left, so a run with a larger budget
 /// repeats a smaller one and goes on. After each round, roundCandidates()
@@ -163,10 +176,24 @@ class Polisher {
   /// plan (or no safe plan yet), and of those the one breaking the rules
   /// least. None when there is none.
   std::optional<size_t> mostPromisingStuckStart() const;
+  /// The next round the other way round what the stuck starts crossed, or
+  /// false when there is none left. A detour past the nearest corner
+  /// (fromStuckStart) bends a flight round the near side of what it
+  /// crossed; where that corner is halfway along a strip (Elsinore's
+  /// runways), the flight stays beside the strip. These detours go round
+  /// its ends instead: past the vertex furthest across the crossing on each
+  /// side, for each stuck start whose first round ended cheaper than
+  /// promising_cost_fraction of the best. Then a graded round for each of
+  /// them that ended nearly safe, and rounds for the cheapest safe plan
+  /// they found (SmoothParams::other_way_rounds). They draw on a random
+  /// stream of their own, so every other round draws what it drew without them.
+  bool roundTheEnds();
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
-  /// A round of restarts around the best schedule so far. Returns whether
-  /// its descent ended safe.
+  /// A round of restarts around the best schedule so far: every other one
+  /// from its knots with noise (SmoothParams::restart_noise_deg), and the
+  /// rest from its knots smoothed (smoothedKnots). Returns whether its
+  /// descent ended safe.
   bool restart();
   /// The round's improvements on the best so far, oldest first: the newest
   /// is the cheapest (see newestVerified).
@@ -228,6 +255,14 @@ class StepSize {
  private:
   double sigma_, max_, min_, grow_, shrink_;
 };
+
+/// Each inner knot replaced by the [1 2 1]/4 average of it and its
+/// neighbours; the first and the last are kept. A plan pressed against a
+/// corner is left wavy by the descent's random moves: the wave costs bank
+/// and the filter takes it out while moving the track little, so a restart
+/// from it finds the smoother plan the same way round that noise misses
+/// (Elsinore 180 deg/5 kt: 0.564 at seed 1, now 0.536).
+std::vector<double> smoothedKnots(const std::vector<double>& knots);
 
 /// The newest of `kept` that `passes`, or nullptr.
 const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
