@@ -361,6 +361,41 @@ TEST(Restarts, ARoundThatNeverGotSafeDoesNotEndThem) {
   EXPECT_LT(o.plan.cost, 1.05 * 0.398);
 }
 
+// Issue #16: Elsinore 180 deg 10 kt. The cheap plan loops right, round the
+// far (north-west) ends of both runways. The detour past the corner
+// nearest the right loop's crossing steered it past a vertex halfway along
+// Runway 11R/29L, beside the runway, and no round got it safe: seeds 1 and
+// 4 ended in the left loop (0.722 and 0.719, against 0.646 best known).
+// Round the ends, and rounds of its own, reach the right-hand plan; the
+// left loop's plans cost 0.718 to 0.730 at seeds 1-8, above the bound.
+TEST(RoundTheEnds, ARightLoopBesideTheRunwaysGoesRoundTheirFarEnds) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  for (unsigned seed : {1u, 4u}) {
+    PlanRequest in = oneSearchIn(*site, 180, 10);
+    in.settings.seed = seed;
+    in.settings.iterations = 2000;
+    const PlanOutcome o = planLanding(in);
+    ASSERT_TRUE(o.verified()) << "seed " << seed << ": " << o.reason;
+    EXPECT_LT(o.plan.cost, 1.06 * 0.646) << "seed " << seed;  // 0.680 and 0.678 when recorded
+    EXPECT_GT(bankAt(o.search.schedule, 0.0), 0.0) << "seed " << seed << ": the first turn is to the right";
+  }
+}
+
+// Issue #16: Elsinore 180 deg 5 kt, seed 1. The right-hand plan pressed
+// against Runway 11R/29L's north-west end stalled at 0.564 with a wave in
+// its bank; the noisy restarts' descents cut across the runways (four of
+// six never got safe again) or ended costlier. A restart from its knots
+// smoothed takes the wave out (0.527 best known).
+TEST(Restarts, ASmoothedRestartTakesTheWaveOutOfAPlanPressedAgainstACorner) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = oneSearchIn(*site, 180, 5);
+  in.settings.seed = 1;
+  in.settings.iterations = 2000;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  EXPECT_LT(o.plan.cost, 1.03 * 0.527);  // 0.535 when recorded; 0.564 before
+}
+
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
   PlanRequest in = PlanRequest::forSite(*site);
@@ -420,6 +455,20 @@ TEST(SmootherParts, KeepingClearHoldsABindingRowAndLetsGoOfOneThatHoldsBack) {
   const Eigen::VectorXd none =
       leastEffortStepKeepingClear(q, rows, x, miss, Eigen::MatrixXd(0, 2), Eigen::VectorXd(0));
   EXPECT_NEAR((none - leastEffortStep(q, rows, x, miss)).norm(), 0.0, 1e-12);
+}
+
+TEST(SmootherParts, SmoothedKnotsAverageEachInnerKnotWithItsNeighbours) {
+  const std::vector<double> out = smoothedKnots({0.0, 4.0, 0.0, 8.0});
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_DOUBLE_EQ(out[0], 0.0);  // the ends are kept
+  EXPECT_DOUBLE_EQ(out[1], 2.0);  // (0 + 2*4 + 0) / 4
+  EXPECT_DOUBLE_EQ(out[2], 3.0);  // (4 + 2*0 + 8) / 4
+  EXPECT_DOUBLE_EQ(out[3], 8.0);
+  // A steady turn is left as it is; too few knots to have an inner one, too.
+  EXPECT_EQ(smoothedKnots({0.1, 0.1, 0.1}), (std::vector<double>{0.1, 0.1, 0.1}));
+  EXPECT_TRUE(smoothedKnots({}).empty());
+  EXPECT_EQ(smoothedKnots({0.3}), std::vector<double>{0.3});
+  EXPECT_EQ(smoothedKnots({0.3, -0.2}), (std::vector<double>{0.3, -0.2}));
 }
 
 TEST(SmootherParts, StepSizeFollowsTheOneFifthRuleWithinBounds) {
