@@ -261,7 +261,7 @@ class StepSize {
 /// corner is left wavy by the descent's random moves: the wave costs bank
 /// and the filter takes it out while moving the track little, so a restart
 /// from it finds the smoother plan the same way round that noise misses
-/// (Elsinore 180 deg/5 kt: 0.564 at seed 1, now 0.536).
+/// (Elsinore 180 deg/5 kt: 0.564 at seed 1, now 0.535).
 std::vector<double> smoothedKnots(const std::vector<double>& knots);
 
 /// The newest of `kept` that `passes`, or nullptr.
