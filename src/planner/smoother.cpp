@@ -232,6 +232,9 @@ class Polisher::Impl {
   std::optional<size_t> mostPromisingStuckStart() const;
   void fromStuckStart(size_t i);
   bool roundTheEnds();
+  /// A round from `knots` graded also by the hand-over's heading error and
+  /// the depth in no-fly volumes, aimed to land long (see fromStuckStart).
+  std::pair<std::vector<double>, Score> gradedRound(std::vector<double> knots);
   void from(const BankSchedule& initial);
   bool restart();
   const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
@@ -612,12 +615,17 @@ void Polisher::Impl::fromStuckStart(size_t i) {
     fromDetour(*j);
     return;
   }
-  beginRound();
-  grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
-  auto [knots, end] = descend(knots_, stuck_.at(i).knots, share(1.0));
+  auto [knots, end] = gradedRound(stuck_.at(i).knots);
   stuck_[i].knots = std::move(knots);
   stuck_[i].score = end;
+}
+
+std::pair<std::vector<double>, Score> Polisher::Impl::gradedRound(std::vector<double> knots) {
+  beginRound();
+  grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
+  auto out = descend(knots_, std::move(knots), share(1.0));
   grading_ = {};
+  return out;
 }
 
 void Polisher::Impl::addDetours(size_t stuck, const std::vector<double>& knots, const Detour* earlier,
@@ -736,10 +744,7 @@ bool Polisher::Impl::roundTheEnds() {
   if (detour) {
     fromDetour(*detour);
   } else if (!ends_to_repair_.empty()) {
-    beginRound();
-    grading_ = {p_.handover_heading_weight, p_.depth_weight, true};
-    auto [knots, end] = descend(knots_, std::move(ends_to_repair_.back()), share(1.0));
-    grading_ = {};
+    auto [knots, end] = gradedRound(std::move(ends_to_repair_.back()));
     ends_to_repair_.pop_back();
     offerOtherWay(knots, end);
   } else {
