@@ -329,6 +329,45 @@ TEST_F(ElsinoreRobust, APlanForTightenedRulesIsRobustWithoutTheSearch) {
   EXPECT_TRUE(dense.robust) << dense.failure.describe();
 }
 
+// A box no plan can cover: at 180 deg/10 kt the final on 128 deg runs along
+// Runway 11L/29R into the landing area's far edge, and in a wind of the box
+// a knot and 5 deg off (185 deg 11 kt, landed on 128 deg by the site's
+// rules) no final comes down in the area at all. The report says so, and
+// nothing is searched (it flew 3000 candidates for nothing). The planner,
+// asked for that wind, finds no final either, by its own coarser gates; and
+// at 270 deg/10 kt, where a robust plan exists, every wind of the box has
+// a final.
+TEST_F(ElsinoreRobust, ABoxHoldingAWindWithoutAFinalIsNotSearched) {
+  wind(180, 10);
+  PlanOutcome outcome = planLanding(in_);
+  ASSERT_TRUE(outcome.verified()) << outcome.reason;
+  const double nominal = outcome.plan.cost;
+  in_.settings.robust = parseRobustSpec("4kt,20deg");
+  const RobustReport report = makeRobust(in_, outcome);
+  ASSERT_FALSE(report.robust);
+  ASSERT_TRUE(report.no_final.has_value()) << report.words();
+  EXPECT_EQ(report.evaluations, 0u);
+  EXPECT_DOUBLE_EQ(outcome.plan.cost, nominal);
+  EXPECT_NEAR(report.no_final->final_heading_deg, 128.0, 1e-6);
+  EXPECT_LE(std::abs(report.no_final->from_deg - 180.0), 20.0 + 1e-6);
+  EXPECT_LE(std::abs(report.no_final->speed_kt - 10.0), 4.0 + 1e-6);
+  const std::string words = report.words();
+  EXPECT_EQ(words.rfind("NOT ROBUST", 0), 0u) << words;
+  EXPECT_NE(words.find("no plan by the site's rules is safe in all of them"), std::string::npos) << words;
+  EXPECT_NE(words.find("no final on 128\u00b0 down in the landing area"), std::string::npos) << words;
+
+  PlanRequest there = in_;
+  there.settings.robust = {};
+  there.setWind(WindProfile(WindVector::fromDirection(degToRad(report.no_final->from_deg),
+                                                      knotsToMs(report.no_final->speed_kt))));
+  const PlanOutcome none = planLanding(there);
+  EXPECT_FALSE(none.verified());
+  EXPECT_TRUE(none.no_final_approach) << none.reason;
+
+  wind(270, 10);
+  EXPECT_FALSE(windWithoutAFinal(in_, parseRobustSpec("4kt,20deg")).has_value());
+}
+
 // On a site that lands into whatever wind there is (the paper's sample), a
 // wind turned 20 deg turns the final 20 deg too: acceptance flies each wind
 // on its own final, and the pilot moves the hand-over for the final's turn

@@ -305,7 +305,12 @@ json robustSummary(const RobustReport& r) {
   json failure = nullptr;
   // A gap between the winds flown is no flight's failure: its detail is the
   // thin margin, not a place where a rule broke.
-  if (r.verdict.failed)
+  if (r.no_final)  // no flight's failure: no final exists in that wind (windWithoutAFinal)
+    failure = {{"rule", "no_final"},
+               {"detail", r.no_final->why},
+               {"between_grid_winds", false},
+               {"wind", {{"from_deg", r.no_final->from_deg}, {"speed_kt", r.no_final->speed_kt}}}};
+  else if (r.verdict.failed)
     failure = {{"rule", safetyRuleName(r.verdict.failure.rule)},
                {"detail", r.verdict.between_grid_winds
                               ? "between the winds flown, the margin is thinner than they move the track: " +

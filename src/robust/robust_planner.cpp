@@ -16,6 +16,7 @@
 #include "core/units.h"
 #include "pilot/pilot_model.h"
 #include "pilot/wind_envelope.h"
+#include "planner/gates.h"
 #include "planner/smoother.h"
 
 namespace dzbrief {
@@ -427,6 +428,13 @@ std::string RobustReport::words() const {
                                           : fmt::format(" (cost {:.{}f} rad\u00b2s against {:.{}f} for the forecast alone)",
                                                         cost, decimals, nominal_cost, decimals),
                        left_out);
+  if (no_final)
+    return fmt::format("NOT ROBUST for winds {} off the forecast, that is {}: in {:03.0f}\u00b0 at {:.0f} kt, one of them, "
+                       "the site's final-approach law brings no final on {:03.0f}\u00b0 down in the landing area from any "
+                       "hand-over, so no plan by the site's rules is safe in all of them. This is the plan for the "
+                       "forecast alone.{}",
+                       spec.words(), boxWords(), no_final->from_deg, no_final->speed_kt, no_final->final_heading_deg,
+                       left_out);
   std::string why;
   if (verdict.failed && verdict.between_grid_winds)
     why = fmt::format(": near {:03.0f}\u00b0 {:.0f} kt its margin ({}) is less than a small change of wind moves it by",
@@ -438,6 +446,27 @@ std::string RobustReport::words() const {
   return fmt::format("NOT ROBUST for winds {} off the forecast, that is {}: no plan found flies safely in all of them{}. "
                      "This is the plan for the forecast alone.{}",
                      spec.words(), boxWords(), why, left_out);
+}
+
+std::optional<WindWithoutAFinal> windWithoutAFinal(const PlanRequest& in, const RobustSpec& spec) {
+  // Finer than the planner's gates (20 m, 15 deg), which only guide a
+  // search: this says that no plan exists. It is the law's own final: the
+  // pilot model's small turn towards the plan's track on final (PilotParams::
+  // final_correction_deg) is left out, so the answer errs towards NOT ROBUST.
+  constexpr double kTouchdownSpacingM = 10.0, kHeadingStepDeg = 5.0;
+  constexpr size_t kMaxTouchdowns = 600;
+  const ConstraintSet constraints = searchConstraints(in);
+  const CanopyModel canopy(in.canopy);
+  for (const BoxWind& b : windBox(*in.site, in.wind, spec, kRobustAcceptSteps)) {
+    if (b.left_out || (b.speed_steps == 0 && b.turn_steps == 0)) continue;
+    const FlightSimulator sim(canopy, b.wind, in.site->final_approach);
+    const FlightCheck check(constraints, sim);
+    std::string why;
+    if (!findGates(sim, check, kTouchdownSpacingM, kHeadingStepDeg, kMaxTouchdowns, &why).empty()) continue;
+    return WindWithoutAFinal{surfaceFromDeg(b.wind), msToKnots(b.wind.surface().speed()), headingDeg(sim.finalHeading()),
+                             why};
+  }
+  return std::nullopt;
 }
 
 RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spread,
@@ -478,8 +507,8 @@ RobustReport makeRobust(const PlanRequest& in, PlanOutcome& outcome) {
   const auto t0 = std::chrono::steady_clock::now();
   report.nominal_cost = report.cost = outcome.plan.cost;
   report.verdict = acceptUnderWindBox(in, outcome.plan.samples, report.spec);
-  if (report.verdict.robust) {
-    report.robust = report.nominal_was_robust = true;
+  if (report.verdict.robust) report.robust = report.nominal_was_robust = true;
+  if (report.verdict.robust || (report.no_final = windWithoutAFinal(in, report.spec))) {
     report.time_s = secondsSince(t0);
     return report;
   }

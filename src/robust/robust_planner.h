@@ -29,8 +29,14 @@
 //            the search goes on from where it was.
 //
 // When no candidate passes, the nominal plan stays, and the report says it
-// is not robust (the sheet says so in red).
+// is not robust (the sheet says so in red). Before any of this, a box that
+// holds a wind in which the site's final-approach law brings no final down
+// in a landing area at all, on the final this plan lands on, is said to be
+// one no plan can cover, and nothing is searched (Elsinore 180 deg/10 kt at
+// 4kt,20deg: at 185 deg 11 kt the crosswind drifts every final on 128 deg
+// off the area or into Runway 11L/29R).
 
+#include <optional>
 #include <string>
 
 #include "core/units.h"
@@ -81,8 +87,18 @@ RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightS
 RobustVerdict acceptUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec);
 
 /// What the robust stage did for one plan.
+/// A wind of the box in which no final on the plan's final heading comes
+/// down in a landing area (see windWithoutAFinal).
+struct WindWithoutAFinal {
+  double from_deg = 0.0, speed_kt = 0.0;
+  double final_heading_deg = 0.0;
+  std::string why;  ///< findGates' sentence: the final's track and the rule it breaks most often
+};
+
 struct RobustReport {
   bool requested = false;  ///< false: no spec, nothing done
+  /// Set: no plan can be robust for this box, and none was searched for.
+  std::optional<WindWithoutAFinal> no_final;
   RobustSpec spec;
   bool robust = false;              ///< the plan in the outcome passed the check grid
   bool nominal_was_robust = false;  ///< the nominal plan already did (no search)
@@ -120,6 +136,14 @@ constexpr int kRobustAcceptSteps = 4;
 RobustSpec forecastSpread(const WindProfile& wind, const SurfaceWindSpread& spread,
                           const std::vector<WindProfile>& others);
 constexpr double kForecastSpreadWindowS = 90 * 60;
+
+/// The wind of the acceptance grid over `spec`'s box nearest the forecast
+/// (left-out winds aside) in which the site's final-approach law, flown from
+/// any hand-over on headings within 90 deg of the final, on a grid of
+/// touchdowns 10 m apart, brings no final down in a landing area by the
+/// planner's rules (findGates, finer than the planner's own): no plan is
+/// safe in that wind, so none is safe in the whole box.
+std::optional<WindWithoutAFinal> windWithoutAFinal(const PlanRequest& in, const RobustSpec& spec);
 
 /// Replaces a verified `outcome`'s plan by the cheapest robust plan found for
 /// in.settings.robust, when the nominal plan is not robust already. The
