@@ -198,6 +198,7 @@ TEST(FindGates, EveryGateFliesTheLawIntoTheLandingArea) {
   FlightCheck check(constraints, sim);
   const std::vector<Gate> gates = findGates(sim, check);
   ASSERT_GT(gates.size(), 10u);
+  EXPECT_TRUE(hasAFinal(sim, check, 20.0, 15.0, 150));
   EXPECT_LT(gates.size(), 13u * 160u);  // at most ~150 touchdown points per heading
   for (size_t i = 0; i < gates.size(); i += std::max<size_t>(1, gates.size() / 40)) {
     const Gate& g = gates[i];
@@ -226,6 +227,9 @@ TEST(FindGates, WhenNoFinalCanLandTheReasonNamesTheTrackAndTheRule) {
   FlightCheck check(constraints, sim);
   std::string why;
   EXPECT_TRUE(findGates(sim, check, 20.0, 15.0, 150, &why).empty());
+  std::string why_too;
+  EXPECT_FALSE(hasAFinal(sim, check, 20.0, 15.0, 150, &why_too));
+  EXPECT_EQ(why_too, why);
   EXPECT_NE(why.find("final heading 128 deg"), std::string::npos) << why;
   EXPECT_NE(why.find("tracks 95 deg over the ground"), std::string::npos) << why;
   EXPECT_NE(why.find("'Runway 11L/29R'"), std::string::npos) << why;
@@ -236,6 +240,8 @@ TEST(FindGates, WhenNoFinalCanLandTheReasonNamesTheTrackAndTheRule) {
   FlightCheck sport_check(constraints, sport_sim);
   std::string none;
   EXPECT_FALSE(findGates(sport_sim, sport_check, 20.0, 15.0, 150, &none).empty());
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(hasAFinal(sport_sim, sport_check, 20.0, 15.0, 150, &none));
   EXPECT_TRUE(none.empty());
 
   in.setOpening({0.0, 0.0, 1372.0, degToRad(180), 0.0});

@@ -11,8 +11,11 @@
 
 namespace dzbrief {
 
-std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m,
-                            double heading_step_deg, size_t max_points, std::string* why_none) {
+namespace {
+
+/// findGates, or with `first_only` the first gate found (none: no final).
+std::vector<Gate> gatesOf(const FlightSimulator& sim, const FlightCheck& check, double spacing_m,
+                          double heading_step_deg, size_t max_points, std::string* why_none, bool first_only) {
   std::vector<Gate> gates, past_taken_spots;
   // In a load, finals that come down on (or pass low over) a spot where an
   // earlier-planned canopy lands are mostly dead ends for the search: that
@@ -62,6 +65,7 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
               return traffic->nearATouchdownSpot(s.state.north, s.state.east, s.state.h, kSearchSeparationMarginM);
             });
         (onto_a_taken_spot ? past_taken_spots : gates).push_back({dn, de, heading});
+        if (first_only) return {gates.empty() ? past_taken_spots.back() : gates.back()};
       }
     }
   }
@@ -81,6 +85,18 @@ std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check
   // Gates only guide the search, and a spot taken later than this canopy
   // lands is no obstacle: when every gate is near a taken spot, keep them all.
   return gates.empty() ? past_taken_spots : gates;
+}
+
+}  // namespace
+
+std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m,
+                            double heading_step_deg, size_t max_points, std::string* why_none) {
+  return gatesOf(sim, check, spacing_m, heading_step_deg, max_points, why_none, false);
+}
+
+bool hasAFinal(const FlightSimulator& sim, const FlightCheck& check, double spacing_m, double heading_step_deg,
+               size_t max_points, std::string* why_none) {
+  return !gatesOf(sim, check, spacing_m, heading_step_deg, max_points, why_none, true).empty();
 }
 
 }  // namespace dzbrief

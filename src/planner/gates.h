@@ -31,4 +31,9 @@ struct Gate {
 std::vector<Gate> findGates(const FlightSimulator& sim, const FlightCheck& check, double spacing_m = 20.0,
                             double heading_step_deg = 15.0, size_t max_points = 150, std::string* why_none = nullptr);
 
+/// Whether findGates with these arguments would find a gate; stops at the
+/// first it meets, so a wind with a final costs a fraction of findGates.
+bool hasAFinal(const FlightSimulator& sim, const FlightCheck& check, double spacing_m, double heading_step_deg,
+               size_t max_points, std::string* why_none = nullptr);
+
 }  // namespace dzbrief

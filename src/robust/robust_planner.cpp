@@ -462,7 +462,7 @@ std::optional<WindWithoutAFinal> windWithoutAFinal(const PlanRequest& in, const 
     const FlightSimulator sim(canopy, b.wind, in.site->final_approach);
     const FlightCheck check(constraints, sim);
     std::string why;
-    if (!findGates(sim, check, kTouchdownSpacingM, kHeadingStepDeg, kMaxTouchdowns, &why).empty()) continue;
+    if (hasAFinal(sim, check, kTouchdownSpacingM, kHeadingStepDeg, kMaxTouchdowns, &why)) continue;
     return WindWithoutAFinal{surfaceFromDeg(b.wind), msToKnots(b.wind.surface().speed()), headingDeg(sim.finalHeading()),
                              why};
   }

@@ -141,7 +141,7 @@ constexpr double kForecastSpreadWindowS = 90 * 60;
 /// (left-out winds aside) in which the site's final-approach law, flown from
 /// any hand-over on headings within 90 deg of the final, on a grid of
 /// touchdowns 10 m apart, brings no final down in a landing area by the
-/// planner's rules (findGates, finer than the planner's own): no plan is
+/// planner's rules (hasAFinal, finer than the planner's gates): no plan is
 /// safe in that wind, so none is safe in the whole box.
 std::optional<WindWithoutAFinal> windWithoutAFinal(const PlanRequest& in, const RobustSpec& spec);
 
