@@ -31,8 +31,8 @@
 // When no candidate passes, the nominal plan stays, and the report says it
 // is not robust (the sheet says so in red). Before any of this, a box that
 // holds a wind in which the site's final-approach law brings no final down
-// in a landing area at all, on the final this plan lands on, is said to be
-// one no plan can cover, and nothing is searched (Elsinore 180 deg/10 kt at
+// in a landing area at all, on the final the site's rules give in it, is
+// said to be one no plan can cover, and nothing is searched (Elsinore 180 deg/10 kt at
 // 4kt,20deg: at 185 deg 11 kt the crosswind drifts every final on 128 deg
 // off the area or into Runway 11L/29R).
 
@@ -86,15 +86,15 @@ RobustVerdict checkUnderWindBox(const PlanRequest& in, const std::vector<FlightS
 /// distance (headings, banks) are checked at every wind flown.
 RobustVerdict acceptUnderWindBox(const PlanRequest& in, const std::vector<FlightSample>& plan, const RobustSpec& spec);
 
-/// What the robust stage did for one plan.
-/// A wind of the box in which no final on the plan's final heading comes
-/// down in a landing area (see windWithoutAFinal).
+/// A wind of the box in which no final on the final heading the site's
+/// rules give in it comes down in a landing area (see windWithoutAFinal).
 struct WindWithoutAFinal {
   double from_deg = 0.0, speed_kt = 0.0;
   double final_heading_deg = 0.0;
-  std::string why;  ///< findGates' sentence: the final's track and the rule it breaks most often
+  std::string why;  ///< the gate search's sentence: the final's track and the rule it breaks most often
 };
 
+/// What the robust stage did for one plan.
 struct RobustReport {
   bool requested = false;  ///< false: no spec, nothing done
   /// Set: no plan can be robust for this box, and none was searched for.
