@@ -130,8 +130,22 @@ struct Score {
   double handover_heading = 0.0, handover_north = 0.0, handover_east = 0.0;
   /// For each waypoint of a detour, the flight's point nearest it (x = east, y = north).
   std::vector<Point2> passes;
-  /// For each watched volume, the flight's least clearance from it (ConstraintSet::clearanceFrom).
+  /// For each watched pass, the flight's least clearance from its volume
+  /// in that stretch (ConstraintSet::clearanceFrom).
   std::vector<double> clearances;
+};
+
+/// A stretch of a flight that passes near a no-fly volume, in seconds from
+/// the opening. The smoother keeps each pass clear on its own: a flight that
+/// passes one volume twice (round a runway's end, then along its side to
+/// the landing area) has a least clearance that jumps from one pass to the
+/// other as the knots move, and a step that keeps only the nearer one clear
+/// pushes the other into the volume (Elsinore 180 deg/10 kt, seed 1: 0.680,
+/// now 0.670).
+struct Watch {
+  unsigned volume = 0;
+  double from_s = 0.0, to_s = 0.0;
+  bool operator==(const Watch& o) const { return volume == o.volume && from_s == o.from_s && to_s == o.to_s; }
 };
 
 // Flies the whole schedule to touchdown, collecting the time spent breaking
@@ -142,10 +156,10 @@ struct Score {
 // depth_weight > 0, also how deep inside no-fly volumes each rule-breaking
 // chunk ends, at that weight per metre. With waypoints, also how far the
 // flight passes from each (a metre as a metre of miss). With watched
-// volumes, also the flight's least clearance from each, up to watch_limit_m.
+// passes, also the flight's least clearance in each, up to watch_limit_m.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
             const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight,
-            const std::vector<Point2>& waypoints = {}, const std::vector<unsigned>& watched = {},
+            const std::vector<Point2>& waypoints = {}, const std::vector<Watch>& watched = {},
             double watch_limit_m = 0.0) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
@@ -164,9 +178,10 @@ Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightSt
       }
     }
     for (size_t k = 0; k < watched.size(); ++k)
-      out.clearances[k] = std::min(out.clearances[k], check.constraints().clearanceFrom(
-                                                          watched[k], {a.state.north, a.state.east, a.state.h},
-                                                          {b.state.north, b.state.east, b.state.h}, watch_limit_m));
+      if (b.t >= watched[k].from_s && a.t <= watched[k].to_s)
+        out.clearances[k] = std::min(out.clearances[k], check.constraints().clearanceFrom(
+                                                            watched[k].volume, {a.state.north, a.state.east, a.state.h},
+                                                            {b.state.north, b.state.east, b.state.h}, watch_limit_m));
     if (b.final_approach && !a.final_approach) {
       heading_excess = check.handoverHeadingExcess(b);
       out.handover_heading = b.state.heading;
@@ -348,8 +363,8 @@ class Polisher::Impl {
   std::vector<Detour> detours_;
   /// The waypoints of the round under way: a detour's, else none.
   std::vector<Point2> waypoints_;
-  /// The no-fly volumes the descent's current flight passes near (watchVolumesNear).
-  std::vector<unsigned> watched_;
+  /// Where the descent's current flight passes near no-fly volumes (watchVolumesNear).
+  std::vector<Watch> watched_;
   bool keeping_clear_ = false;  ///< whether the round under way keeps clear (beginRound)
   /// Sets watched_ from x's flight; whether it changed (then scores from
   /// before lack the new volumes' clearances).
@@ -395,7 +410,7 @@ Score Polisher::Impl::evaluate(const Parametrization& param, const std::vector<d
   ++evaluations_;
   BankSchedule s = param.schedule(x);
   Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, grading_.heading, grading_.depth, waypoints_,
-                   watched_, p_.watch_margin_m);
+                   watched_, p_.watch_measure_m);
   if (sc.safe && (!best_.found || sc.cost < best_.cost)) {
     best_.found = true;
     best_.cost = sc.cost;
@@ -485,14 +500,24 @@ Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixX
 bool Polisher::Impl::watchVolumesNear(const Parametrization& param, const std::vector<double>& x) {
   if (check_.constraints().volumeCount() == 0) return false;  // nothing to keep clear of (the paper sample)
   ++evaluations_;  // a flight like any other
-  std::vector<unsigned> near;
+  // Each volume's passes: the runs of chunks within the margin of it, each
+  // widened by watch_pad_s so that the pass stays inside its stretch while
+  // the knots move it; runs that then overlap are one pass.
+  std::vector<Watch> near;
   search_sim_.fly(start_, param.schedule(x), p_.search_step_s, true, [&](const FlightSample& a, const FlightSample& b) {
     for (unsigned i : check_.constraints().volumesNear({a.state.north, a.state.east, a.state.h},
-                                                       {b.state.north, b.state.east, b.state.h}, p_.watch_margin_m))
-      if (std::find(near.begin(), near.end(), i) == near.end()) near.push_back(i);
+                                                       {b.state.north, b.state.east, b.state.h}, p_.watch_margin_m)) {
+      const auto last = std::find_if(near.rbegin(), near.rend(), [&](const Watch& w) { return w.volume == i; });
+      if (last != near.rend() && a.t - p_.watch_pad_s <= last->to_s)
+        last->to_s = b.t + p_.watch_pad_s;
+      else
+        near.push_back({i, a.t - p_.watch_pad_s, b.t + p_.watch_pad_s});
+    }
     return b.t < 3600.0;
   });
-  std::sort(near.begin(), near.end());
+  std::sort(near.begin(), near.end(), [](const Watch& l, const Watch& r) {
+    return l.volume != r.volume ? l.volume < r.volume : l.from_s < r.from_s;
+  });
   if (near == watched_) return false;
   watched_ = std::move(near);
   return true;

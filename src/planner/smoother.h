@@ -106,6 +106,14 @@ struct SmoothParams {
   /// seeds came out costlier (the median as before, the worst 2.4x the best known).
   double watch_margin_m = 15.0;
   double keep_clear_m = 0.5;
+  /// Each stretch of the flight within watch_margin_m of a volume (a pass)
+  /// is kept clear on its own, widened by this much either side.
+  double watch_pad_s = 5.0;
+  /// A watched pass's clearance is measured up to this far: the
+  /// sensitivities' finite-difference step (gradient_step_deg) moves a pass
+  /// by tens of metres, and a clearance cut off at watch_margin_m flattens
+  /// the slope they see (Prairie Strip 090 deg/5 kt, seed 1: 0.476, now 0.460).
+  double watch_measure_m = 50.0;
   /// ... unless the knots cannot move that clearance (metres per radian of
   /// every knot together; the opening point's own clearance, say).
   double min_keep_sensitivity = 1.0;
