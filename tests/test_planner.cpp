@@ -396,6 +396,49 @@ TEST(Restarts, ASmoothedRestartTakesTheWaveOutOfAPlanPressedAgainstACorner) {
   EXPECT_LT(o.plan.cost, 1.03 * 0.527);  // 0.535 when recorded; 0.564 before
 }
 
+// Issue #16: Elsinore 180 deg/10 kt, seed 1. The plan passes Runway
+// 11L/29R twice: round its north-west end, then along its side to the
+// landing area. With one keep-clear row per volume, the least clearance
+// jumped from one pass to the other and the Gauss-Newton step pushed the
+// other pass into the runway (0.680); with a row per pass the plan gets to
+// 0.659 (0.643 best known). Prairie Strip 090 deg/5 kt, seed 1, needed the
+// clearance measured beyond the 15 m watch margin as well (0.476, now 0.460;
+// 0.450 best known).
+TEST(KeepClear, EachPassNearAVolumeIsKeptClearOnItsOwn) {
+  auto elsinore = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = oneSearchIn(*elsinore, 180, 10);
+  in.settings.seed = 1;
+  in.settings.iterations = 2000;
+  const PlanOutcome o = planLanding(in);
+  ASSERT_TRUE(o.verified()) << o.reason;
+  EXPECT_LT(o.plan.cost, 1.03 * 0.643);
+
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, elsinore->final_approach);
+  const ConstraintSet constraints = searchConstraints(in);
+  const std::vector<VolumePass> passes = passesNear(sim, constraints, in.start, o.search.schedule, 0.5, 15.0, 5.0);
+  ASSERT_FALSE(passes.empty());
+  bool a_volume_passed_twice = false;
+  for (size_t k = 0; k < passes.size(); ++k) {
+    EXPECT_LT(passes[k].from_s, passes[k].to_s);
+    if (k > 0 && passes[k].volume == passes[k - 1].volume) {
+      EXPECT_GT(passes[k].from_s, passes[k - 1].to_s) << "overlapping passes are one";
+      a_volume_passed_twice = true;
+    }
+  }
+  EXPECT_TRUE(a_volume_passed_twice);
+  // Nothing near, nothing watched: the same flight with a margin of 0 m.
+  EXPECT_TRUE(passesNear(sim, constraints, in.start, o.search.schedule, 0.5, 0.0, 5.0).empty());
+
+  auto prairie = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
+  PlanRequest wide = oneSearchIn(*prairie, 90, 5);
+  wide.settings.seed = 1;
+  wide.settings.iterations = 2000;
+  const PlanOutcome p = planLanding(wide);
+  ASSERT_TRUE(p.verified()) << p.reason;
+  EXPECT_LT(p.plan.cost, 1.03 * 0.450);
+}
+
 TEST(PrairieStrip, TheExampleSitePlans) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
   PlanRequest in = PlanRequest::forSite(*site);

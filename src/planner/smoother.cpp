@@ -113,6 +113,27 @@ std::vector<double> smoothedKnots(const std::vector<double>& knots) {
   return out;
 }
 
+std::vector<VolumePass> passesNear(const FlightSimulator& sim, const ConstraintSet& constraints,
+                                   const FlightState& start, const BankSchedule& schedule, double step_s,
+                                   double margin_m, double pad_s) {
+  std::vector<VolumePass> out;
+  sim.fly(start, schedule, step_s, true, [&](const FlightSample& a, const FlightSample& b) {
+    for (unsigned i : constraints.volumesNear({a.state.north, a.state.east, a.state.h},
+                                              {b.state.north, b.state.east, b.state.h}, margin_m)) {
+      const auto last = std::find_if(out.rbegin(), out.rend(), [&](const VolumePass& p) { return p.volume == i; });
+      if (last != out.rend() && a.t - pad_s <= last->to_s)
+        last->to_s = b.t + pad_s;
+      else
+        out.push_back({i, a.t - pad_s, b.t + pad_s});
+    }
+    return b.t < 3600.0;
+  });
+  std::sort(out.begin(), out.end(), [](const VolumePass& l, const VolumePass& r) {
+    return l.volume != r.volume ? l.volume < r.volume : l.from_s < r.from_s;
+  });
+  return out;
+}
+
 const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
                                    const std::function<bool(const BankSchedule&)>& passes) {
   for (auto it = kept.rbegin(); it != kept.rend(); ++it)
@@ -135,19 +156,6 @@ struct Score {
   std::vector<double> clearances;
 };
 
-/// A stretch of a flight that passes near a no-fly volume, in seconds from
-/// the opening. The smoother keeps each pass clear on its own: a flight that
-/// passes one volume twice (round a runway's end, then along its side to
-/// the landing area) has a least clearance that jumps from one pass to the
-/// other as the knots move, and a step that keeps only the nearer one clear
-/// pushes the other into the volume (Elsinore 180 deg/10 kt, seed 1: 0.680,
-/// now 0.670).
-struct Watch {
-  unsigned volume = 0;
-  double from_s = 0.0, to_s = 0.0;
-  bool operator==(const Watch& o) const { return volume == o.volume && from_s == o.from_s && to_s == o.to_s; }
-};
-
 // Flies the whole schedule to touchdown, collecting the time spent breaking
 // rules, the miss distance and the hand-over's heading error beyond the rule
 // (`heading_weight` per degree against a metre of miss: the chunk that
@@ -159,7 +167,7 @@ struct Watch {
 // passes, also the flight's least clearance in each, up to watch_limit_m.
 Score score(const FlightSimulator& sim, const FlightCheck& check, const FlightState& start,
             const BankSchedule& schedule, double step_s, double heading_weight, double depth_weight,
-            const std::vector<Point2>& waypoints = {}, const std::vector<Watch>& watched = {},
+            const std::vector<Point2>& waypoints = {}, const std::vector<VolumePass>& watched = {},
             double watch_limit_m = 0.0) {
   // Coarser than the verifier: the search only ranks candidates; the verifier decides.
   Score out;
@@ -364,10 +372,10 @@ class Polisher::Impl {
   /// The waypoints of the round under way: a detour's, else none.
   std::vector<Point2> waypoints_;
   /// Where the descent's current flight passes near no-fly volumes (watchVolumesNear).
-  std::vector<Watch> watched_;
+  std::vector<VolumePass> watched_;
   bool keeping_clear_ = false;  ///< whether the round under way keeps clear (beginRound)
   /// Sets watched_ from x's flight; whether it changed (then scores from
-  /// before lack the new volumes' clearances).
+  /// before lack the new passes' clearances).
   bool watchVolumesNear(const Parametrization& param, const std::vector<double>& x);
   /// Adds, for the flight of `knots` (stuck start `stuck`'s), a detour each
   /// way round the first no-fly volume it crosses, after `earlier`'s
@@ -500,24 +508,8 @@ Eigen::VectorXd Polisher::Impl::gaussNewtonGoal(const Eigen::LDLT<Eigen::MatrixX
 bool Polisher::Impl::watchVolumesNear(const Parametrization& param, const std::vector<double>& x) {
   if (check_.constraints().volumeCount() == 0) return false;  // nothing to keep clear of (the paper sample)
   ++evaluations_;  // a flight like any other
-  // Each volume's passes: the runs of chunks within the margin of it, each
-  // widened by watch_pad_s so that the pass stays inside its stretch while
-  // the knots move it; runs that then overlap are one pass.
-  std::vector<Watch> near;
-  search_sim_.fly(start_, param.schedule(x), p_.search_step_s, true, [&](const FlightSample& a, const FlightSample& b) {
-    for (unsigned i : check_.constraints().volumesNear({a.state.north, a.state.east, a.state.h},
-                                                       {b.state.north, b.state.east, b.state.h}, p_.watch_margin_m)) {
-      const auto last = std::find_if(near.rbegin(), near.rend(), [&](const Watch& w) { return w.volume == i; });
-      if (last != near.rend() && a.t - p_.watch_pad_s <= last->to_s)
-        last->to_s = b.t + p_.watch_pad_s;
-      else
-        near.push_back({i, a.t - p_.watch_pad_s, b.t + p_.watch_pad_s});
-    }
-    return b.t < 3600.0;
-  });
-  std::sort(near.begin(), near.end(), [](const Watch& l, const Watch& r) {
-    return l.volume != r.volume ? l.volume < r.volume : l.from_s < r.from_s;
-  });
+  std::vector<VolumePass> near = passesNear(search_sim_, check_.constraints(), start_, param.schedule(x),
+                                            p_.search_step_s, p_.watch_margin_m, p_.watch_pad_s);
   if (near == watched_) return false;
   watched_ = std::move(near);
   return true;

@@ -30,6 +30,7 @@
 
 #include "planner/flight_check.h"
 #include "planner/gates.h"
+#include "site/constraints.h"
 
 namespace dzbrief {
 
@@ -106,17 +107,17 @@ struct SmoothParams {
   /// seeds came out costlier (the median as before, the worst 2.4x the best known).
   double watch_margin_m = 15.0;
   double keep_clear_m = 0.5;
-  /// Each stretch of the flight within watch_margin_m of a volume (a pass)
-  /// is kept clear on its own, widened by this much either side.
+  /// ... unless the knots cannot move that clearance (metres per radian of
+  /// every knot together; the opening point's own clearance, say).
+  double min_keep_sensitivity = 1.0;
+  /// Each pass near a volume (passesNear) is kept clear on its own, its
+  /// stretch widened by this much either side.
   double watch_pad_s = 5.0;
   /// A watched pass's clearance is measured up to this far: the
   /// sensitivities' finite-difference step (gradient_step_deg) moves a pass
   /// by tens of metres, and a clearance cut off at watch_margin_m flattens
   /// the slope they see (Prairie Strip 090 deg/5 kt, seed 1: 0.476, now 0.460).
   double watch_measure_m = 50.0;
-  /// ... unless the knots cannot move that clearance (metres per radian of
-  /// every knot together; the opening point's own clearance, say).
-  double min_keep_sensitivity = 1.0;
 };
 
 struct SmoothOptions {
@@ -271,6 +272,26 @@ class StepSize {
 /// from it finds the smoother plan the same way round that noise misses
 /// (Elsinore 180 deg/5 kt: 0.564 at seed 1, now 0.535).
 std::vector<double> smoothedKnots(const std::vector<double>& knots);
+
+/// A stretch of a flight that passes near a no-fly volume, in seconds from
+/// the opening.
+struct VolumePass {
+  unsigned volume = 0;  ///< ConstraintSet's index
+  double from_s = 0.0, to_s = 0.0;
+  bool operator==(const VolumePass& o) const { return volume == o.volume && from_s == o.from_s && to_s == o.to_s; }
+};
+
+/// Where the flight of `schedule` passes within margin_m of each no-fly
+/// volume: the runs of its step_s chunks that near, each widened by pad_s
+/// either side, runs that then overlap one pass; by volume, then time. The
+/// smoother keeps each pass clear on its own: a flight that passes one
+/// volume twice (round a runway's end, then along its side to the landing
+/// area) has a least clearance that jumps from one pass to the other as the
+/// knots move, and a step that kept only the nearer one clear pushed the
+/// other into the volume (Elsinore 180 deg/10 kt, seed 1: 0.680, now 0.659).
+std::vector<VolumePass> passesNear(const FlightSimulator& sim, const ConstraintSet& constraints,
+                                   const FlightState& start, const BankSchedule& schedule, double step_s,
+                                   double margin_m, double pad_s);
 
 /// The newest of `kept` that `passes`, or nullptr.
 const BankSchedule* newestVerified(const std::vector<BankSchedule>& kept,
