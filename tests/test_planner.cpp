@@ -40,6 +40,15 @@ PlanRequest oneSearchIn(const Site& site, double from_deg, double kt) {
   return in;
 }
 
+// One search at `seed` by an iteration budget (the bundled sites' 2000 unless
+// given), planned. `site` must outlive the call.
+PlanOutcome planOneSearch(const Site& site, double from_deg, double kt, unsigned seed, unsigned iterations = 2000) {
+  PlanRequest in = oneSearchIn(site, from_deg, kt);
+  in.settings.seed = seed;
+  in.settings.iterations = iterations;
+  return planLanding(in);
+}
+
 }  // namespace
 
 // A site's budget is one or the other: with both, which one planned would be
@@ -302,10 +311,7 @@ TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
   };
   for (const Case c : {Case{"sites/prairie-strip.json", 90, 0.476}, Case{"sites/elsinore.json", 180, 0.596}}) {
     auto site = loadSiteOrThrow(sourcePath(c.site));
-    PlanRequest in = oneSearchIn(*site, c.from_deg, 5);
-    in.settings.seed = 1;
-    in.settings.iterations = 2000;
-    const PlanOutcome o = planLanding(in);
+    const PlanOutcome o = planOneSearch(*site, c.from_deg, 5, 1);
     ASSERT_TRUE(o.verified()) << c.site << ": " << o.reason;
     EXPECT_LT(o.plan.cost, 1.35 * c.best_known) << c.site;  // 1.10 and 1.26 when recorded
   }
@@ -321,10 +327,7 @@ TEST(StuckStarts, AFinalThatMustClearAStripReachesTheCheapBasin) {
 TEST(StuckStarts, ALoopAcrossBothRunwaysGoesRoundTheirEnds) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   for (unsigned seed : {1u, 4u}) {
-    PlanRequest in = oneSearchIn(*site, 180, 5);
-    in.settings.seed = seed;
-    in.settings.iterations = 1000;
-    const PlanOutcome o = planLanding(in);
+    const PlanOutcome o = planOneSearch(*site, 180, 5, seed, 1000);
     ASSERT_TRUE(o.verified()) << "seed " << seed << ": " << o.reason;
     EXPECT_LT(o.plan.cost, 1.10 * 0.562) << "seed " << seed;  // 0.564 and 0.562 when recorded; 0.751 and none before
   }
@@ -338,10 +341,7 @@ TEST(StuckStarts, ALoopAcrossBothRunwaysGoesRoundTheirEnds) {
 // reaches one steady turn (0.394 at seeds 1-5 and 8).
 TEST(KeepingClear, APlanPressedAgainstABuildingSlidesAlongItToOneSteadyTurn) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
-  PlanRequest in = oneSearchIn(*site, 45, 5);
-  in.settings.seed = 1;
-  in.settings.iterations = 2000;
-  const PlanOutcome o = planLanding(in);
+  const PlanOutcome o = planOneSearch(*site, 45, 5, 1);
   ASSERT_TRUE(o.verified()) << o.reason;
   EXPECT_LT(o.plan.cost, 1.03 * 0.400);  // 0.394 when recorded; 0.457 before
 }
@@ -353,10 +353,7 @@ TEST(KeepingClear, APlanPressedAgainstABuildingSlidesAlongItToOneSteadyTurn) {
 // is not counted: the next restarts reach 0.40 (0.398 best known).
 TEST(Restarts, ARoundThatNeverGotSafeDoesNotEndThem) {
   auto site = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
-  PlanRequest in = oneSearchIn(*site, 90, 10);
-  in.settings.seed = 4;
-  in.settings.iterations = 2000;
-  const PlanOutcome o = planLanding(in);
+  const PlanOutcome o = planOneSearch(*site, 90, 10, 4);
   ASSERT_TRUE(o.verified()) << o.reason;
   EXPECT_LT(o.plan.cost, 1.05 * 0.398);
 }
@@ -371,10 +368,7 @@ TEST(Restarts, ARoundThatNeverGotSafeDoesNotEndThem) {
 TEST(RoundTheEnds, ARightLoopBesideTheRunwaysGoesRoundTheirFarEnds) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   for (unsigned seed : {1u, 4u}) {
-    PlanRequest in = oneSearchIn(*site, 180, 10);
-    in.settings.seed = seed;
-    in.settings.iterations = 2000;
-    const PlanOutcome o = planLanding(in);
+    const PlanOutcome o = planOneSearch(*site, 180, 10, seed);
     ASSERT_TRUE(o.verified()) << "seed " << seed << ": " << o.reason;
     EXPECT_LT(o.plan.cost, 1.06 * 0.646) << "seed " << seed;  // 0.680 and 0.678 when recorded
     EXPECT_GT(bankAt(o.search.schedule, 0.0), 0.0) << "seed " << seed << ": the first turn is to the right";
@@ -388,10 +382,7 @@ TEST(RoundTheEnds, ARightLoopBesideTheRunwaysGoesRoundTheirFarEnds) {
 // smoothed takes the wave out (0.527 best known).
 TEST(Restarts, ASmoothedRestartTakesTheWaveOutOfAPlanPressedAgainstACorner) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
-  PlanRequest in = oneSearchIn(*site, 180, 5);
-  in.settings.seed = 1;
-  in.settings.iterations = 2000;
-  const PlanOutcome o = planLanding(in);
+  const PlanOutcome o = planOneSearch(*site, 180, 5, 1);
   ASSERT_TRUE(o.verified()) << o.reason;
   EXPECT_LT(o.plan.cost, 1.03 * 0.527);  // 0.535 when recorded; 0.564 before
 }
@@ -404,15 +395,13 @@ TEST(Restarts, ASmoothedRestartTakesTheWaveOutOfAPlanPressedAgainstACorner) {
 // 0.659 (0.643 best known). Prairie Strip 090 deg/5 kt, seed 1, needed the
 // clearance measured beyond the 15 m watch margin as well (0.476, now 0.460;
 // 0.450 best known).
-TEST(KeepClear, EachPassNearAVolumeIsKeptClearOnItsOwn) {
+TEST(KeepingClear, EachPassNearAVolumeIsKeptClearOnItsOwn) {
   auto elsinore = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
-  PlanRequest in = oneSearchIn(*elsinore, 180, 10);
-  in.settings.seed = 1;
-  in.settings.iterations = 2000;
-  const PlanOutcome o = planLanding(in);
+  const PlanOutcome o = planOneSearch(*elsinore, 180, 10, 1);
   ASSERT_TRUE(o.verified()) << o.reason;
   EXPECT_LT(o.plan.cost, 1.03 * 0.643);
 
+  const PlanRequest in = oneSearchIn(*elsinore, 180, 10);
   CanopyModel canopy(in.canopy);
   FlightSimulator sim(canopy, in.wind, elsinore->final_approach);
   const ConstraintSet constraints = searchConstraints(in);
@@ -431,10 +420,7 @@ TEST(KeepClear, EachPassNearAVolumeIsKeptClearOnItsOwn) {
   EXPECT_TRUE(passesNear(sim, constraints, in.start, o.search.schedule, 0.5, 0.0, 5.0).empty());
 
   auto prairie = loadSiteOrThrow(sourcePath("sites/prairie-strip.json"));
-  PlanRequest wide = oneSearchIn(*prairie, 90, 5);
-  wide.settings.seed = 1;
-  wide.settings.iterations = 2000;
-  const PlanOutcome p = planLanding(wide);
+  const PlanOutcome p = planOneSearch(*prairie, 90, 5, 1);
   ASSERT_TRUE(p.verified()) << p.reason;
   EXPECT_LT(p.plan.cost, 1.03 * 0.450);
 }

@@ -428,22 +428,19 @@ std::string RobustReport::words() const {
                                           : fmt::format(" (cost {:.{}f} rad\u00b2s against {:.{}f} for the forecast alone)",
                                                         cost, decimals, nominal_cost, decimals),
                        left_out);
-  std::string why;
+  std::string why = "no plan found flies safely in all of them";
   if (no_final)
     why = fmt::format("in {:03.0f}\u00b0 at {:.0f} kt, one of them, the site's final-approach law brings no final on "
                       "{:03.0f}\u00b0 down in the landing area from any hand-over, so no plan by the site's rules is safe "
                       "in all of them",
                       no_final->from_deg, no_final->speed_kt, no_final->final_heading_deg);
   else if (verdict.failed && verdict.between_grid_winds)
-    why = fmt::format("no plan found flies safely in all of them: near {:03.0f}\u00b0 {:.0f} kt its margin ({}) is less "
-                      "than a small change of wind moves it by",
-                      verdict.failure_from_deg, verdict.failure_speed_kt,
-                      verdict.failure.rule == SafetyRule::kVolume ? "to a no-fly volume" : "inside the landing area");
+    why += fmt::format(": near {:03.0f}\u00b0 {:.0f} kt its margin ({}) is less than a small change of wind moves it by",
+                       verdict.failure_from_deg, verdict.failure_speed_kt,
+                       verdict.failure.rule == SafetyRule::kVolume ? "to a no-fly volume" : "inside the landing area");
   else if (verdict.failed)
-    why = fmt::format("no plan found flies safely in all of them: at {:03.0f}\u00b0 {:.0f} kt {}", verdict.failure_from_deg,
-                      verdict.failure_speed_kt, ruleWords(verdict.failure));
-  else
-    why = "no plan found flies safely in all of them";
+    why += fmt::format(": at {:03.0f}\u00b0 {:.0f} kt {}", verdict.failure_from_deg, verdict.failure_speed_kt,
+                       ruleWords(verdict.failure));
   return fmt::format("NOT ROBUST for winds {} off the forecast, that is {}: {}. This is the plan for the forecast alone.{}",
                      spec.words(), boxWords(), why, left_out);
 }
