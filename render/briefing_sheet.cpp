@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/time.h"
+#include "core/unit_words.h"
 #include "core/units.h"
 #include "pattern/pattern.h"
 #include "render/canvas.h"
@@ -20,12 +22,6 @@ namespace {
 
 constexpr double kMapX = 20, kMapY = 104, kMapW = kMapPixelsW, kMapH = kMapPixelsH;
 constexpr double kPanelX = 1130, kPanelW = 604;
-
-std::string format(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
 
 // Altitude colours, from the opening (dark blue) to the ground (orange).
 Rgb altitudeColour(double fraction) {
@@ -155,7 +151,7 @@ void label(cairo_t* cr, double x, double y, const std::string& text, LabelPlacer
   cairo_restore(cr);
 }
 
-std::string altitudeText(double h) { return format("%.0f ft / %.0f m", metresToFeet(h), h); }
+std::string altitudeText(double h) { return fmt::format("{:.0f} ft / {:.0f} m", metresToFeet(h), h); }
 
 // The wind box: the surface (or lowest) wind with an arrow, the levels the
 // descent passes through (lowest first), and every warning about the wind.
@@ -214,16 +210,15 @@ void drawWindBox(cairo_t* cr, const PlanRequest& in, const SheetContext& ctx, co
     cairo_close_path(cr);
     cairo_fill(cr);
     drawText(cr, x + 120, y + 12, text.title, 15, true);
-    drawText(cr, x + 120, y + 34, format("from %03.0f\u00b0", headingDeg(w.fromRad())), 22, true);
-    std::string speed = format("%.0f kt (%.1f m/s)", msToKnots(w.speed()), w.speed());
-    if (gust > w.speed()) speed += format(", gusts %.0f kt", msToKnots(gust));
+    drawText(cr, x + 120, y + 34, fmt::format("from {:03.0f}\u00b0", headingDeg(w.fromRad())), 22, true);
+    std::string speed = speedWords(w.speed());
+    if (gust > w.speed()) speed += fmt::format(", gusts {:.0f} kt", msToKnots(gust));
     drawText(cr, x + 120, y + 66, speed, 17);
   } else {
     const bool variable = ctx.wind && ctx.wind->spread.any_direction;
     drawText(cr, x + 20, y + 28, variable ? "VARIABLE, planned as calm" : "WIND CALM", 22, true);
     if (variable)
-      drawText(cr, x + 20, y + 62, format("%.0f kt (%.1f m/s), direction unknown", msToKnots(ctx.wind->spread.variable_speed_ms),
-                                         ctx.wind->spread.variable_speed_ms), 16);
+      drawText(cr, x + 20, y + 62, speedWords(ctx.wind->spread.variable_speed_ms) + ", direction unknown", 16);
   }
 }
 
@@ -244,7 +239,7 @@ void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h,
   std::vector<Item> items{{kLandingColour, 0.6, "Landing area"},
                           {kGroundVolumeColour, 0.6, "No fly from the ground"},
                           {kAloftVolumeColour, 0.6, "No fly above its floor"}};
-  if (holding) items.push_back({{0.10, 0.45, 0.85}, 0.3, "Holding area at " + format("%.0f ft", metresToFeet(decision_h))});
+  if (holding) items.push_back({{0.10, 0.45, 0.85}, 0.3, "Holding area at " + fmt::format("{:.0f} ft", metresToFeet(decision_h))});
   for (size_t i = 0; i < items.size(); ++i) {
     setColour(cr, items[i].c, items[i].alpha);
     cairo_rectangle(cr, x + 12, y + 12 + i * 28, 28, 18);
@@ -269,7 +264,7 @@ void drawLegend(cairo_t* cr, const MapFrame& f, double top_h, double decision_h,
     cairo_fill(cr);
   }
   setColour(cr, {0.1, 0.1, 0.1});
-  drawText(cr, x + 12, y + 168, format("%.0f ft", metresToFeet(top_h)), 13);
+  drawText(cr, x + 12, y + 168, fmt::format("{:.0f} ft", metresToFeet(top_h)), 13);
   drawText(cr, x + 252, y + 168, "0 ft", 13, false, Align::kRight);
 }
 
@@ -325,7 +320,7 @@ void drawTrack(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const P
   for (size_t i = 1; i < s.size(); ++i)
     if (s[i - 1].state.h >= rules.final_m && s[i].state.h < rules.final_m) {
       marks.push_back({&s[i],
-                       format("FINAL %03.0f\u00b0  ", headingDeg(rules.finalHeading(in.wind.surface()))) +
+                       fmt::format("FINAL {:03.0f}\u00b0  ", headingDeg(rules.finalHeading(in.wind.surface()))) +
                            altitudeText(rules.final_m),
                        {0.93, 0.42, 0.08}});
       break;
@@ -393,10 +388,10 @@ void drawTimePanel(cairo_t* cr, double x, double y, double w, double h, const st
   setColour(cr, {0.1, 0.1, 0.1});
   drawText(cr, x, y, title, 18, true);
   panel.drawBackground(cr);
-  panel.drawYGrid(cr, axisTicks(vmin, vmax, tick), [](double v) { return format("%.0f", v); });
+  panel.drawYGrid(cr, axisTicks(vmin, vmax, tick), [](double v) { return fmt::format("{:.0f}", v); });
   for (const auto& [v, text] : guides) panel.drawGuide(cr, v, text);
   panel.drawXLabels(cr, axisTicks(0.0, tmax, tmax > 150 ? 30 : tmax > 60 ? 20 : 10),
-                    [](double t) { return format("%.0f", t); }, "time, s");
+                    [](double t) { return fmt::format("{:.0f}", t); }, "time, s");
   drawText(cr, x, panel.top() + 4, unit, 12);
   panel.drawLine(cr, s.t, s.v, {0.15, 0.35, 0.75}, 2.2);
   panel.drawBorder(cr);
@@ -446,10 +441,10 @@ WindBoxText windBoxText(const PlanRequest& in, const SheetContext& ctx) {
   WindBoxText out;
   const bool surface = !ctx.wind || ctx.wind->surface_measured;
   out.title = surface ? (in.wind.isConstant() ? "WIND" : "SURFACE WIND")
-                      : format("WIND AT %.0f ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
+                      : fmt::format("WIND AT {:.0f} ft (lowest level)", metresToFeet(in.wind.levels().front().height_m));
   for (const WindLevel& l : windRows(in))
-    out.rows.push_back(format("%6.0f ft %5.0f m", metresToFeet(l.height_m), l.height_m) + "   " +
-                       (!l.wind.isCalm() ? format("%03.0f° %3.0f kt %4.1f m/s", headingDeg(l.wind.fromRad()),
+    out.rows.push_back(fmt::format("{:6.0f} ft {:5.0f} m", metresToFeet(l.height_m), l.height_m) + "   " +
+                       (!l.wind.isCalm() ? fmt::format("{:03.0f}° {:3.0f} kt {:4.1f} m/s", headingDeg(l.wind.fromRad()),
                                                               msToKnots(l.wind.speed()), l.wind.speed())
                                                      : std::string("calm")));
   if (ctx.wind) out.notes = ctx.wind->warnings;
@@ -466,20 +461,20 @@ std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
   GeoPoint g = in.site->frame->toGeo({in.start.north, in.start.east});
   std::string text =
       "<b>Canopy</b>  " + escapeMarkup(c.name) + "\n" +
-      format("    airspeed %.0f kt (%.1f m/s), glide %.1f : 1, bank limit %.0f\u00b0\n", msToKnots(c.airspeed_ms),
-             c.airspeed_ms, c.glide_ratio, radToDeg(c.max_bank_rad)) +
-      "<b>Opening</b>  " + altitudeText(in.start.h) + format(" AGL, heading %03.0f\u00b0\n", headingDeg(in.start.heading)) +
-      format("    %.5f, %.5f  (", g.lat_deg, g.lon_deg) + offsetInWords(in.start.north, in.start.east) + " of the origin)\n" +
-      format("<b>Flight time</b>  %.0f s (%.1f min)     ", p.flight_time_s, p.flight_time_s / 60) +
-      format("<b>Maximum bank</b>  %.0f\u00b0\n", radToDeg(p.max_bank_rad)) +
-      format("<b>Final approach</b>  %03.0f\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
+      "    airspeed " + speedWords(c.airspeed_ms) +
+      fmt::format(", glide {:.1f} : 1, bank limit {:.0f}\u00b0\n", c.glide_ratio, radToDeg(c.max_bank_rad)) +
+      "<b>Opening</b>  " + altitudeText(in.start.h) + fmt::format(" AGL, heading {:03.0f}\u00b0\n", headingDeg(in.start.heading)) +
+      fmt::format("    {:.5f}, {:.5f}  (", g.lat_deg, g.lon_deg) + offsetInWords(in.start.north, in.start.east) + " of the origin)\n" +
+      fmt::format("<b>Flight time</b>  {:.0f} s ({:.1f} min)     ", p.flight_time_s, p.flight_time_s / 60) +
+      fmt::format("<b>Maximum bank</b>  {:.0f}\u00b0\n", radToDeg(p.max_bank_rad)) +
+      fmt::format("<b>Final approach</b>  {:03.0f}\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
       altitudeText(in.site->final_approach.final_m) + "\n" +
-      format("    %.0f ft (%.0f m) long, ", metresToFeet(p.final_leg_m), p.final_leg_m) +
-      format("ground speed %.0f kt (%.1f m/s)\n", msToKnots(p.final_ground_speed_ms), p.final_ground_speed_ms) +
-      format("<b>Hand-over</b> at %.0f ft: from there fly straight at the final heading, wings level by %.0f ft",
+      fmt::format("    {:.0f} ft ({:.0f} m) long, ", metresToFeet(p.final_leg_m), p.final_leg_m) +
+      "ground speed " + speedWords(p.final_ground_speed_ms) + "\n" +
+      fmt::format("<b>Hand-over</b> at {:.0f} ft: from there fly straight at the final heading, wings level by {:.0f} ft",
              metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
   if (const double margin = in.site->landing_rules.touchdown_margin_m; margin > 0)
-    text += format("\n<b>Touchdown</b> at least %.0f ft (%.0f m) inside the landing area's edge", metresToFeet(margin),
+    text += fmt::format("\n<b>Touchdown</b> at least {:.0f} ft ({:.0f} m) inside the landing area's edge", metresToFeet(margin),
                    margin);
   return text;
 }
@@ -490,7 +485,7 @@ std::vector<std::string> planWarnings(const PlanRequest& in, const PlanOutcome& 
   const double limit = in.canopy.max_bank_rad;
   for (const FlightSample& s : o.plan.samples)
     if (std::abs(s.bank) >= limit - degToRad(0.5)) {
-      out.push_back(format("This plan uses the canopy's full %.0f\u00b0 bank limit (first at ", radToDeg(limit)) +
+      out.push_back(fmt::format("This plan uses the canopy's full {:.0f}\u00b0 bank limit (first at ", radToDeg(limit)) +
                     altitudeText(s.state.h) + "): there is no bank left in reserve. Brief it with care.");
       break;
     }
@@ -501,7 +496,7 @@ SummaryPanelText summaryPanelText(const PlanRequest& in, const PlanOutcome& o, c
   std::string text = summaryMarkup(in, o);
   if (ctx.holding && ctx.holding->found)
     text += "\n<b>Holding area</b> (blue): at " + altitudeText(ctx.holding->height_m) +
-            format(", on heading %03.0f\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
+            fmt::format(", on heading {:03.0f}\u00b0, this pattern still lands safely from anywhere in it", headingDeg(ctx.holding->entry.state.heading));
   if (ctx.independent && ctx.independent->verified) {
     // The margins the independent check measured: the nearest volume (every
     // volume's is in summary.json) and the touchdown's distance inside the area's edge.
@@ -511,12 +506,12 @@ SummaryPanelText summaryPanelText(const PlanRequest& in, const PlanOutcome& o, c
     std::string margins;
     if (nearest != clearances.end()) {
       const std::string& key = nearest->first;
-      margins = format("%.0f m (%.0f ft) from ", nearest->second, metresToFeet(nearest->second)) +
+      margins = fmt::format("{:.0f} m ({:.0f} ft) from ", nearest->second, metresToFeet(nearest->second)) +
                 escapeMarkup(key.substr(key.find(' ') + 1)) + " at the closest";
     }
     if (const auto& edge = ctx.independent->touchdown_inside_edge_m)
       margins += (margins.empty() ? "" : "; ") +
-                 format("touchdown %.0f m (%.0f ft) inside the landing area's edge", *edge, metresToFeet(*edge));
+                 fmt::format("touchdown {:.0f} m ({:.0f} ft) inside the landing area's edge", *edge, metresToFeet(*edge));
     if (!margins.empty()) text += "\n<b>Clearances</b>  " + margins;
   }
   if (!ctx.bracket.empty()) text += "\n<b>Other sheets</b>  " + escapeMarkup(ctx.bracket);
@@ -567,11 +562,7 @@ namespace {
 void drawHeader(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const SheetContext& ctx) {
   setColour(cr, {0.1, 0.1, 0.1});
   drawTextLine(cr, 20, 14, in.site->name + " \u2014 landing pattern", 30, true, kSheetWidth - 300);
-  const WindVector w = in.wind.surface();
-  const std::string cond = !w.isCalm() ? format("Wind from %03.0f\u00b0 at %.0f kt (%.1f m/s)", headingDeg(w.fromRad()),
-                                                msToKnots(w.speed()), w.speed())
-                                       : std::string("Calm wind");
-  drawText(cr, 20, 52, cond + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
+  drawText(cr, 20, 52, windWords(in.wind.surface()) + "   \u00b7   " + ctx.date + "   \u00b7   heights above the landing area", 20);
   if (ctx.wind) {
     std::string source = "Wind source: " + ctx.wind->source;
     if (ctx.wind->valid_utc)
@@ -780,12 +771,12 @@ void drawSideView(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, doub
                         panel.py(lo) - panel.py(hi));
     cairo_fill(cr);
   }
-  panel.drawYGrid(cr, axisTicks(0.0, top_ft, 500), [](double v) { return format("%.0f", v); });
+  panel.drawYGrid(cr, axisTicks(0.0, top_ft, 500), [](double v) { return fmt::format("{:.0f}", v); });
   const FinalApproachRules& r = in.site->final_approach;
   panel.drawGuide(cr, metresToFeet(r.handover_m), "hand-over");
   panel.drawGuide(cr, metresToFeet(in.site->decision_height_m), "decision");
   const double step = dist.back() > 4000 ? 1000 : dist.back() > 1500 ? 500 : 200;
-  panel.drawXLabels(cr, axisTicks(0.0, dist.back(), step), [](double d) { return format("%.0f", d); },
+  panel.drawXLabels(cr, axisTicks(0.0, dist.back(), step), [](double d) { return fmt::format("{:.0f}", d); },
                     "over the ground, m");
   drawText(cr, x, panel.top() + 4, "ft", 12);
   panel.drawLine(cr, dist, height, {0.15, 0.35, 0.75}, 2.2);
@@ -804,7 +795,7 @@ void drawBankPanel(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, dou
   std::vector<std::pair<double, std::string>> guides;
   if (const double low = in.site->final_approach.low_bank_height_m; low > 0)
     guides = {{radToDeg(in.site->final_approach.low_bank_limit_rad), ""},
-              {-radToDeg(in.site->final_approach.low_bank_limit_rad), format("limit below %.0f ft", metresToFeet(low))}};
+              {-radToDeg(in.site->final_approach.low_bank_limit_rad), fmt::format("limit below {:.0f} ft", metresToFeet(low))}};
   drawTimePanel(cr, x, y, w, h, "Bank angle (right +)", bank, -bank_top, bank_top, 10, "deg", guides);
 }
 
@@ -825,12 +816,12 @@ double drawPatternTable(cairo_t* cr, const PatternDescription& pattern, double x
     const Turn& t = pattern.turns[k];
     const std::string cells[] = {
         std::to_string(k + 1),
-        format("%.0f\u2192%.0f ft (%.0f\u2192%.0f m)", metresToFeet(t.start_h_m), metresToFeet(t.end_h_m), t.start_h_m, t.end_h_m),
-        std::string(t.right ? "R " : "L ") + format("%.0f\u00b0", radToDeg(t.heading_change_rad)),
-        format("%.0f\u00b0", radToDeg(t.max_bank_rad)),
-        format("%03.0f\u00b0 \u2192 %03.0f\u00b0", headingDeg(t.track_before_rad), headingDeg(t.track_after_rad)),
-        format("%.0f\u00b0", std::abs(radToDeg(t.crab_after_rad))) + (std::abs(radToDeg(t.crab_after_rad)) < 0.5 ? "" : t.crab_after_rad > 0 ? " R" : " L"),
-        format("%.0f kt", msToKnots(t.ground_speed_after_ms))};
+        fmt::format("{:.0f}\u2192{:.0f} ft ({:.0f}\u2192{:.0f} m)", metresToFeet(t.start_h_m), metresToFeet(t.end_h_m), t.start_h_m, t.end_h_m),
+        std::string(t.right ? "R " : "L ") + fmt::format("{:.0f}\u00b0", radToDeg(t.heading_change_rad)),
+        fmt::format("{:.0f}\u00b0", radToDeg(t.max_bank_rad)),
+        fmt::format("{:03.0f}\u00b0 \u2192 {:03.0f}\u00b0", headingDeg(t.track_before_rad), headingDeg(t.track_after_rad)),
+        fmt::format("{:.0f}\u00b0", std::abs(radToDeg(t.crab_after_rad))) + (std::abs(radToDeg(t.crab_after_rad)) < 0.5 ? "" : t.crab_after_rad > 0 ? " R" : " L"),
+        fmt::format("{:.0f} kt", msToKnots(t.ground_speed_after_ms))};
     if (k % 2 == 0) {
       cairo_set_source_rgba(cr, 0.1, 0.3, 0.7, 0.07);
       cairo_rectangle(cr, x - 4, at - 1, w + 4, 19);
@@ -878,7 +869,7 @@ void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   cairo_stroke(cr);
   std::string left = ctx.date + "   \u00b7   seed " + std::to_string(in.settings.seed) + "   \u00b7   method " +
                      methodName(in.settings.method) + "   \u00b7   dzbrief " + ctx.version;
-  if (o.verified()) left += format("   \u00b7   effort \u222b\u03c6\u00b2dt %.2f rad\u00b2s", o.plan.cost);
+  if (o.verified()) left += fmt::format("   \u00b7   effort \u222b\u03c6\u00b2dt {:.2f} rad\u00b2s", o.plan.cost);
   drawTextLine(cr, 20, 1160, left, 15, false, 820);
   const std::string right = o.verified() ? "Verified every 0.1 s against all " + std::to_string(o.volumes_checked) +
                                                " constraint volumes, the workspace and the final-approach rules"
@@ -886,7 +877,7 @@ void drawFooter(cairo_t* cr, const PlanRequest& in, const PlanOutcome& o, const 
   drawText(cr, kSheetWidth - 20, 1160, right, 15, true, Align::kRight);
   if (o.verified() && ctx.independent && ctx.independent->verified)
     drawText(cr, kSheetWidth - 20, 1178,
-             format("and re-checked independently (RK4 every %.2f s, GEOS geometry; track within %.2f m of its re-flight)",
+             fmt::format("and re-checked independently (RK4 every {:.2f} s, GEOS geometry; track within {:.2f} m of its re-flight)",
                     ctx.independent->step_s, ctx.independent->max_track_deviation_m),
              13, false, Align::kRight);
   const auto& features = in.site->map.features;

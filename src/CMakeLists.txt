@@ -7,7 +7,7 @@
 include(DzbriefModule)
 
 dzbrief_module(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
-  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp core/progress.cpp core/parallel.cpp
+  SOURCES core/diagnostics.cpp core/file_io.cpp core/json_reader.cpp core/time.cpp core/output_folder.cpp core/progress.cpp core/parallel.cpp core/unit_words.cpp
   LIBS nlohmann_json::nlohmann_json date::date-tz fmt::fmt Threads::Threads)
 target_compile_definitions(dzbrief_core PUBLIC DZBRIEF_VERSION="${PROJECT_VERSION}")
 

@@ -15,7 +15,9 @@
 #include "core/file_io.h"
 #include "core/json_reader.h"
 #include "core/parallel.h"
+#include "core/unit_words.h"
 #include "core/units.h"
+#include "canopy/wind.h"
 #include "planner/flight_check.h"
 #include "planner/gates.h"
 #include "planner/grid_nearest_neighbors.h"
@@ -40,6 +42,19 @@ struct Cloud {
 };
 
 }  // namespace
+
+// Golden words, rounded as printed: feet and knots to the unit, metres to
+// the metre and metres per second to 0.1.
+TEST(UnitWords, PilotUnitsFirstWithMetricBeside) {
+  EXPECT_EQ(heightWords(1005.84), "3300 ft (1006 m)");
+  EXPECT_EQ(heightWords(0.0), "0 ft (0 m)");
+  EXPECT_EQ(speedWords(knotsToMs(10.0)), "10 kt (5.1 m/s)");
+  EXPECT_EQ(speedWords(15.0), "29 kt (15.0 m/s)");
+  EXPECT_EQ(speedWords(knotsToMs(4.0)), "4 kt (2.1 m/s)");  // a knot value that is inexact in m/s stays whole
+  EXPECT_EQ(windWords(WindVector::fromDirection(degToRad(180.0), knotsToMs(10.0))), "Wind from 180\u00b0 at 10 kt (5.1 m/s)");
+  EXPECT_EQ(windWords(WindVector::fromDirection(degToRad(5.0), knotsToMs(12.0))), "Wind from 005\u00b0 at 12 kt (6.2 m/s)");
+  EXPECT_EQ(windWords(WindVector{}), "Calm wind");
+}
 
 TEST(GridNearestNeighbors, AgreesWithBruteForceIncludingTiesAndCellBoundaries) {
   constexpr double kCell = 20.0;

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "core/unit_words.h"
 #include "core/units.h"
 
 namespace dzbrief {
@@ -94,6 +97,11 @@ WindVector WindProfile::driftOverLinearDescent(double h0, double h1, double dura
     sum.east += 0.5 * (a.east + b.east) * dt;
   }
   return sum;
+}
+
+std::string windWords(const WindVector& w) {
+  if (w.isCalm()) return "Calm wind";
+  return fmt::format("Wind from {:03.0f}\u00b0 at {}", headingDeg(w.fromRad()), speedWords(w.speed()));
 }
 
 }  // namespace dzbrief

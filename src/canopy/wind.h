@@ -2,6 +2,7 @@
 // Horizontal wind as a function of height above the landing area.
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct WindOnFinal {
 };
 /// The speed `speed_ms` from `from_rad` resolved on a final heading.
 WindOnFinal windOnFinal(double heading_rad, double from_rad, double speed_ms);
+
+/// "Wind from 180° at 10 kt (5.1 m/s)", or "Calm wind".
+std::string windWords(const WindVector& w);
 
 /// One level of a wind profile.
 struct WindLevel {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/unit_words.h"
 #include "core/units.h"
 
 namespace dzbrief {
@@ -74,7 +75,6 @@ double headingChange(const std::vector<FlightSample>& s, size_t first, size_t la
   return change;
 }
 
-std::string heightWords(double h_m) { return fmt::format("{:.0f} ft ({:.0f} m)", metresToFeet(h_m), h_m); }
 
 }  // namespace
 

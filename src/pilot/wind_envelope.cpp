@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "core/unit_words.h"
 #include "core/units.h"
 #include "pilot/pilot_model.h"
 
@@ -56,8 +57,6 @@ WindProfile respeeded(const WindProfile& wind, const std::vector<double>& height
   return WindProfile(levels);
 }
 
-/// "4 kt (2.1 m/s)": a shear's size, as the stress flights and their words name it.
-std::string knotsWords(double kt) { return fmt::format("{:.0f} kt ({:.1f} m/s)", kt, knotsToMs(kt)); }
 
 /// Heights every 50 m from the ground to top_m: a change of speed linear in
 /// height is not linear in the wind vector, which the profile interpolates.
@@ -199,7 +198,7 @@ std::string WindEnvelope::stressWords() const {
                                        left.size(), stresses.size());
   for (const StressFlight& s : stresses)
     if (!s.safe) return fmt::format("Not safe in {}: {}.{}", s.what, ruleWords(s.failure), other_direction);
-  const std::string shear = knotsWords(shear_kt);
+  const std::string shear = speedWords(knotsToMs(shear_kt));
   if (stresses_any_direction)
     return fmt::format("Also safe in a wind from any direction (every 30\u00b0) that rises from calm at the ground to "
                        "{} at the opening, or falls from {} at the ground to calm at the opening.{}",
@@ -372,7 +371,7 @@ WindEnvelope windEnvelope(const PlanRequest& in, const PlanOutcome& o, const Env
   env.shear_kt = grid.shear_kt;
   env.gust_factor = grid.gust_factor;
   const double shear_ms = knotsToMs(grid.shear_kt);
-  const std::string shear = knotsWords(grid.shear_kt);
+  const std::string shear = speedWords(shear_ms);
   const std::string below = fmt::format("the wind below the hand-over ({:.0f} ft)", metresToFeet(handover_m));
   // Each `what` follows "Not safe in ": it names the wind without a colon.
   std::vector<std::pair<std::string, WindProfile>> stresses;

@@ -11,6 +11,7 @@
 
 #include "core/diagnostics.h"
 #include "core/parallel.h"
+#include "core/unit_words.h"
 #include "core/units.h"
 #include "planner/gates.h"
 #include "planner/smoother.h"
@@ -74,9 +75,9 @@ std::string surfaceWindProblem(const PlanRequest& in, const FlightSimulator& sim
                        "cannot fly forward into it",
                msToKnots(strongest), strongest, msToKnots(airspeed), airspeed, canopy.params().airspeed_ms);
   if (spread.any_direction && spread.variable_speed_ms > in.site->max_variable_wind_ms)
-    return fmt::format("the surface wind is variable in direction at {:.0f} kt ({:.1f} m/s), above the site's limit of "
-                       "{:.0f} kt for planning a variable wind as calm: no final direction can be chosen",
-               msToKnots(spread.variable_speed_ms), spread.variable_speed_ms, msToKnots(in.site->max_variable_wind_ms));
+    return fmt::format("the surface wind is variable in direction at {}, above the site's limit of {:.0f} kt for "
+                       "planning a variable wind as calm: no final direction can be chosen",
+                       speedWords(spread.variable_speed_ms), msToKnots(in.site->max_variable_wind_ms));
 
   // Every surface wind the final must accept: the mean and the gust, over the direction's range.
   const WindVector mean = in.wind.surface();

@@ -24,12 +24,6 @@ std::string ordinal(size_t n) {
 
 json orNull(double v) { return std::isfinite(v) ? json(std::round(v * 1000) / 1000) : json(nullptr); }
 
-std::string windWords(const WindProfile& wind) {
-  const WindVector w = wind.surface();
-  if (w.isCalm()) return "Calm wind";
-  return fmt::format("Wind from {:03.0f}\u00b0 at {:.0f} kt ({:.1f} m/s)", headingDeg(w.fromRad()), msToKnots(w.speed()),
-                     w.speed());
-}
 
 std::string pairWords(const LoadPlan& load, const std::vector<LoadTrackRows>& rows, const PairSeparation& p) {
   if (std::isfinite(p.min_horizontal_m))
@@ -92,7 +86,7 @@ std::vector<std::pair<std::string, std::string>> loadFiles(const LoadPlan& load,
   sheet.load_name = load.name;
   sheet.date = date;
   sheet.version = DZBRIEF_VERSION;
-  sheet.wind = windWords(first.wind);
+  sheet.wind = windWords(first.wind.surface());
   sheet.rule = load.rule;
   sheet.verified = load.verified();
   const size_t n = load.jumpers.size(), ok = load.verifiedCount();
