@@ -469,13 +469,12 @@ std::string summaryMarkup(const PlanRequest& in, const PlanOutcome& o) {
       fmt::format("<b>Maximum bank</b>  {:.0f}\u00b0\n", radToDeg(p.max_bank_rad)) +
       fmt::format("<b>Final approach</b>  {:03.0f}\u00b0 below ", headingDeg(in.site->final_approach.finalHeading(in.wind.surface()))) +
       altitudeText(in.site->final_approach.final_m) + "\n" +
-      fmt::format("    {:.0f} ft ({:.0f} m) long, ", metresToFeet(p.final_leg_m), p.final_leg_m) +
+      "    " + heightWords(p.final_leg_m) + " long, " +
       "ground speed " + speedWords(p.final_ground_speed_ms) + "\n" +
       fmt::format("<b>Hand-over</b> at {:.0f} ft: from there fly straight at the final heading, wings level by {:.0f} ft",
-             metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
+                  metresToFeet(in.site->final_approach.handover_m), metresToFeet(in.site->final_approach.final_m));
   if (const double margin = in.site->landing_rules.touchdown_margin_m; margin > 0)
-    text += fmt::format("\n<b>Touchdown</b> at least {:.0f} ft ({:.0f} m) inside the landing area's edge", metresToFeet(margin),
-                   margin);
+    text += "\n<b>Touchdown</b> at least " + heightWords(margin) + " inside the landing area's edge";
   return text;
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/json_reader.h"
+#include "core/unit_words.h"
 #include "core/units.h"
 #include "site/site_map.h"
 
@@ -58,9 +59,8 @@ LoadJumperSpec readJumper(const nlohmann::json& value, size_t i, const Site& sit
   if (auto h = o.length("opening_height", true)) {
     j.opening_height_m = *h;
     if (!(*h >= 100.0 && *h <= site.workspace.ceiling_m))
-      diags.error(fmt::format("{}: opening height {:.0f} ft ({:.0f} m) is outside 330 ft (100 m) to the site's "
-                              "workspace ceiling, {:.0f} ft ({:.0f} m)",
-                              who, metresToFeet(*h), *h, metresToFeet(site.workspace.ceiling_m), site.workspace.ceiling_m));
+      diags.error(fmt::format("{}: opening height {} is outside 330 ft (100 m) to the site's workspace ceiling, {}", who,
+                              heightWords(*h), heightWords(site.workspace.ceiling_m)));
   }
   if (auto p = o.object("opening")) {
     auto north = p->number("north_m"), east = p->number("east_m");

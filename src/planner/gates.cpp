@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/unit_words.h"
 #include "core/units.h"
 #include "planner/verifier.h"
 
@@ -73,10 +74,10 @@ std::vector<Gate> gatesOf(const FlightSimulator& sim, const FlightCheck& check, 
     const auto most = std::max_element(broken.begin(), broken.end(),
                                        [](const auto& a, const auto& b) { return a.second < b.second; });
     *why_none = fmt::format(
-        "no final into a landing area: the site's final-approach law, flown from the hand-over at {:.0f} ft ({:.0f} m) "
+        "no final into a landing area: the site's final-approach law, flown from the hand-over at {} "
         "on headings within 90 deg of the final heading {:.0f} deg, comes down in no landing area without breaking a "
         "rule",
-        metresToFeet(h0), h0, radToDeg(wrapTwoPi(sim.finalHeading())));
+        heightWords(h0), radToDeg(wrapTwoPi(sim.finalHeading())));
     if (std::isfinite(track_rad))
       *why_none += fmt::format(" (in this wind a final on that heading tracks {:.0f} deg over the ground)",
                                radToDeg(wrapTwoPi(track_rad)));
