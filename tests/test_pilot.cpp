@@ -193,6 +193,71 @@ TEST(Pilot, ATrackWhoseBankCatchesUpWithTheLawReFliesWithinCentimetres) {
   EXPECT_LT(v.max_track_deviation_m, 0.01);  // 0.06 m with those rows read as steps
 }
 
+// Issue #16: a brief warm-starts a condition from a neighbour's track flown
+// by the pilot in its wind (studies/briefing.cpp), as a schedule. The
+// simulator flying that schedule repeats the pilot's flight to the hand-over:
+// the bank is linear between the pilot's samples, as the pilot flew it.
+TEST_F(PaperSamplePlan, APilotsFlightAsAScheduleReFliesItToTheHandover) {
+  const CanopyModel canopy(in_.canopy);
+  const FinalApproachRules& r = site_->final_approach;
+  const WindProfile stronger(WindVector{in_.wind.surface().north + 2.0, in_.wind.surface().east - 1.0});
+  const auto flown = flyLikeAPilot(outcome_.plan.samples, in_.wind, canopy, stronger, r, r.finalHeading(stronger.surface()));
+  const auto handover = [](const std::vector<FlightSample>& f) {
+    return *std::find_if(f.begin(), f.end(), [](const FlightSample& s) { return s.final_approach; });
+  };
+  const BankSchedule schedule = scheduleOf(flown);
+  ASSERT_GT(schedule.size(), 100u);
+  const FlightSimulator sim(canopy, stronger, r);
+  const FlightSample by_pilot = handover(flown);
+  const FlightSample by_schedule = handover(sim.trajectory(flown.front().state, schedule, 0.1));
+  EXPECT_NEAR(by_schedule.t, by_pilot.t, 0.11);
+  EXPECT_LT(std::hypot(by_schedule.state.north - by_pilot.state.north, by_schedule.state.east - by_pilot.state.east), 1.0);
+  // Held after the hand-over, and nothing from an empty flight.
+  EXPECT_EQ(schedule.back().bank_start, schedule.back().bank_end);
+  EXPECT_TRUE(scheduleOf({}).empty());
+}
+
+// Issue #16: Elsinore 180 deg/10 kt at seed 5. Its own search ends in a
+// left spiral east of the motocross track (0.715); the cheap way round is a
+// right-hand loop round the runways' far ends (0.642 best known), which the
+// 5 kt plan flies. That plan's schedule flown in 10 kt drifts off its way
+// round, and no round from it ends safe; its track flown by the pilot in
+// 10 kt keeps the loop, and the polish from it comes within 5% of the best
+// known, with the bank still smooth (no steps).
+TEST(Elsinore, ThePolishFromANeighboursTrackFlownHereFindsTheCheapWayRound) {
+  const std::unique_ptr<Site> site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  auto request = [&](double kt) {
+    PlanRequest in = PlanRequest::forSite(*site);
+    in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(kt))));
+    in.settings.threads = 1;
+    in.settings.seed = 5;
+    in.settings.iterations = 2000;
+    return in;
+  };
+  const PlanRequest here = request(10), there = request(5);
+  const PlanOutcome own = planLanding(here);
+  const PlanOutcome neighbour = planLanding(there);
+  ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
+  const FinalApproachRules& rules = site->final_approach;
+  const WarmStart track{scheduleOf(flyLikeAPilot(neighbour.plan.samples, there.wind, CanopyModel(here.canopy), here.wind,
+                                                 rules, rules.finalHeading(here.wind.surface()))),
+                        true};
+  const PlanOutcome by_schedule = polishFrom(here, own, {{neighbour.search.schedule, false}});
+  const PlanOutcome by_track = polishFrom(here, own, {track});
+  ASSERT_TRUE(by_track.verified());
+  const double best_known = 0.642561;  // bench/best-known/elsinore.csv
+  EXPECT_GT(own.plan.cost, 1.05 * best_known) << "seed 5's own plan is no longer the costly one; pick a seed whose is";
+  EXPECT_GT(by_schedule.plan.cost, 1.05 * best_known);
+  EXPECT_LT(by_track.plan.cost, 1.05 * best_known);
+  // Smooth: the bank changes by at most 2 deg/s before the hand-over (0.64
+  // now; a descent on the track's own 0.1 s pieces would leave steps).
+  double steepest = 0.0;
+  const std::vector<FlightSample>& f = by_track.plan.samples;
+  for (size_t i = 1; i < f.size() && !f[i].final_approach; ++i)
+    steepest = std::max(steepest, radToDeg(std::abs(f[i].bank - f[i - 1].bank)) / (f[i].t - f[i - 1].t));
+  EXPECT_LT(steepest, 2.0);
+}
+
 TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {
   const WindProfile p({{0.0, WindVector::fromDirection(degToRad(270), 5.0)}, {500.0, WindVector::fromDirection(degToRad(300), 10.0)}});
   const WindProfile q = perturbedWind(p, degToRad(20), knotsToMs(-2));

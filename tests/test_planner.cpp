@@ -286,14 +286,14 @@ TEST(Elsinore, APolishFromANeighboursPlanKeepsOnlyACheaperVerifiedPlan) {
   const PlanOutcome own = planLanding(unpolished);
   const PlanOutcome neighbour = planLanding(request(135, 5));
   ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
-  const PlanOutcome warm = polishFrom(here, own, {neighbour.search.schedule});
+  const PlanOutcome warm = polishFrom(here, own, {{neighbour.search.schedule, false}});
   ASSERT_TRUE(warm.verified());
   EXPECT_LT(warm.plan.cost, 0.9 * own.plan.cost) << "own " << own.plan.cost;
   EXPECT_EQ(warm.improvements.back().cost, warm.plan.cost);
   // The winner is a plan for this wind: the verifier passes its schedule here.
   EXPECT_TRUE(fly(here, warm.search.schedule).verified);
   // A start that only loses keeps the plan as it was.
-  const PlanOutcome same = polishFrom(here, warm, {{{degToRad(25), degToRad(25), 300.0}}});
+  const PlanOutcome same = polishFrom(here, warm, {{{{degToRad(25), degToRad(25), 300.0}}, false}});
   EXPECT_EQ(same.plan.cost, warm.plan.cost);
   EXPECT_EQ(same.search.schedule.size(), warm.search.schedule.size());
 }

@@ -15,6 +15,16 @@ double bankAt(const BankSchedule& schedule, double t) {
   return schedule.empty() ? 0.0 : schedule.back().bank_end;
 }
 
+BankSchedule scheduleOf(const std::vector<FlightSample>& flown) {
+  BankSchedule out;
+  if (flown.empty()) return out;
+  for (size_t i = 1; i < flown.size() && !flown[i - 1].final_approach; ++i)
+    out.push_back({flown[i - 1].bank, flown[i].bank, flown[i].t - flown[i - 1].t});
+  const double last = out.empty() ? flown.front().bank : out.back().bank_end;
+  out.push_back({last, last, 3600.0});
+  return out;
+}
+
 FlightSimulator::FlightSimulator(const CanopyModel& canopy, const WindProfile& wind,
                                  FinalApproachRules rules, double law_dt)
     : canopy_(canopy), wind_(wind), rules_(rules), law_dt_(law_dt) {

@@ -62,6 +62,11 @@ struct FlightSample {
   bool final_approach = false;  ///< the law is flying
 };
 
+/// The bank of a flown trajectory (a pilot's, say) as a schedule: linear
+/// between its samples until the final-approach law takes over, then held
+/// for an hour, so that the simulator flying it repeats the flight.
+BankSchedule scheduleOf(const std::vector<FlightSample>& flown);
+
 enum class FlightEnd { kTouchdown, kScheduleEnd, kAborted };
 
 /// One RK4 step of the canopy model from `s`, with the bank a function of

@@ -343,7 +343,7 @@ PlanOutcome planOnce(const PlanRequest& in) {
 
 }  // namespace
 
-PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<BankSchedule>& starts) {
+PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<WarmStart>& starts) {
   if (starts.empty() || (!current.verified() && current.status != PlanStatus::kNotFound)) return current;
   const auto t_start = std::chrono::steady_clock::now();
   CanopyModel canopy(in.canopy);
@@ -354,14 +354,31 @@ PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::ve
   so.seed = in.settings.seed;
   so.round_evaluations = in.settings.polish_evaluations;
   so.evaluations = std::numeric_limits<unsigned>::max();
-  Polisher polisher(sim, check, in.start, so);
   const double earlier_s = current.search.planning_time_s;
   Incumbent incumbent(current, sim, check, in.start, [&] { return earlier_s + secondsSince(t_start); });
-  for (const BankSchedule& start : starts) {
-    polisher.from(start);
+  // Restarts polish the best start's plan as they polish the search's
+  // (planOnce): a neighbour's track re-flown here is often the cheap way
+  // round, but its first round ends a few per cent above the best
+  // (Elsinore 180 deg/10 kt). Only the best start's: restarts for every
+  // start made the README's brief 50% slower.
+  std::vector<std::unique_ptr<Polisher>> polishers;
+  Polisher* best = nullptr;
+  for (const WarmStart& start : starts) {
+    polishers.push_back(std::make_unique<Polisher>(sim, check, in.start, so));
+    Polisher& polisher = *polishers.back();
+    if (start.smooth)
+      polisher.fromSmooth(start.schedule);
+    else
+      polisher.from(start.schedule);
     incumbent.offerRound(polisher);
+    if (polisher.bestCost() && (!best || *polisher.bestCost() < *best->bestCost())) best = &polisher;
   }
-  current.polish_evaluations += polisher.evaluations();
+  if (best && (!current.verified() || *best->bestCost() < kWarmRestartFraction * current.plan.cost))
+    for (int r = 0; r < kWarmRestarts; ++r) {
+      best->restart();
+      incumbent.offerRound(*best);
+    }
+  for (const auto& p : polishers) current.polish_evaluations += p->evaluations();
   current.search.planning_time_s += secondsSince(t_start);
   return current;
 }

@@ -88,12 +88,28 @@ constexpr unsigned kSeedStride = 100000;
 /// and an iteration limit all the same.
 PlanOutcome planLanding(const PlanRequest& in);
 
+/// A schedule to polish a plan from (polishFrom).
+struct WarmStart {
+  BankSchedule schedule;
+  /// A smooth schedule of many short pieces (a flown track, scheduleOf),
+  /// polished on the smoother's knots at once (Polisher::fromSmooth); else
+  /// a search's pieces, polished as they are first (Polisher::from).
+  bool smooth = false;
+};
+
 /// One smoother round (settings.polish_evaluations flights) from each of
 /// `starts` (e.g. the plans of neighbouring wind conditions in a brief; they
-/// need not be safe here), each result verified densely for `in`. Returns
-/// `current` unless a start gives a cheaper verified plan (or `current` has
-/// none). The rounds are of fixed size, so this is deterministic.
-PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<BankSchedule>& starts);
+/// need not be safe here), each start with a smoother of its own, so that
+/// what one finds does not depend on the others. The start whose round
+/// found the cheapest safe plan, when it costs less than
+/// kWarmRestartFraction of `current`'s, gets kWarmRestarts restarts around
+/// it (Polisher::restart). Every result
+/// is verified densely for `in`. Returns `current` unless a start gives a
+/// cheaper verified plan (or `current` has none). The rounds are of fixed
+/// size, so this is deterministic.
+PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<WarmStart>& starts);
+constexpr int kWarmRestarts = 4;
+constexpr double kWarmRestartFraction = 1.1;
 
 /// planLanding with seeds seed, seed + 1, ... until a search finds a solution,
 /// at most `attempts` times; `in.settings.seed` is left at the seed used.

@@ -259,7 +259,9 @@ class Polisher::Impl {
   /// the depth in no-fly volumes, aimed to land long (see fromStuckStart).
   std::pair<std::vector<double>, Score> gradedRound(std::vector<double> knots);
   void from(const BankSchedule& initial);
+  void fromSmooth(const BankSchedule& initial);
   bool restart();
+  std::optional<double> bestCost() const { return best_.found ? std::optional<double>(best_.cost) : std::nullopt; }
   const std::vector<BankSchedule>& roundCandidates() const { return round_candidates_; }
   unsigned evaluations() const { return evaluations_; }
   bool outOfBudget() const {
@@ -809,6 +811,11 @@ void Polisher::Impl::from(const BankSchedule& initial) {
   descend(knots_, knotsOf(pieces.schedule(x), 0.0), share(1.0));
 }
 
+void Polisher::Impl::fromSmooth(const BankSchedule& initial) {
+  beginRound(true);
+  descend(knots_, knotsOf(initial, 0.0), share(1.0));
+}
+
 const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {
   const Score sc = score(search_sim_, check_, start_, s, p_.search_step_s, 0.0, 0.0);
   const Gate* aim = nullptr;
@@ -855,6 +862,8 @@ std::optional<size_t> Polisher::mostPromisingStuckStart() const { return impl_->
 void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
 bool Polisher::roundTheEnds() { return impl_->roundTheEnds(); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
+void Polisher::fromSmooth(const BankSchedule& schedule) { impl_->fromSmooth(schedule); }
+std::optional<double> Polisher::bestCost() const { return impl_->bestCost(); }
 bool Polisher::restart() { return impl_->restart(); }
 const std::vector<BankSchedule>& Polisher::roundCandidates() const { return impl_->roundCandidates(); }
 bool Polisher::outOfBudget() const { return impl_->outOfBudget(); }

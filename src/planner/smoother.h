@@ -145,7 +145,8 @@ struct SmoothOptions {
 ///                      (fromStuckStart); further rounds for the most
 ///                      promising of them;
 ///   from(schedule)     a given plan (SST's, a neighbouring condition's): its
-///                      own pieces first, then on the fine knots;
+///                      own pieces first, then on the fine knots; a smooth
+///                      one (fromSmooth) on the fine knots at once;
 ///   round the ends     detours the other way round what a stuck start
 ///                      crossed, and rounds of their own (roundTheEnds);
 ///   restart            around the best schedule so far, alternately with
@@ -199,6 +200,14 @@ class Polisher {
   bool roundTheEnds();
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
+  /// A round on the fine knots from `schedule`'s bank at each knot, without
+  /// from()'s first descent on the schedule's own pieces: for a smooth
+  /// schedule of many short pieces (a flown track, scheduleOf), where that
+  /// descent would have a parameter per piece and would leave the bank in
+  /// steps.
+  void fromSmooth(const BankSchedule& schedule);
+  /// The coarse cost of the cheapest safe schedule met so far, if any.
+  std::optional<double> bestCost() const;
   /// A round of restarts around the best schedule so far: every other one
   /// from its knots with noise (SmoothParams::restart_noise_deg), and the
   /// rest from its knots smoothed (smoothedKnots). Returns whether its

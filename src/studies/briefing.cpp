@@ -16,6 +16,7 @@
 #include "core/time.h"
 #include "core/units.h"
 #include "output/plan_files.h"
+#include "pilot/pilot_model.h"
 #include "render/briefing_sheet.h"
 #include "render/canvas.h"
 #include "robust/robust_planner.h"
@@ -76,11 +77,30 @@ bool Briefing::checksDisagree() const {
 
 namespace {
 
+// A neighbour's plan as a pilot would fly it in this condition's wind:
+// along its ground track, not by its bank schedule (pilot/pilot_model.h),
+// either moving the hand-over for the wind found, as pilots do, or keeping
+// the plan's hand-over point. Its schedule flown in a stronger wind drifts
+// off the track and round other sides of the volumes; its track keeps the
+// way round and ends nearly safe (Elsinore 180 deg/10 kt from the 5 kt
+// plan's loop round the runways' far ends, which 10 kt's own search seldom
+// finds).
+WarmStart neighboursTrackFlownHere(const PlanRequest& here, const PlanRequest& theirs, const PlanOutcome& their_plan,
+                                   bool move_handover) {
+  const FinalApproachRules& rules = here.site->final_approach;
+  PilotParams pilot;
+  pilot.adjust_handover = move_handover;
+  return {scheduleOf(flyLikeAPilot(their_plan.plan.samples, theirs.wind, CanopyModel(here.canopy), here.wind, rules,
+                                   rules.finalHeading(here.wind.surface()), pilot)),
+          true};
+}
+
 // Nearby winds give nearby plans: a condition whose plan costs clearly more
-// than a nearby condition's (or that found none) gets one smoother round
-// from each of its nearest conditions' plans, and keeps a cheaper verified
-// plan (checked independently again). The rounds are of fixed size and see
-// only the first pass's plans, so a brief stays deterministic.
+// than a nearby condition's (or that found none) gets smoother rounds from
+// each of its nearest conditions' plans (their bank schedules, and the
+// nearest one's track flown here), and keeps a cheaper verified plan (checked
+// independently again). The rounds are of fixed size and see only the
+// first pass's plans, so a brief stays deterministic.
 void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
   constexpr size_t kNeighbours = 3;
   constexpr double kClearlyCheaper = 0.9;
@@ -89,7 +109,7 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
     const PlanOutcome& o = b.plans[k].outcome;
     return o.verified() && !o.landing.alternate();
   };
-  std::vector<std::vector<BankSchedule>> starts(n);
+  std::vector<std::vector<WarmStart>> starts(n);
   for (size_t i = 0; i < n; ++i) {
     const PlanOutcome& own = b.plans[i].outcome;
     if (!(usable(i) || own.status == PlanStatus::kNotFound)) continue;
@@ -102,9 +122,20 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
     }
     std::sort(near.begin(), near.end());
     for (size_t k = 0; k < std::min(kNeighbours, near.size()); ++k) {
-      const PlanOutcome& other = b.plans[near[k].second].outcome;
-      if (!own.verified() || other.plan.cost < kClearlyCheaper * own.plan.cost)
-        starts[i].push_back(other.search.schedule);
+      const size_t j = near[k].second;
+      const PlanOutcome& other = b.plans[j].outcome;
+      if (!own.verified() || other.plan.cost < kClearlyCheaper * own.plan.cost) {
+        starts[i].push_back({other.search.schedule, false});
+        // The nearest neighbour's track, both ways: a descent from a nearly
+        // safe start is a toss of its random moves, and two starts the same
+        // way round win it more often (Elsinore 180 deg/10 kt over seeds
+        // 5-12: within 5% of the best known on 2 of 8 with the moved
+        // hand-over alone, on 6 with both). Every neighbour's tracks made
+        // the README's brief 24 s, not 18.
+        if (k == 0)
+          for (bool move_handover : {true, false})
+            starts[i].push_back(neighboursTrackFlownHere(b.requests[i], b.requests[j], other, move_handover));
+      }
     }
   }
   const std::vector<std::vector<int>> ranks = landingAreaGroups(b.requests.front().site->map.features);
