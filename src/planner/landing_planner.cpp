@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include <fmt/format.h>
@@ -360,7 +361,8 @@ PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::ve
   // (planOnce): a neighbour's track re-flown here is often the cheap way
   // round, but its first round ends a few per cent above the best
   // (Elsinore 180 deg/10 kt). Only the best start's: restarts for every
-  // start made the README's brief 50% slower.
+  // start made the README's brief 24.3 s, not 20.2 (with every neighbour's
+  // tracks as starts).
   std::vector<std::unique_ptr<Polisher>> polishers;
   Polisher* best = nullptr;
   for (const WarmStart& start : starts) {

@@ -97,19 +97,20 @@ struct WarmStart {
   bool smooth = false;
 };
 
+/// Restarts around the best warm start's plan (polishFrom), when it costs
+/// less than kWarmRestartFraction of the plan it would replace.
+constexpr int kWarmRestarts = 4;
+constexpr double kWarmRestartFraction = 1.1;
+
 /// One smoother round (settings.polish_evaluations flights) from each of
 /// `starts` (e.g. the plans of neighbouring wind conditions in a brief; they
 /// need not be safe here), each start with a smoother of its own, so that
-/// what one finds does not depend on the others. The start whose round
-/// found the cheapest safe plan, when it costs less than
-/// kWarmRestartFraction of `current`'s, gets kWarmRestarts restarts around
-/// it (Polisher::restart). Every result
-/// is verified densely for `in`. Returns `current` unless a start gives a
-/// cheaper verified plan (or `current` has none). The rounds are of fixed
-/// size, so this is deterministic.
+/// what one finds does not depend on the others; then kWarmRestarts
+/// restarts (Polisher::restart) for the start whose round found the
+/// cheapest safe plan. Every result is verified densely for `in`. Returns
+/// `current` unless a start gives a cheaper verified plan (or `current` has
+/// none). The rounds are of fixed size, so this is deterministic.
 PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::vector<WarmStart>& starts);
-constexpr int kWarmRestarts = 4;
-constexpr double kWarmRestartFraction = 1.1;
 
 /// planLanding with seeds seed, seed + 1, ... until a search finds a solution,
 /// at most `attempts` times; `in.settings.seed` is left at the seed used.

@@ -130,8 +130,8 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
         // safe start is a toss of its random moves, and two starts the same
         // way round win it more often (Elsinore 180 deg/10 kt over seeds
         // 5-12: within 5% of the best known on 2 of 8 with the moved
-        // hand-over alone, on 6 with both). Every neighbour's tracks made
-        // the README's brief 24 s, not 18.
+        // hand-over alone, on 6 with both). Every neighbour's tracks gave
+        // the same there, and made the README's brief 20.2 s, not 18.2.
         if (k == 0)
           for (bool move_handover : {true, false})
             starts[i].push_back(neighboursTrackFlownHere(b.requests[i], b.requests[j], other, move_handover));
