@@ -65,6 +65,7 @@ TEST(Corpus, SiteFiles) {
       {"site check " + corpus("empty-collection-site.json"), 2, "empty-collection.geojson: the FeatureCollection has no features"},
       {"site check " + corpus("nested-site.json"), 2, "nested.geojson: not a readable GeoJSON FeatureCollection"},
       {"site check " + corpus("missing-map-site.json"), 2, "missing.geojson: cannot read: No such file"},
+      {"site check " + corpus("missing-map-site.json"), 2, "missing-map-site.json: \"map\" points to"},
       {"site check " + corpus("below-ground-site.json"), 2, "\"opening.height\" must be above the landing area"},
       {"site check " + sourcePath("tests/corpus"), 2, "is a directory, not a file"},
       {"plan --site " + corpus("truncated-site.json") + " --out OUT", 2, "invalid JSON"},

@@ -313,6 +313,11 @@ std::unique_ptr<Site> loadSite(const std::string& path, DiagnosticList& out) {
   site->frame = std::make_unique<LocalFrame>(site->origin);
   readSections(*root, *site, diags);
   if (!site->map_path.empty() && !diags.hasErrors()) {
+    // The map's own error names the map; this one names the site file that points to it.
+    std::error_code ec;
+    if (!fs::exists(site->map_path, ec))
+      diags.error("\"map\" points to " + site->map_path +
+                  ", which does not exist; give the map's path relative to this site file's folder");
     site->map = loadSiteMap(site->map_path, *site->frame, diags);
     if (!diags.hasErrors()) checkSiteConsistency(*site, diags);
   }
