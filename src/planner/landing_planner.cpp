@@ -363,24 +363,23 @@ PlanOutcome polishFrom(const PlanRequest& in, PlanOutcome current, const std::ve
   // (Elsinore 180 deg/10 kt). Only the best start's: restarts for every
   // start made the README's brief 24.3 s, not 20.2 (with every neighbour's
   // tracks as starts).
-  std::vector<std::unique_ptr<Polisher>> polishers;
-  Polisher* best = nullptr;
+  std::unique_ptr<Polisher> best;  // the start whose round found the cheapest safe plan
   for (const WarmStart& start : starts) {
-    polishers.push_back(std::make_unique<Polisher>(sim, check, in.start, so));
-    Polisher& polisher = *polishers.back();
+    auto polisher = std::make_unique<Polisher>(sim, check, in.start, so);
     if (start.smooth)
-      polisher.fromSmooth(start.schedule);
+      polisher->fromSmooth(start.schedule);
     else
-      polisher.from(start.schedule);
-    incumbent.offerRound(polisher);
-    if (polisher.bestCost() && (!best || *polisher.bestCost() < *best->bestCost())) best = &polisher;
+      polisher->from(start.schedule);
+    incumbent.offerRound(*polisher);
+    if (polisher->bestCost() && (!best || *polisher->bestCost() < *best->bestCost())) std::swap(best, polisher);
+    if (polisher) current.polish_evaluations += polisher->evaluations();
   }
   if (best && (!current.verified() || *best->bestCost() < kWarmRestartFraction * current.plan.cost))
     for (int r = 0; r < kWarmRestarts; ++r) {
       best->restart();
       incumbent.offerRound(*best);
     }
-  for (const auto& p : polishers) current.polish_evaluations += p->evaluations();
+  if (best) current.polish_evaluations += best->evaluations();
   current.search.planning_time_s += secondsSince(t_start);
   return current;
 }
