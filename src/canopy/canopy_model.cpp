@@ -55,7 +55,10 @@ double CanopyModel::turnRadius(double bank) const {
 }
 
 FlightRates CanopyModel::rates(const FlightState& s, double bank, const WindProfile& wind) const {
-  const BankTerms b = atBank(bank);
+  return rates(s, bank, atBank(bank), wind);
+}
+
+FlightRates CanopyModel::rates(const FlightState& s, double bank, const BankTerms& b, const WindProfile& wind) const {
   const WindVector w = wind.at(s.h);
   return {b.horizontal_ms * std::cos(s.heading) + w.north, b.horizontal_ms * std::sin(s.heading) + w.east,
           -b.sink_ms, b.turn_rate, bank * bank};

@@ -71,6 +71,8 @@ class CanopyModel {
   double turnRadius(double bank) const;
 
   FlightRates rates(const FlightState& s, double bank, const WindProfile& wind) const;
+  /// The same, with the bank's terms found already (atBank(bank)).
+  FlightRates rates(const FlightState& s, double bank, const BankTerms& terms, const WindProfile& wind) const;
 
   /// Exact closed-form flight at constant bank for dt seconds: a circular arc
   /// in the air mass plus the wind drift (exact for piecewise-linear profiles).

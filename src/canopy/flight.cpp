@@ -46,31 +46,6 @@ double FlightSimulator::lawBank(const FlightState& s) const {
   return std::clamp(bank, -canopy_.maxBank(), canopy_.maxBank());
 }
 
-FlightState rk4Step(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double dt,
-                    const std::function<double(const FlightState&, double)>& bank) {
-  auto f = [&](const FlightState& x, double tau) { return canopy.rates(x, bank(x, tau), wind); };
-  auto add = [](const FlightState& x, const FlightRates& k, double h) {
-    FlightState y = x;
-    y.north += h * k.north;
-    y.east += h * k.east;
-    y.h += h * k.h;
-    y.heading += h * k.heading;
-    y.cost += h * k.cost;
-    return y;
-  };
-  FlightRates k1 = f(s, 0.0);
-  FlightRates k2 = f(add(s, k1, dt / 2), dt / 2);
-  FlightRates k3 = f(add(s, k2, dt / 2), dt / 2);
-  FlightRates k4 = f(add(s, k3, dt), dt);
-  FlightState out = s;
-  out.north += dt / 6 * (k1.north + 2 * k2.north + 2 * k3.north + k4.north);
-  out.east += dt / 6 * (k1.east + 2 * k2.east + 2 * k3.east + k4.east);
-  out.h += dt / 6 * (k1.h + 2 * k2.h + 2 * k3.h + k4.h);
-  out.heading = wrapPi(s.heading + dt / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading));
-  out.cost += dt / 6 * (k1.cost + 2 * k2.cost + 2 * k3.cost + k4.cost);
-  return out;
-}
-
 FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& schedule, double max_dt,
                                bool to_touchdown, const Visitor& visit, double t0) const {
   double total = 0.0;
@@ -78,6 +53,7 @@ FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& sch
   const double law_step = std::min(max_dt, law_dt_);
   size_t seg_index = 0;
   double seg_time = 0.0;  // time flown in the current segment
+  BankTermsMemo memo;     // a ramp's banks, each asked for twice
   auto segBank = [&](size_t i, double tau) {
     const BankSegment& seg = schedule[i];
     if (seg.duration_s <= 0.0) return seg.bank_end;
@@ -107,10 +83,10 @@ FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& sch
       if (!to_touchdown && elapsed >= total - 1e-9) return FlightEnd::kScheduleEnd;
       dt = to_touchdown ? law_step : std::min(law_step, total - elapsed);
       auto law = [this](const FlightState& x, double) { return lawBank(x); };
-      next.state = rk4Step(canopy_, wind_, cur.state, dt, law);
+      next.state = rk4Step(canopy_, wind_, cur.state, dt, law, memo);
       if (next.state.h < 0.0) {  // land exactly on the ground
         dt *= cur.state.h / (cur.state.h - next.state.h);
-        next.state = rk4Step(canopy_, wind_, cur.state, dt, law);
+        next.state = rk4Step(canopy_, wind_, cur.state, dt, law, memo);
         next.state.h = 0.0;
       }
       next.final_approach = true;
@@ -133,10 +109,10 @@ FlightEnd FlightSimulator::fly(const FlightState& start, const BankSchedule& sch
         size_t i = seg_index;
         auto ramp = [&, tau0, i](const FlightState&, double tau) { return segBank(i, tau0 + tau); };
         dt = std::min(dt, law_step);
-        next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp);
+        next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp, memo);
         if (next.state.h < rules_.handover_m) {
           dt *= (cur.state.h - rules_.handover_m) / (cur.state.h - next.state.h);
-          next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp);
+          next.state = rk4Step(canopy_, wind_, cur.state, dt, ramp, memo);
           next.state.h = rules_.handover_m;
         }
       }

@@ -8,6 +8,7 @@
 
 #include "canopy/canopy_model.h"
 #include "canopy/wind.h"
+#include "core/units.h"
 
 namespace dzbrief {
 
@@ -69,10 +70,59 @@ BankSchedule scheduleOf(const std::vector<FlightSample>& flown);
 
 enum class FlightEnd { kTouchdown, kScheduleEnd, kAborted };
 
+/// The terms of the last bank asked for (CanopyModel::atBank), kept: a
+/// bank ramp's RK4 stages ask for each bank twice (the middle two stages
+/// share one, and a step starts on the bank the last one ended on), and
+/// those terms are a sine, a cosine and a square root of the flight
+/// model's inner loop. An equal bank gives the same terms (+0 and -0 a turn
+/// rate of either sign of zero, which adds nothing either way).
+class BankTermsMemo {
+ public:
+  const BankTerms& at(const CanopyModel& canopy, double bank) {
+    if (!(bank == bank_)) {  // NaN at first: never equal
+      bank_ = bank;
+      terms_ = canopy.atBank(bank);
+    }
+    return terms_;
+  }
+
+ private:
+  double bank_ = std::numeric_limits<double>::quiet_NaN();
+  BankTerms terms_{};
+};
+
 /// One RK4 step of the canopy model from `s`, with the bank a function of
-/// the state and the time into the step (e.g. a law, or a ramp).
+/// the state and the time into the step (e.g. a law, or a ramp):
+/// `bank(const FlightState&, double tau) -> double`. `memo` may carry the
+/// last bank's terms over from the step before.
+template <typename Bank>
 FlightState rk4Step(const CanopyModel& canopy, const WindProfile& wind, const FlightState& s, double dt,
-                    const std::function<double(const FlightState&, double)>& bank);
+                    const Bank& bank, BankTermsMemo& memo) {
+  auto f = [&](const FlightState& x, double tau) {
+    const double phi = bank(x, tau);
+    return canopy.rates(x, phi, memo.at(canopy, phi), wind);
+  };
+  auto add = [](const FlightState& x, const FlightRates& k, double h) {
+    FlightState y = x;
+    y.north += h * k.north;
+    y.east += h * k.east;
+    y.h += h * k.h;
+    y.heading += h * k.heading;
+    y.cost += h * k.cost;
+    return y;
+  };
+  const FlightRates k1 = f(s, 0.0);
+  const FlightRates k2 = f(add(s, k1, dt / 2), dt / 2);
+  const FlightRates k3 = f(add(s, k2, dt / 2), dt / 2);
+  const FlightRates k4 = f(add(s, k3, dt), dt);
+  FlightState out = s;
+  out.north += dt / 6 * (k1.north + 2 * k2.north + 2 * k3.north + k4.north);
+  out.east += dt / 6 * (k1.east + 2 * k2.east + 2 * k3.east + k4.east);
+  out.h += dt / 6 * (k1.h + 2 * k2.h + 2 * k3.h + k4.h);
+  out.heading = wrapPi(s.heading + dt / 6 * (k1.heading + 2 * k2.heading + 2 * k3.heading + k4.heading));
+  out.cost += dt / 6 * (k1.cost + 2 * k2.cost + 2 * k3.cost + k4.cost);
+  return out;
+}
 
 /// Integrates the canopy model over schedules. Constant-bank pieces are exact
 /// (closed form); the law and bank ramps use RK4 with steps of at most law_dt.

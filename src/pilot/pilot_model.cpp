@@ -68,9 +68,10 @@ FlightState rk4(const CanopyModel& canopy, const WindProfile& wind, FlightState 
                 double max_step) {
   const int n = std::max(1, static_cast<int>(std::ceil(dt / max_step - 1e-9)));
   const double h = dt / n;
+  BankTermsMemo memo;
   for (int k = 0; k < n; ++k) {
     const double from = b0 + (b1 - b0) * k / n, to = b0 + (b1 - b0) * (k + 1) / n;
-    s = rk4Step(canopy, wind, s, h, [&](const FlightState&, double tau) { return from + (to - from) * tau / h; });
+    s = rk4Step(canopy, wind, s, h, [&](const FlightState&, double tau) { return from + (to - from) * tau / h; }, memo);
   }
   return s;
 }

@@ -100,8 +100,9 @@ WarmStart neighboursTrackFlownHere(const PlanRequest& here, const PlanRequest& t
 // each of its nearest conditions' plans (their bank schedules, and the
 // nearest one's track flown here), and keeps a cheaper verified plan (checked
 // independently again). The rounds are of fixed size and see only the
-// first pass's plans, so a brief stays deterministic.
-void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
+// first pass's plans, so a brief stays deterministic. A plan kept was made
+// for the main rank of landing areas: `planned_for` says so.
+void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest>& planned_for) {
   constexpr size_t kNeighbours = 3;
   constexpr double kClearlyCheaper = 0.9;
   const size_t n = b.conditions.size();
@@ -161,8 +162,7 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs) {
       checked.outcome.landing.passed_over.clear();
       if (before.verified()) b.warm_started_from_cost[i] = before.plan.cost;
       b.plans[i] = std::move(checked);
-      b.holding[i] = holdingArea(in, b.plans[i].outcome);
-      b.envelope[i] = windEnvelope(in, b.plans[i].outcome);
+      planned_for[i] = std::move(in);
     } catch (const InputError&) {
       // The first pass already reported this condition's bad input.
     }
@@ -204,8 +204,6 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   forEachIndex(n, jobs, [&](size_t i) {
     try {
       b.plans[i] = planAndCheck(b.requests[i], 2);  // a second seed if the first finds nothing
-      b.holding[i] = holdingArea(b.requests[i], b.plans[i].outcome);
-      b.envelope[i] = windEnvelope(b.requests[i], b.plans[i].outcome);
     } catch (const InputError& e) {  // e.g. the opening rule put the start inside a volume
       CheckedPlan refused;
       refused.outcome.reason = e.what();
@@ -216,7 +214,13 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   });
   b.warm_start_withheld.assign(b.conditions.size(), "");
   b.warm_started_from_cost.assign(b.conditions.size(), std::nullopt);
-  warmStartFromNeighbours(b, jobs);
+  std::vector<PlanRequest> planned_for = b.requests;
+  warmStartFromNeighbours(b, jobs, planned_for);
+  // Once, for the plans kept (a warm start replaces some of the first pass's).
+  forEachIndex(n, jobs, [&](size_t i) {
+    b.holding[i] = holdingArea(planned_for[i], b.plans[i].outcome);
+    b.envelope[i] = windEnvelope(planned_for[i], b.plans[i].outcome);
+  });
   b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
 }

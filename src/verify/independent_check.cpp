@@ -261,13 +261,35 @@ class Checker {
       const std::string key = clearanceKey(f);
       if (pieces.empty()) continue;  // never within the volume's band
       const std::unique_ptr<OGRGeometry> exact = toOgr(f.area);
+      // The site's own clearance beyond every volume counts as part of it.
+      const double site_clearance = site_.landing_rules.volume_clearance_m;
+      const double reach = chord + site_clearance;
+      // How near the flight comes, from below: GEOS's distance is brute
+      // force, so a very detailed outline is first simplified by kSimplifyM
+      // and the result lowered by as much, a lower bound, never an
+      // overstatement. It is the summary's clearance, and it spares the
+      // piece-by-piece test below every volume the whole flight keeps
+      // farther than `reach` from (each piece grown by GEOS's buffer lies
+      // within `reach` of it, so none of them could touch the volume).
+      constexpr size_t kExactUpTo = 5000;
+      constexpr double kSimplifyM = 0.5;
+      size_t vertices = 0;
+      for (const auto& part : f.area.parts()) vertices += part.outer_boundary().size();
+      double nearest = 0.0;
+      if (vertices <= kExactUpTo) {
+        nearest = exact->Distance(&inside_band);
+      } else {
+        std::unique_ptr<OGRGeometry> coarse(exact->SimplifyPreserveTopology(kSimplifyM));
+        nearest = (coarse ? coarse.get() : exact.get())->Distance(&inside_band) - kSimplifyM;
+      }
+      nearest = std::max(0.0, nearest);
+      if (clearance) (*clearance)[key] = nearest;
+      constexpr double kRoundingM = 1e-6;  // GEOS's buffer vertices lie on the circle of radius `reach`, up to rounding
+      if (nearest > reach + kRoundingM) continue;
       // The verdict: GEOS's prepared (indexed) test of each piece, grown by
       // the chord bound, against the exact volume.
       std::unique_ptr<std::remove_pointer_t<OGRPreparedGeometryH>, OgrPreparedDeleter> prepared(
           OGRCreatePreparedGeometry(OGRGeometry::ToHandle(exact.get())));
-      // The site's own clearance beyond every volume counts as part of it.
-      const double site_clearance = site_.landing_rules.volume_clearance_m;
-      const double reach = chord + site_clearance;
       for (const auto& [i, s] : pieces) {
         if (std::min(s.x0, s.x1) - reach > b.xmax() || std::max(s.x0, s.x1) + reach < b.xmin() ||
             std::min(s.y0, s.y1) - reach > b.ymax() || std::max(s.y0, s.y1) + reach < b.ymin())
@@ -283,20 +305,6 @@ class Checker {
           if (clearance) (*clearance)[key] = 0.0;
           break;
         }
-      }
-      if (!clearance || clearance->count(key)) continue;
-      // The clearance, for the summary. GEOS's distance is brute force, so a
-      // very detailed outline is first simplified by kSimplifyM and the
-      // result lowered by as much: a lower bound, never an overstatement.
-      constexpr size_t kExactUpTo = 5000;
-      constexpr double kSimplifyM = 0.5;
-      size_t vertices = 0;
-      for (const auto& part : f.area.parts()) vertices += part.outer_boundary().size();
-      if (vertices <= kExactUpTo) {
-        (*clearance)[key] = std::max(0.0, exact->Distance(&inside_band));
-      } else {
-        std::unique_ptr<OGRGeometry> coarse(exact->SimplifyPreserveTopology(kSimplifyM));
-        (*clearance)[key] = std::max(0.0, (coarse ? coarse.get() : exact.get())->Distance(&inside_band) - kSimplifyM);
       }
     }
   }
