@@ -224,28 +224,44 @@ TEST_F(PaperSamplePlan, APilotsFlightAsAScheduleReFliesItToTheHandover) {
 // round, and no round from it ends safe; its track flown by the pilot in
 // 10 kt keeps the loop, and the polish from it comes within 5% of the best
 // known, with the bank still smooth (no steps).
+namespace {
+// Elsinore 180 deg/10 kt and 5 kt planned at one seed, and the 5 kt plan's
+// track as the pilot model flies it in 10 kt (moving the hand-over).
+struct ElsinoreSouth10 {
+  explicit ElsinoreSouth10(unsigned seed) : site(loadSiteOrThrow(sourcePath("sites/elsinore.json"))) {
+    auto request = [&](double kt) {
+      PlanRequest in = PlanRequest::forSite(*site);
+      in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(kt))));
+      in.settings.threads = 1;
+      in.settings.seed = seed;
+      in.settings.iterations = 2000;
+      return in;
+    };
+    here = request(10);
+    there = request(5);
+    own = planLanding(here);
+    neighbour = planLanding(there);
+    const FinalApproachRules& rules = site->final_approach;
+    track = {scheduleOf(flyLikeAPilot(neighbour.plan.samples, there.wind, CanopyModel(here.canopy), here.wind, rules,
+                                      rules.finalHeading(here.wind.surface()))),
+             true};
+  }
+  std::unique_ptr<Site> site;
+  PlanRequest here, there;
+  PlanOutcome own, neighbour;
+  WarmStart track;
+  static constexpr double kBestKnown = 0.642561;  // bench/best-known/elsinore.csv
+};
+}  // namespace
+
 TEST(Elsinore, ThePolishFromANeighboursTrackFlownHereFindsTheCheapWayRound) {
-  const std::unique_ptr<Site> site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
-  auto request = [&](double kt) {
-    PlanRequest in = PlanRequest::forSite(*site);
-    in.setWind(WindProfile(WindVector::fromDirection(degToRad(180), knotsToMs(kt))));
-    in.settings.threads = 1;
-    in.settings.seed = 5;
-    in.settings.iterations = 2000;
-    return in;
-  };
-  const PlanRequest here = request(10), there = request(5);
-  const PlanOutcome own = planLanding(here);
-  const PlanOutcome neighbour = planLanding(there);
-  ASSERT_TRUE(own.verified() && neighbour.verified()) << own.reason << neighbour.reason;
-  const FinalApproachRules& rules = site->final_approach;
-  const WarmStart track{scheduleOf(flyLikeAPilot(neighbour.plan.samples, there.wind, CanopyModel(here.canopy), here.wind,
-                                                 rules, rules.finalHeading(here.wind.surface()))),
-                        true};
-  const PlanOutcome by_schedule = polishFrom(here, own, {{neighbour.search.schedule, false}});
-  const PlanOutcome by_track = polishFrom(here, own, {track});
+  const ElsinoreSouth10 e(5);
+  const PlanOutcome& own = e.own;
+  ASSERT_TRUE(own.verified() && e.neighbour.verified()) << own.reason << e.neighbour.reason;
+  const PlanOutcome by_schedule = polishFrom(e.here, own, {{e.neighbour.search.schedule, false}});
+  const PlanOutcome by_track = polishFrom(e.here, own, {e.track});
   ASSERT_TRUE(by_track.verified());
-  const double best_known = 0.642561;  // bench/best-known/elsinore.csv
+  const double best_known = ElsinoreSouth10::kBestKnown;
   EXPECT_GT(own.plan.cost, 1.05 * best_known) << "seed 5's own plan is no longer the costly one; pick a seed whose is";
   EXPECT_GT(by_schedule.plan.cost, 1.05 * best_known);
   EXPECT_LT(by_track.plan.cost, 1.05 * best_known);
@@ -256,6 +272,18 @@ TEST(Elsinore, ThePolishFromANeighboursTrackFlownHereFindsTheCheapWayRound) {
   for (size_t i = 1; i < f.size() && !f[i].final_approach; ++i)
     steepest = std::max(steepest, radToDeg(std::abs(f[i].bank - f[i - 1].bank)) / (f[i].t - f[i - 1].t));
   EXPECT_LT(steepest, 2.0);
+}
+
+// At seed 7 the 5 kt plan's track flown in 10 kt is the same loop, but the
+// round on it ends just unsafe: a graded round from there (as a stuck start
+// gets) finds the cheap way round.
+TEST(Elsinore, APolishFromATrackThatEndsUnsafeGoesOnGraded) {
+  const ElsinoreSouth10 e(7);
+  ASSERT_TRUE(e.own.verified() && e.neighbour.verified()) << e.own.reason << e.neighbour.reason;
+  EXPECT_GT(e.own.plan.cost, 1.05 * ElsinoreSouth10::kBestKnown) << "seed 7's own plan is no longer the costly one";
+  const PlanOutcome by_track = polishFrom(e.here, e.own, {e.track});
+  ASSERT_TRUE(by_track.verified());
+  EXPECT_LT(by_track.plan.cost, 1.05 * ElsinoreSouth10::kBestKnown);
 }
 
 TEST(WindEnvelope, PerturbedWindTurnsAndOffsetsEveryLevel) {

@@ -813,7 +813,8 @@ void Polisher::Impl::from(const BankSchedule& initial) {
 
 void Polisher::Impl::fromSmooth(const BankSchedule& initial) {
   beginRound(true);
-  descend(knots_, knotsOf(initial, 0.0), share(1.0));
+  auto [knots, end] = descend(knots_, knotsOf(initial, 0.0), share(1.0));
+  if (!end.safe) gradedRound(std::move(knots));
 }
 
 const Gate* Polisher::Impl::gateNearestHandover(const BankSchedule& s) const {

@@ -204,7 +204,10 @@ class Polisher {
   /// from()'s first descent on the schedule's own pieces: for a smooth
   /// schedule of many short pieces (a flown track, scheduleOf), where that
   /// descent would have a parameter per piece and would leave the bank in
-  /// steps.
+  /// steps. Where it ends unsafe, a graded round goes on from there, as
+  /// for a stuck start (a neighbour's track flown in a stronger wind ends
+  /// nearly safe; Elsinore 180 deg/10 kt, seed 7: 0.660 from the 5 kt
+  /// plan's track, which ended unsafe without it).
   void fromSmooth(const BankSchedule& schedule);
   /// The coarse cost of the cheapest safe schedule met so far, if any.
   std::optional<double> bestCost() const;

@@ -97,8 +97,9 @@ WarmStart neighboursTrackFlownHere(const PlanRequest& here, const PlanRequest& t
 
 // Nearby winds give nearby plans: a condition whose plan costs clearly more
 // than a nearby condition's (or that found none) gets smoother rounds from
-// each of its nearest conditions' plans (their bank schedules, and the
-// nearest one's track flown here), and keeps a cheaper verified plan (checked
+// each of its nearest conditions' plans (their bank schedules), and one
+// whose plan costs more than the nearest condition's at all gets rounds from
+// that plan's track flown here; it keeps a cheaper verified plan (checked
 // independently again). The rounds are of fixed size and see only the
 // first pass's plans, so a brief stays deterministic. A plan kept was made
 // for the main rank of landing areas: `planned_for` says so.
@@ -125,18 +126,20 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest
     for (size_t k = 0; k < std::min(kNeighbours, near.size()); ++k) {
       const size_t j = near[k].second;
       const PlanOutcome& other = b.plans[j].outcome;
-      if (!own.verified() || other.plan.cost < kClearlyCheaper * own.plan.cost) {
-        starts[i].push_back({other.search.schedule, false});
-        // The nearest neighbour's track, both ways: a descent from a nearly
-        // safe start is a toss of its random moves, and two starts the same
-        // way round win it more often (Elsinore 180 deg/10 kt over seeds
-        // 5-12: within 5% of the best known on 2 of 8 with the moved
-        // hand-over alone, on 6 with both). Every neighbour's tracks gave
-        // the same there, and made the README's brief 20.2 s, not 18.2.
-        if (k == 0)
-          for (bool move_handover : {true, false})
-            starts[i].push_back(neighboursTrackFlownHere(b.requests[i], b.requests[j], other, move_handover));
-      }
+      auto cheaperBy = [&](double fraction) { return !own.verified() || other.plan.cost < fraction * own.plan.cost; };
+      if (cheaperBy(kClearlyCheaper)) starts[i].push_back({other.search.schedule, false});
+      // The nearest neighbour's track, both ways: a descent from a nearly
+      // safe start is a toss of its random moves, and two starts the same
+      // way round win it more often (Elsinore 180 deg/10 kt over seeds
+      // 5-12: within 5% of the best known on 2 of 8 with the moved
+      // hand-over alone, on 6 with both). Every neighbour's tracks gave
+      // the same there, and made the README's brief 20.2 s, not 18.2. Its
+      // way round can pay where its cost alone does not say so (Prairie
+      // Strip 045 deg/10 kt, seed 5: 0.4375 from its own plan of 0.4405,
+      // 0.3895 from the track of 045 deg/5 kt's plan of 0.3966).
+      if (k == 0 && cheaperBy(1.0))
+        for (bool move_handover : {true, false})
+          starts[i].push_back(neighboursTrackFlownHere(b.requests[i], b.requests[j], other, move_handover));
     }
   }
   const std::vector<std::vector<int>> ranks = landingAreaGroups(b.requests.front().site->map.features);
