@@ -282,7 +282,7 @@ class Checker {
         std::unique_ptr<OGRGeometry> coarse(exact->SimplifyPreserveTopology(kSimplifyM));
         nearest = (coarse ? coarse.get() : exact.get())->Distance(&inside_band) - kSimplifyM;
       }
-      nearest = std::max(0.0, nearest);
+      nearest = std::max(0.0, nearest);  // GEOS's error (-1) included: the test below then runs
       if (clearance) (*clearance)[key] = nearest;
       constexpr double kRoundingM = 1e-6;  // GEOS's buffer vertices lie on the circle of radius `reach`, up to rounding
       if (nearest > reach + kRoundingM) continue;
