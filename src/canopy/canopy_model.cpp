@@ -54,10 +54,6 @@ double CanopyModel::turnRadius(double bank) const {
   return b.turn_rate == 0.0 ? std::numeric_limits<double>::infinity() : b.horizontal_ms / std::abs(b.turn_rate);
 }
 
-FlightRates CanopyModel::rates(const FlightState& s, double bank, const WindProfile& wind) const {
-  return rates(s, bank, atBank(bank), wind);
-}
-
 FlightRates CanopyModel::rates(const FlightState& s, double bank, const BankTerms& b, const WindProfile& wind) const {
   const WindVector w = wind.at(s.h);
   return {b.horizontal_ms * std::cos(s.heading) + w.north, b.horizontal_ms * std::sin(s.heading) + w.east,

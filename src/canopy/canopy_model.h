@@ -70,8 +70,8 @@ class CanopyModel {
   /// Air-relative turn radius, metres (infinite for wings level).
   double turnRadius(double bank) const;
 
-  FlightRates rates(const FlightState& s, double bank, const WindProfile& wind) const;
-  /// The same, with the bank's terms found already (atBank(bank)).
+  /// The state's rates of change at `bank`, whose terms (atBank(bank)) the
+  /// caller has found: RK4 asks for each bank's twice (BankTermsMemo).
   FlightRates rates(const FlightState& s, double bank, const BankTerms& terms, const WindProfile& wind) const;
 
   /// Exact closed-form flight at constant bank for dt seconds: a circular arc
