@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -323,6 +324,30 @@ TEST(CliBrief, AConditionPolishedFromANeighboursPlanSaysSo) {
     EXPECT_NE(line.find("), polished from a neighbouring condition's plan"), std::string::npos) << line;
   }
   EXPECT_TRUE(any) << "no condition was warm-started: pick another grid\n" << r.err;
+}
+
+// #16: a plan the warm start made cheaper is a start for its own
+// neighbours in a second pass. At Prairie Strip, seed 7, 045 deg/5 kt's
+// first plan (0.485) is no start for 090 deg/5 kt (0.473); its warm-started
+// one (0.396) is, and takes 090 deg/5 kt to 0.463 (the best known 0.450;
+// 0.473 without the second pass).
+TEST(CliBrief, AWarmStartedPlanWarmStartsItsNeighboursInTurn) {
+  ScratchDir out;
+  const CommandResult r = runDzbrief("brief -q --site " + sourcePath("sites/prairie-strip.json") + " --out " +
+                                     out.path() + " --wind-grid 000:090:45@5,10kt --seed 7 --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto summary = nlohmann::json::parse(readAll(out.file("summary.json")));
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& c : summary["conditions"])
+    by_name[c["condition"].get<std::string>()] = c;
+  const nlohmann::json& first = by_name["wind-045-05kt"];
+  const nlohmann::json& second = by_name["wind-090-05kt"];
+  ASSERT_TRUE(first.contains("warm_started_from_cost")) << "045 deg/5 kt was not warm-started: pick another seed";
+  const double second_first_pass = second.value("warm_started_from_cost", second["cost"].get<double>());
+  ASSERT_GT(first["warm_started_from_cost"].get<double>(), second_first_pass)
+      << "045 deg/5 kt's first plan is the cheaper now: the first pass alone would try its track";
+  constexpr double kBestKnown = 0.449845;  // bench/best-known/prairie-strip.csv
+  EXPECT_LT(second["cost"].get<double>(), 1.05 * kBestKnown);
 }
 
 TEST(CliBrief, FailingConditionsGetASheetAndExitOne) {

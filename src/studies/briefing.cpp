@@ -100,10 +100,14 @@ WarmStart neighboursTrackFlownHere(const PlanRequest& here, const PlanRequest& t
 // each of its nearest conditions' plans (their bank schedules), and one
 // whose plan costs more than the nearest condition's at all gets rounds from
 // that plan's track flown here; it keeps a cheaper verified plan (checked
-// independently again). The rounds are of fixed size and see only the
-// first pass's plans, so a brief stays deterministic. A plan kept was made
-// for the main rank of landing areas: `planned_for` says so.
-void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest>& planned_for) {
+// independently again). Returns which conditions' plans it replaced. Given
+// those of a pass before (`replaced_before`), it gives only the starts that
+// pass could not: from a replaced plan whose first one was not cheaper
+// enough. The rounds are of fixed size and see only the plans held when the
+// pass began, so a brief stays deterministic. A plan kept was made for the
+// main rank of landing areas: `planned_for` says so.
+std::vector<bool> warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest>& planned_for,
+                                          const std::vector<bool>* replaced_before) {
   constexpr size_t kNeighbours = 3;
   constexpr double kClearlyCheaper = 0.9;
   const size_t n = b.conditions.size();
@@ -123,10 +127,20 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest
       near.emplace_back(std::hypot(wi.north - wj.north, wi.east - wj.east), j);
     }
     std::sort(near.begin(), near.end());
+    const std::optional<double> mine = own.verified() ? std::optional<double>(own.plan.cost) : std::nullopt;
+    const std::optional<double> mine_first = b.warm_started_from_cost[i] ? b.warm_started_from_cost[i] : mine;
     for (size_t k = 0; k < std::min(kNeighbours, near.size()); ++k) {
       const size_t j = near[k].second;
+      if (replaced_before && !(*replaced_before)[j]) continue;
       const PlanOutcome& other = b.plans[j].outcome;
-      auto cheaperBy = [&](double fraction) { return !own.verified() || other.plan.cost < fraction * own.plan.cost; };
+      const std::optional<double>& theirs_first = b.warm_started_from_cost[j];
+      auto cheaperBy = [&](double fraction) {
+        auto cheaper = [&](double theirs, const std::optional<double>& own_cost) {
+          return !own_cost || theirs < fraction * *own_cost;
+        };
+        if (!cheaper(other.plan.cost, mine)) return false;
+        return !replaced_before || !theirs_first || !cheaper(*theirs_first, mine_first);
+      };
       if (cheaperBy(kClearlyCheaper)) starts[i].push_back({other.search.schedule, false});
       // The nearest neighbour's track, both ways: a descent from a nearly
       // safe start is a toss of its random moves, and two starts the same
@@ -143,6 +157,7 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest
     }
   }
   const std::vector<std::vector<int>> ranks = landingAreaGroups(b.requests.front().site->map.features);
+  std::vector<char> replaced(n, 0);  // not vector<bool>: the jobs write it in parallel
   forEachIndex(n, jobs, [&](size_t i) {
     if (starts[i].empty()) return;
     try {
@@ -163,13 +178,15 @@ void warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vector<PlanRequest
       // The main rank: `before` either landed there or found nothing anywhere.
       checked.outcome.landing = before.landing;
       checked.outcome.landing.passed_over.clear();
-      if (before.verified()) b.warm_started_from_cost[i] = before.plan.cost;
+      if (before.verified() && !b.warm_started_from_cost[i]) b.warm_started_from_cost[i] = before.plan.cost;  // the first pass's
       b.plans[i] = std::move(checked);
       planned_for[i] = std::move(in);
+      replaced[i] = 1;
     } catch (const InputError&) {
       // The first pass already reported this condition's bad input.
     }
   });
+  return std::vector<bool>(replaced.begin(), replaced.end());
 }
 
 }  // namespace
@@ -218,7 +235,11 @@ Briefing planBriefing(const PlanRequest& base, std::vector<BriefingCondition> co
   b.warm_start_withheld.assign(b.conditions.size(), "");
   b.warm_started_from_cost.assign(b.conditions.size(), std::nullopt);
   std::vector<PlanRequest> planned_for = b.requests;
-  warmStartFromNeighbours(b, jobs, planned_for);
+  // A second pass from the plans the first one replaced: a cheaper plan
+  // passes its way round on to its own neighbours (Prairie Strip
+  // 090 deg/5 kt, seed 7, from 045 deg/5 kt's plan once warm-started).
+  const std::vector<bool> replaced = warmStartFromNeighbours(b, jobs, planned_for, nullptr);
+  warmStartFromNeighbours(b, jobs, planned_for, &replaced);
   // Once, for the plans kept (a warm start replaces some of the first pass's).
   forEachIndex(n, jobs, [&](size_t i) {
     b.holding[i] = holdingArea(planned_for[i], b.plans[i].outcome);
