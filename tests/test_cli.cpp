@@ -208,24 +208,59 @@ TEST(CliBench, QualityComparesEveryConditionWithTheBestKnown) {
   std::istringstream csv(readAll(out.file("q/quality.csv")));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct");
+  EXPECT_EQ(line, "condition,run,budget_s,cost,best_cost,ratio,seconds_to_5pct,landing_rank,best_landing_rank");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
     if (line.rfind("wind-270-10kt,single,", 0) == 0 && line.find(",,") == std::string::npos) {
       // cost, best 0.01 (kept: no plan is that cheap), ratio = cost / 0.01, never within 5%
       EXPECT_NE(line.find(",0.010000,"), std::string::npos) << line;
-      EXPECT_EQ(line.back(), ',') << "no time to within 5%: " << line;
+      EXPECT_NE(line.find(",,0,0"), std::string::npos) << "no time to within 5%: " << line;
     }
   }
   EXPECT_EQ(rows, 32);  // 16 conditions x 2 budgets
   const std::string best = readAll(out.file("q/best-known.csv"));
-  EXPECT_NE(best.find("wind-270-10kt,0.010000"), std::string::npos) << best;
+  EXPECT_NE(best.find("wind-270-10kt,0.010000,0\n"), std::string::npos) << best;
   EXPECT_TRUE(fs::exists(out.file("q/quality.png")));
 
   const std::string bad = out.write("bad.csv", "condition,best_cost\nwind-270-10kt;0.4\n");
   r = runDzbrief("bench --quality --site " + sourcePath("sites/prairie-strip.json") + " --out " + out.file("q2") +
                  " --budgets 0.1 --best-runs 0 --best-known " + bad);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.csv: line 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out.file("q2")));
+}
+
+// On a site with an alternate landing area a plan is measured against the
+// best known plan into the same rank of areas, and one into a lower rank is
+// a miss whatever it costs: at Two fields in 5 kt from 225 no final comes
+// down in the main field, so every plan lands in the student field (rank
+// 1), cheaper than the made-up main-field best of 5.0 in the file.
+TEST(CliBench, QualityCountsAPlanIntoTheAlternateAreaAsAMiss) {
+  ScratchDir out;
+  const std::string known = out.write("known.csv", "condition,best_cost,landing_rank\r\nwind-225-05kt,5.0,0\r\n"
+                                                   "wind-000-05kt,0.01,1\r\n");
+  CommandResult r = runDzbrief("bench --quality --site " + sourcePath("tests/data/maps/two-fields.json") + " --out " +
+                               out.file("q") + " --budgets 0.2 --best-runs 0 --skip-brief --best-known " + known + " -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream csv(readAll(out.file("q/quality.csv")));
+  std::string line, south_west, north;
+  while (std::getline(csv, line)) {
+    if (line.rfind("wind-225-05kt,single,", 0) == 0) south_west = line;
+    if (line.rfind("wind-000-05kt,single,", 0) == 0) north = line;
+  }
+  // cost into rank 1, the best known 5.0 into rank 0, no ratio, never within 5%
+  EXPECT_NE(south_west.find(",5.000000,,,1,0"), std::string::npos) << south_west;
+  // A main-field plan beats a best known into the student field at any cost.
+  EXPECT_NE(north.find(",0,0"), std::string::npos) << north;
+  EXPECT_EQ(north.find(",0.010000,"), std::string::npos) << north;
+  const std::string best = readAll(out.file("q/best-known.csv"));
+  EXPECT_NE(best.find("wind-225-05kt,5.000000,0\n"), std::string::npos) << best;
+  EXPECT_NE(r.out.find("alt: the plan lands in a lower-priority landing area"), std::string::npos) << r.out;
+
+  const std::string bad = out.write("bad.csv", "condition,best_cost,landing_rank\nwind-225-05kt,0.4,first\n");
+  r = runDzbrief("bench --quality --site " + sourcePath("tests/data/maps/two-fields.json") + " --out " +
+                 out.file("q2") + " --budgets 0.1 --best-runs 0 --best-known " + bad);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("bad.csv: line 2"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out.file("q2")));

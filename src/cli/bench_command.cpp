@@ -158,29 +158,33 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   std::vector<std::vector<double>> ratios(study.budgets_s.size());
   std::vector<double> brief_ratios;
   std::vector<std::string> labels;
+  bool any_lower_rank = false;
+  auto printCost = [&](const std::optional<double>& cost, double ratio) {
+    if (!cost)
+      std::printf(" %8s %7s", "none", "");
+    else if (std::isinf(ratio))
+      std::printf(" %8.3f %7s", *cost, "alt");
+    else
+      std::printf(" %8.3f %6.2fx", *cost, ratio);
+    any_lower_rank = any_lower_rank || std::isinf(ratio);
+  };
   for (const QualityRow& row : r.rows) {
     std::printf("%-16s", row.condition.c_str());
     for (size_t b = 0; b < study.budgets_s.size(); ++b) {
-      const auto& c = row.cost_at[b];
-      const double ratio = c && row.best ? *c / *row.best : NAN;
-      ratios[b].push_back(ratio);
-      if (c)
-        std::printf(" %8.3f %6.2fx", *c, ratio);
-      else
-        std::printf(" %8s %7s", "none", "");
+      ratios[b].push_back(row.ratio(row.cost_at[b], row.landing_rank));
+      printCost(row.cost_at[b], ratios[b].back());
     }
     if (study.brief_jobs) {
-      const double ratio = row.brief_cost && row.best ? *row.brief_cost / *row.best : NAN;
-      brief_ratios.push_back(ratio);
-      if (row.brief_cost)
-        std::printf(" %8.3f %6.2fx", *row.brief_cost, ratio);
-      else
-        std::printf(" %8s %7s", "none", "");
+      brief_ratios.push_back(row.ratio(row.brief_cost, row.brief_landing_rank));
+      printCost(row.brief_cost, brief_ratios.back());
     }
-    std::printf(" %9s %9s\n", row.best ? fmt::format("{:.3f}", *row.best).c_str() : "none",
+    std::printf(" %9s %9s\n", row.best ? fmt::format("{:.3f}", row.best->cost).c_str() : "none",
                 row.seconds_to_5pct ? fmt::format("{:.2f}", *row.seconds_to_5pct).c_str() : "never");
     labels.push_back(row.condition.substr(row.condition.find('-') + 1));
   }
+  if (any_lower_rank)
+    std::printf("alt: the plan lands in a lower-priority landing area than the best known plan does, "
+                "a miss at any cost\n");
   std::vector<std::string> series;
   auto summarise = [&](const std::string& what, const std::vector<double>& column) {
     std::vector<double> known_ratios;
@@ -202,11 +206,15 @@ int runQualityBench(const std::string& site_path, const Args& args) {
   double top = 2.0;
   for (const auto& v : ratios)
     for (double x : v)
-      if (!std::isnan(x)) top = std::max(top, std::ceil(x));
+      if (std::isfinite(x)) top = std::max(top, std::ceil(x));
+  top = std::min(top, 10.0);
+  for (auto& v : ratios)  // a plan into a lower rank of areas: a full bar
+    for (double& x : v)
+      if (std::isinf(x)) x = top;
   folder->commit({{"quality.csv", r.csv},
                   {"best-known.csv", r.best_csv},
                   {"quality.png", barChartPng("Verified cost / best known, by wind (from-speed) and budget; dashed: 5% above",
-                                              labels, ratios, series, std::min(top, 10.0),
+                                              labels, ratios, series, top,
                                               [](double x) { return fmt::format("{:g}x", x); }, 1.05)}});
   progress("bench: results in " + args.required("out"));
   return kExitOk;
