@@ -178,7 +178,8 @@ std::vector<bool> warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vecto
       // The main rank: `before` either landed there or found nothing anywhere.
       checked.outcome.landing = before.landing;
       checked.outcome.landing.passed_over.clear();
-      if (before.verified() && !b.warm_started_from_cost[i]) b.warm_started_from_cost[i] = before.plan.cost;  // the first pass's
+      // The first pass's cost, when a second pass replaces a plan again.
+      if (before.verified() && !b.warm_started_from_cost[i]) b.warm_started_from_cost[i] = before.plan.cost;
       b.plans[i] = std::move(checked);
       planned_for[i] = std::move(in);
       replaced[i] = 1;
