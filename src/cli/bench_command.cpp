@@ -213,7 +213,8 @@ int runQualityBench(const std::string& site_path, const Args& args) {
       if (std::isinf(x)) x = top;
   folder->commit({{"quality.csv", r.csv},
                   {"best-known.csv", r.best_csv},
-                  {"quality.png", barChartPng("Verified cost / best known, by wind (from-speed) and budget; dashed: 5% above",
+                  {"quality.png", barChartPng("Verified cost / best known, by wind (from-speed) and budget; dashed: 5% above" +
+                                                  std::string(any_lower_rank ? "; full bar: into a lower-priority area" : ""),
                                               labels, ratios, series, top,
                                               [](double x) { return fmt::format("{:g}x", x); }, 1.05)}});
   progress("bench: results in " + args.required("out"));
