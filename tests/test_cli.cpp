@@ -241,7 +241,8 @@ TEST(CliBench, QualityCountsAPlanIntoTheAlternateAreaAsAMiss) {
   const std::string known = out.write("known.csv", "condition,best_cost,landing_rank\r\nwind-225-05kt,5.0,0\r\n"
                                                    "wind-000-05kt,0.01,1\r\n");
   CommandResult r = runDzbrief("bench --quality --site " + sourcePath("tests/data/maps/two-fields.json") + " --out " +
-                               out.file("q") + " --budgets 0.2 --best-runs 0 --skip-brief --best-known " + known + " -q");
+                               out.file("q") + " --budgets 1 --best-runs 0 --skip-brief --threads 2 --best-known " + known +
+                               " -q");  // idle, the student field's plan comes in 0.2 s; 1 s leaves room for a busy machine
   ASSERT_EQ(r.status, 0) << r.err;
   std::istringstream csv(readAll(out.file("q/quality.csv")));
   std::string line, south_west, north;
