@@ -134,12 +134,13 @@ std::vector<bool> warmStartFromNeighbours(Briefing& b, unsigned jobs, std::vecto
       if (replaced_before && !(*replaced_before)[j]) continue;
       const PlanOutcome& other = b.plans[j].outcome;
       const std::optional<double>& theirs_first = b.warm_started_from_cost[j];
+      auto cheaper = [](double theirs, const std::optional<double>& own_cost, double fraction) {
+        return !own_cost || theirs < fraction * *own_cost;
+      };
+      // In a second pass, only where j's first plan was not cheap enough.
       auto cheaperBy = [&](double fraction) {
-        auto cheaper = [&](double theirs, const std::optional<double>& own_cost) {
-          return !own_cost || theirs < fraction * *own_cost;
-        };
-        if (!cheaper(other.plan.cost, mine)) return false;
-        return !replaced_before || !theirs_first || !cheaper(*theirs_first, mine_first);
+        return cheaper(other.plan.cost, mine, fraction) &&
+               (!replaced_before || !theirs_first || !cheaper(*theirs_first, mine_first, fraction));
       };
       if (cheaperBy(kClearlyCheaper)) starts[i].push_back({other.search.schedule, false});
       // The nearest neighbour's track, both ways: a descent from a nearly

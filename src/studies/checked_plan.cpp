@@ -12,6 +12,17 @@ std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan) {
   return rows;
 }
 
+LandingChoice choiceOf(const Site& site, const std::vector<int>& areas) {
+  LandingChoice c;
+  for (int i : areas) {
+    const SiteFeature& f = site.map.features[static_cast<size_t>(i)];
+    c.name += (c.name.empty() ? "" : " or ") + f.name;
+    c.priority = f.priority;
+    c.off_field = f.off_field;
+  }
+  return c;
+}
+
 CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome) {
   CheckedPlan c;
   c.outcome = std::move(outcome);
@@ -33,17 +44,6 @@ CheckedPlan planRobustlyAndCheck(PlanRequest& request, unsigned attempts) {
   RobustReport robust = makeRobust(request, outcome);
   CheckedPlan c = checkOutcome(request, std::move(outcome));
   c.robust = std::move(robust);
-  return c;
-}
-
-LandingChoice choiceOf(const Site& site, const std::vector<int>& areas) {
-  LandingChoice c;
-  for (int i : areas) {
-    const SiteFeature& f = site.map.features[static_cast<size_t>(i)];
-    c.name += (c.name.empty() ? "" : " or ") + f.name;
-    c.priority = f.priority;
-    c.off_field = f.off_field;
-  }
   return c;
 }
 

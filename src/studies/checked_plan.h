@@ -33,6 +33,10 @@ CheckedPlan planAndCheck(PlanRequest& request, unsigned attempts = 1);
 /// Puts an outcome of the planner through the independent check (as planAndCheck).
 CheckedPlan checkOutcome(const PlanRequest& request, PlanOutcome outcome);
 
+/// The landing choice of one rank of landing areas (indices into the site's
+/// features, one of landingAreaGroups): their names, priority and whether off field.
+LandingChoice choiceOf(const Site& site, const std::vector<int>& areas);
+
 /// The rows of a verified plan, for the independent check.
 std::vector<TrackRow> trackRowsOf(const VerifiedPlan& plan);
 

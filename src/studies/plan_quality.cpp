@@ -12,6 +12,7 @@
 #include "core/progress.h"
 #include "planner/landing_planner.h"
 #include "site/site_map.h"
+#include "studies/checked_plan.h"
 
 namespace dzbrief {
 
@@ -92,9 +93,10 @@ PlanOutcome runFor(PlanRequest in, const BriefingCondition& c, unsigned seed, do
   for (const std::vector<int>& areas : ranks) {
     in.landing_areas = areas;
     o = planLanding(in);
+    o.landing = choiceOf(*in.site, areas);
     o.landing.passed_over = passed_over;
     if (o.verified()) return o;
-    passed_over.emplace_back(fmt::format("rank {}", passed_over.size()), o.reason);
+    passed_over.emplace_back(o.landing.name, o.reason);
   }
   return o;
 }
