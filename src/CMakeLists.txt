@@ -32,7 +32,7 @@ dzbrief_module(weather DIR ${CMAKE_CURRENT_SOURCE_DIR}/weather
 
 dzbrief_module(planner DIR ${CMAKE_CURRENT_SOURCE_DIR}/planner
   SOURCES planner/flight_check.cpp planner/plan_request.cpp planner/sst_planner.cpp planner/verifier.cpp planner/smoother.cpp
-          planner/gates.cpp planner/landing_planner.cpp planner/holding_area.cpp
+          planner/gates.cpp planner/arc_starts.cpp planner/landing_planner.cpp planner/holding_area.cpp
   DEPENDS site canopy core
   LIBS ${OMPL_LIBRARIES} Eigen3::Eigen Threads::Threads)
 target_include_directories(dzbrief_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -478,6 +478,22 @@ TEST(CliSite, AKmlSiteChecksRendersAndBriefs) {
   EXPECT_TRUE(std::filesystem::is_regular_file(out.file("brief/wind-270-10kt.png")));
 }
 
+// Two fields at 315 deg/10 kt: every final into the main field starts more
+// than 90 deg off the final heading, past the tree line. The cheap plan is
+// a wide loop, which only an arc start aimed at such a gate found: without
+// them the plan cost 2.49 rad^2 s, against 1.162 for the best known (a 30 s
+// run). Within 5% of that, into the main field.
+TEST(CliPlan, AWideLoopToAFinalFarOffTheFinalHeadingIsFound) {
+  ScratchDir out;
+  const CommandResult r = runDzbrief("plan -q --site " + sourcePath("tests/data/maps/two-fields.json") +
+                                     " --wind-from 315 --wind-speed 10kt --iterations 2000 --threads 1 --out " +
+                                     out.file("p"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(readAll(out.file("p/summary.json")));
+  EXPECT_EQ(summary["landing_area"]["name"], "Main field");
+  EXPECT_LT(summary["cost"].get<double>(), 1.05 * 1.162);
+}
+
 // Landing areas in order: a tree line east of the main field leaves no final
 // into a west wind, so that wind's plan goes to the student field (priority
 // 2), with the red note; an east wind's plan goes to the main field. Without

@@ -18,6 +18,7 @@
 #include "core/unit_words.h"
 #include "core/units.h"
 #include "canopy/wind.h"
+#include "planner/arc_starts.h"
 #include "planner/flight_check.h"
 #include "planner/gates.h"
 #include "planner/grid_nearest_neighbors.h"
@@ -230,6 +231,82 @@ TEST(FindGates, EveryGateFliesTheLawIntoTheLandingArea) {
 // heading 128 deg, along the runways; the crosswind carries its final 33 deg
 // off that, over a runway. With no gate at all the planner says so, rather
 // than "not found within the budget".
+// Two fields' tree line (no-fly below 600 ft, east of the main field)
+// stands across every final into the main field handed over within 90 deg
+// of the final heading in a 10 kt wind from 315 deg: the gates come from the
+// second sweep, every one from further off, each with the law's cost.
+TEST(FindGates, WhereNoFinalComesFromNearTheFinalHeadingTheSweepGoesRound) {
+  auto site = loadSiteOrThrow(sourcePath("tests/data/maps/two-fields.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(315), knotsToMs(10.0))));
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site->final_approach);
+  int main_field = -1;
+  for (size_t i = 0; i < site->map.features.size(); ++i)
+    if (site->map.features[i].name == "Main field") main_field = static_cast<int>(i);
+  ASSERT_GE(main_field, 0);
+  ConstraintSet constraints(*site, 0.0, {main_field});
+  FlightCheck check(constraints, sim);
+  const std::vector<Gate> gates = findGates(sim, check);
+  ASSERT_FALSE(gates.empty());
+  EXPECT_TRUE(hasAFinal(sim, check, 20.0, 15.0, 150));
+  double cheapest = 1e9;
+  for (const Gate& g : gates) {
+    EXPECT_GT(std::abs(wrapPi(g.heading - sim.finalHeading())), degToRad(90));
+    const auto flight = sim.trajectory({g.north, g.east, site->final_approach.handover_m, g.heading, 0.0}, {}, 0.1);
+    EXPECT_NEAR(flight.back().state.cost, g.final_cost, 1e-9);
+    EXPECT_EQ(constraints.touchdownMiss(flight.back().state.north, flight.back().state.east), 0.0);
+    cheapest = std::min(cheapest, g.final_cost);
+  }
+  // At the first sweep's 15 deg and 20 m only U-turns were found (1.66 rad^2 s).
+  EXPECT_LT(cheapest, 1.1);
+}
+
+// Each arc start holds one bank from the opening and hands over on its
+// gate's heading, having turned the way round it says; its expected cost is
+// its own cost and its gate's final. Cheapest first, at most as many as asked.
+TEST(ArcStarts, EachTurnsOntoItsGatesHeadingTheWayRoundItSays) {
+  auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
+  PlanRequest in = PlanRequest::forSite(*site);
+  in.setWind(WindProfile(WindVector::fromDirection(degToRad(270), 5.0)));
+  CanopyModel canopy(in.canopy);
+  FlightSimulator sim(canopy, in.wind, site->final_approach);
+  ConstraintSet constraints(*site);
+  FlightCheck check(constraints, sim);
+  const std::vector<Gate> gates = findGates(sim, check);
+  const std::vector<ArcStart> starts = arcStartsToGates(sim, in.start, gates, 10);
+  ASSERT_GE(starts.size(), 2u);
+  EXPECT_LE(starts.size(), 4u);  // a way round and a number of turns each: right, left, and once more round each
+  EXPECT_EQ(arcStartsToGates(sim, in.start, gates, 1).size(), 1u);
+  bool right = false, left = false;
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const ArcStart& a = starts[i];
+    if (i > 0) EXPECT_GE(a.expected_cost, starts[i - 1].expected_cost);
+    ASSERT_EQ(a.schedule.size(), 1u);
+    const double bank = a.schedule[0].bank_start;
+    EXPECT_EQ(a.schedule[0].bank_end, bank);
+    EXPECT_LE(std::abs(bank), canopy.maxBank());
+    (bank > 0 ? right : left) = true;
+    const auto flight = sim.trajectory(in.start, a.schedule, 0.5, false);
+    const FlightSample* handover = nullptr;
+    for (const FlightSample& f : flight)
+      if (f.final_approach) {
+        handover = &f;
+        break;
+      }
+    ASSERT_NE(handover, nullptr) << i;
+    EXPECT_NEAR(handover->state.h, site->final_approach.handover_m, 1e-6);
+    EXPECT_LT(std::abs(wrapPi(handover->state.heading - a.gate.heading)), degToRad(1.0)) << i;
+    EXPECT_NEAR(a.expected_cost, handover->state.cost + a.gate.final_cost, 1e-6) << i;
+  }
+  EXPECT_TRUE(right && left);
+  // None from at or below the hand-over, and none without gates.
+  FlightState low = in.start;
+  low.h = site->final_approach.handover_m;
+  EXPECT_TRUE(arcStartsToGates(sim, low, gates, 10).empty());
+  EXPECT_TRUE(arcStartsToGates(sim, in.start, {}, 10).empty());
+}
+
 TEST(FindGates, WhenNoFinalCanLandTheReasonNamesTheTrackAndTheRule) {
   auto site = loadSiteOrThrow(sourcePath("sites/elsinore.json"));
   PlanRequest in = PlanRequest::forSite(*site);

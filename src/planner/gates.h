@@ -14,11 +14,15 @@ namespace dzbrief {
 struct Gate {
   double north = 0.0, east = 0.0;  ///< at the hand-over height
   double heading = 0.0;
+  double final_cost = 0.0;  ///< the law's final from here to touchdown, rad^2 s
 };
 
 /// Gates whose law-flown finals touch down on a grid of points `spacing_m`
 /// apart inside the landing areas, for hand-over headings within +-90 deg of
-/// the final heading in steps of `heading_step_deg`. In a wind that depends
+/// the final heading in steps of `heading_step_deg`; when those give none,
+/// for the headings beyond, at most 5 deg and 10 m apart (finals that begin
+/// with a turn of more than 90 deg, which a site's obstacles can leave the
+/// only ones). In a wind that depends
 /// only on height, the final's displacement depends only on the heading, so
 /// one flight per heading places every candidate.
 /// The spacing widens on large areas so that each has at most about

@@ -232,16 +232,32 @@ void searchAndPolish(const PlanRequest& in, const FlightSimulator& sim, const Fl
   // could not repair, so it is not counted as unpaid (Prairie Strip
   // 090 deg/10 kt, seed 4: two such rounds stopped the restarts at 0.779,
   // and the third found 0.400; up to kMaxRestartsBeforeSst still).
-  int unpaid_in_a_row = 0;
-  for (int r = 0; r < kMaxRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
+  auto restartWhilePaying = [&] {
+    int unpaid_in_a_row = 0;
+    for (int r = 0; r < kMaxRestartsBeforeSst && !polisher.outOfBudget(); ++r) {
+      const double before = out.verified() ? out.plan.cost : std::numeric_limits<double>::infinity();
+      const bool ended_safe = polisher.restart();
+      incumbent.offerRound(polisher);
+      const bool paid = out.verified() && out.plan.cost < (1.0 - kRestartGain) * before;
+      if (!ended_safe && !paid) continue;
+      unpaid_in_a_row = paid ? 0 : unpaid_in_a_row + 1;
+      if (r + 1 >= kRestartsBeforeSst && unpaid_in_a_row >= 2) break;
+    }
+  };
+  restartWhilePaying();
+  // The arc starts, after the restarts so that a site where the structured
+  // starts do well plans as it did without them (one ran first, and Prairie
+  // Strip 090 deg/5 kt's restarts, around its cheaper start, ended 0.464
+  // rather than 0.460); where one pays, restarts around it as around the
+  // first best.
+  bool an_arc_paid = false;
+  for (size_t i = 0; i < polisher.arcStarts() && !polisher.outOfBudget(); ++i) {
     const double before = out.verified() ? out.plan.cost : std::numeric_limits<double>::infinity();
-    const bool ended_safe = polisher.restart();
+    if (!polisher.fromArcStart(i)) continue;
     incumbent.offerRound(polisher);
-    const bool paid = out.verified() && out.plan.cost < (1.0 - kRestartGain) * before;
-    if (!ended_safe && !paid) continue;
-    unpaid_in_a_row = paid ? 0 : unpaid_in_a_row + 1;
-    if (r + 1 >= kRestartsBeforeSst && unpaid_in_a_row >= 2) break;
+    an_arc_paid = an_arc_paid || (out.verified() && out.plan.cost < (1.0 - kRestartGain) * before);
   }
+  if (an_arc_paid) restartWhilePaying();
   // Every solution SST finds is verified as it is found, so that a longer
   // search has met every plan a shorter one met. The smoother runs one round
   // after each whole SST round: from SST's newest plan, else a restart.

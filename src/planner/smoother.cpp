@@ -1,5 +1,7 @@
 #include "planner/smoother.h"
 
+#include "planner/arc_starts.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -255,6 +257,8 @@ class Polisher::Impl {
   std::optional<size_t> mostPromisingStuckStart() const;
   void fromStuckStart(size_t i);
   bool roundTheEnds();
+  size_t arcStarts();
+  bool fromArcStart(size_t i);
   /// A round from `knots` graded also by the hand-over's heading error and
   /// the depth in no-fly volumes, aimed to land long (see fromStuckStart).
   std::pair<std::vector<double>, Score> gradedRound(std::vector<double> knots);
@@ -391,6 +395,9 @@ class Polisher::Impl {
   /// roundTheEnds' state: whether its detours were added, its random
   /// stream, the detours that ended nearly safe, and the cheapest safe plan
   /// they found with the rounds it has had.
+  std::optional<std::vector<ArcStart>> arc_starts_;  ///< found at the first call of arcStarts
+  std::mt19937_64 arcs_rng_;
+  std::normal_distribution<double> arcs_normal_{0.0, 1.0};
   bool ends_added_ = false;
   std::mt19937_64 ends_rng_;
   std::normal_distribution<double> ends_normal_{0.0, 1.0};
@@ -740,6 +747,28 @@ void Polisher::Impl::fromDetour(size_t j) {
   stuck_[earlier.stuck].score = end;
 }
 
+size_t Polisher::Impl::arcStarts() {
+  if (!arc_starts_) {
+    arc_starts_ = options_.gates ? arcStartsToGates(sim_, start_, *options_.gates, p_.arc_starts)
+                                 : std::vector<ArcStart>{};
+    arcs_rng_.seed(0xA2C5ull * 1000003ull + options_.seed);
+  }
+  return arc_starts_->size();
+}
+
+bool Polisher::Impl::fromArcStart(size_t i) {
+  const ArcStart& a = arc_starts_->at(i);
+  if (best_.found && a.expected_cost >= best_.cost) return false;  // about the least it could give
+  std::swap(rng_, arcs_rng_);
+  std::swap(normal_, arcs_normal_);
+  beginRound();
+  auto [knots, end] = descend(knots_, knotsOf(a.schedule, 0.0), share(1.0), &a.gate);
+  if (!end.safe) gradedRound(std::move(knots));
+  std::swap(rng_, arcs_rng_);
+  std::swap(normal_, arcs_normal_);
+  return true;
+}
+
 bool Polisher::Impl::roundTheEnds() {
   if (!ends_added_) {
     ends_added_ = true;
@@ -862,6 +891,8 @@ size_t Polisher::stuckStarts() const { return impl_->stuckStarts(); }
 std::optional<size_t> Polisher::mostPromisingStuckStart() const { return impl_->mostPromisingStuckStart(); }
 void Polisher::fromStuckStart(size_t i) { impl_->fromStuckStart(i); }
 bool Polisher::roundTheEnds() { return impl_->roundTheEnds(); }
+size_t Polisher::arcStarts() { return impl_->arcStarts(); }
+bool Polisher::fromArcStart(size_t i) { return impl_->fromArcStart(i); }
 void Polisher::from(const BankSchedule& schedule) { impl_->from(schedule); }
 void Polisher::fromSmooth(const BankSchedule& schedule) { impl_->fromSmooth(schedule); }
 std::optional<double> Polisher::bestCost() const { return impl_->bestCost(); }

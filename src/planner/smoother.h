@@ -118,6 +118,9 @@ struct SmoothParams {
   /// by tens of metres, and a clearance cut off at watch_margin_m flattens
   /// the slope they see (Prairie Strip 090 deg/5 kt, seed 1: 0.476, now 0.460).
   double watch_measure_m = 50.0;
+  /// Arc starts aimed at the gates (Polisher::fromArcStart): the cheapest
+  /// this many by their arcs' and finals' cost.
+  size_t arc_starts = 2;
 };
 
 struct SmoothOptions {
@@ -198,6 +201,14 @@ class Polisher {
   /// they found (SmoothParams::other_way_rounds). They draw on a random
   /// stream of their own, so every other round draws what it drew without them.
   bool roundTheEnds();
+  /// The arc starts to the gates (arcStartsToGates), the cheapest
+  /// SmoothParams::arc_starts of them.
+  size_t arcStarts();
+  /// A round from arc start i (i < arcStarts()), aimed at its gate; where it
+  /// ends unsafe, a graded round goes on from there. None, and false, when
+  /// the best safe plan so far costs no more than the start's expected
+  /// cost. On a random stream of its own, as roundTheEnds.
+  bool fromArcStart(size_t i);
   /// A round from `schedule`.
   void from(const BankSchedule& schedule);
   /// A round on the fine knots from `schedule`'s bank at each knot, without

@@ -139,7 +139,7 @@ constexpr double kForecastSpreadWindowS = 90 * 60;
 
 /// The wind of the acceptance grid over `spec`'s box nearest the forecast
 /// (left-out winds aside) in which the site's final-approach law, flown from
-/// any hand-over on headings within 90 deg of the final, on a grid of
+/// any hand-over on any heading, on a grid of
 /// touchdowns 10 m apart, brings no final down in a landing area by the
 /// planner's rules (hasAFinal, finer than the planner's gates): no plan is
 /// safe in that wind, so none is safe in the whole box.
