@@ -179,8 +179,9 @@ constexpr double kRestartGain = 0.005;
 // structured start (and a second from each that ended unsafe, and two more
 // for the most promising of those), then the rounds round the ends of what
 // the stuck starts crossed (Polisher::roundTheEnds), then restarts around
-// the best (two or more, see kMaxRestartsBeforeSst);
-// then, in turn, SST grows its tree by settings.sst_round_iterations and
+// the best (two or more, see kMaxRestartsBeforeSst), then the arc starts
+// that could still beat it (Polisher::fromArcStart), with restarts again
+// when one does; then, in turn, SST grows its tree by settings.sst_round_iterations and
 // the smoother runs one round, from SST's plan when it improved, else
 // around the best so far. No round's work depends on the budget left, so a
 // larger budget (iterations or time) runs the same rounds and more, and its

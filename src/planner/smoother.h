@@ -155,7 +155,9 @@ struct SmoothOptions {
 ///   restart            around the best schedule so far, alternately with
 ///                      noise and smoothed, the smoothed ones aimed at the
 ///                      gate nearest its hand-over; or at a random gate
-///                      while nothing is safe.
+///                      while nothing is safe;
+///   arc starts         one bank held from the opening onto a gate's heading,
+///                      each way round (arcStartsToGates), aimed at that gate.
 /// The random stream and each round's work depend only on the seed and the
 /// rounds before, never on the budget left, so a run with a larger budget
 /// repeats a smaller one and goes on. After each round, roundCandidates()
