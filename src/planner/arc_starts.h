@@ -8,7 +8,8 @@
 // that none of them descends into, and the loops they give spend the
 // height turning (2.5 rad^2 s against 1.2). An arc start, polished with its
 // gate as the aim, is such a loop. Arc starts only seed the smoother, which
-// checks every rule.
+// checks every rule; the Polisher uses them only where every gate is more
+// than 90 deg off the final heading.
 
 #include <vector>
 

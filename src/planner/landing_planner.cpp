@@ -181,8 +181,8 @@ constexpr double kRestartGain = 0.005;
 // the stuck starts crossed (Polisher::roundTheEnds), then restarts around
 // the best (two or more, see kMaxRestartsBeforeSst), then the arc starts
 // that could still beat it (Polisher::fromArcStart), with restarts again
-// when one does; then, in turn, SST grows its tree by settings.sst_round_iterations and
-// the smoother runs one round, from SST's plan when it improved, else
+// when one does; then, in turn, SST grows its tree by
+// settings.sst_round_iterations and the smoother runs one round, from SST's plan when it improved, else
 // around the best so far. No round's work depends on the budget left, so a
 // larger budget (iterations or time) runs the same rounds and more, and its
 // plan is never costlier.

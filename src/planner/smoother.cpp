@@ -1,7 +1,5 @@
 #include "planner/smoother.h"
 
-#include "planner/arc_starts.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <random>
 
 #include "core/units.h"
+#include "planner/arc_starts.h"
 #include "planner/verifier.h"
 
 namespace dzbrief {
@@ -392,12 +391,13 @@ class Polisher::Impl {
   /// then the nearest corner. None when it has none left.
   std::optional<size_t> nextDetour(size_t i) const;
   void fromDetour(size_t j);
+  /// The arc starts (found at the first call of arcStarts) and their random stream.
+  std::optional<std::vector<ArcStart>> arc_starts_;
+  std::mt19937_64 arcs_rng_;
+  std::normal_distribution<double> arcs_normal_{0.0, 1.0};
   /// roundTheEnds' state: whether its detours were added, its random
   /// stream, the detours that ended nearly safe, and the cheapest safe plan
   /// they found with the rounds it has had.
-  std::optional<std::vector<ArcStart>> arc_starts_;  ///< found at the first call of arcStarts
-  std::mt19937_64 arcs_rng_;
-  std::normal_distribution<double> arcs_normal_{0.0, 1.0};
   bool ends_added_ = false;
   std::mt19937_64 ends_rng_;
   std::normal_distribution<double> ends_normal_{0.0, 1.0};
@@ -749,8 +749,17 @@ void Polisher::Impl::fromDetour(size_t j) {
 
 size_t Polisher::Impl::arcStarts() {
   if (!arc_starts_) {
-    arc_starts_ = options_.gates ? arcStartsToGates(sim_, start_, *options_.gates, p_.arc_starts)
-                                 : std::vector<ArcStart>{};
+    // Only where every gate is more than 90 deg off the final heading (found
+    // by findGates' second sweep): there the other rounds' descents aim the
+    // hand-over at the final heading, from which no final leaves. Elsewhere
+    // they never paid (Elsinore's 16 brief conditions: the same plans, and
+    // the brief 15% slower).
+    const bool every_gate_far_off =
+        options_.gates && std::all_of(options_.gates->begin(), options_.gates->end(), [&](const Gate& g) {
+          return std::abs(wrapPi(g.heading - sim_.finalHeading())) > kPi / 2 + 1e-9;
+        });
+    arc_starts_ = every_gate_far_off ? arcStartsToGates(sim_, start_, *options_.gates, p_.arc_starts)
+                                     : std::vector<ArcStart>{};
     arcs_rng_.seed(0xA2C5ull * 1000003ull + options_.seed);
   }
   return arc_starts_->size();

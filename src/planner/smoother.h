@@ -157,7 +157,8 @@ struct SmoothOptions {
 ///                      gate nearest its hand-over; or at a random gate
 ///                      while nothing is safe;
 ///   arc starts         one bank held from the opening onto a gate's heading,
-///                      each way round (arcStartsToGates), aimed at that gate.
+///                      each way round (arcStartsToGates), aimed at that gate,
+///                      where every gate is more than 90 deg off the final heading.
 /// The random stream and each round's work depend only on the seed and the
 /// rounds before, never on the budget left, so a run with a larger budget
 /// repeats a smaller one and goes on. After each round, roundCandidates()
@@ -204,7 +205,8 @@ class Polisher {
   /// stream of their own, so every other round draws what it drew without them.
   bool roundTheEnds();
   /// The arc starts to the gates (arcStartsToGates), the cheapest
-  /// SmoothParams::arc_starts of them.
+  /// SmoothParams::arc_starts of them; none unless every gate is more than
+  /// 90 deg off the final heading.
   size_t arcStarts();
   /// A round from arc start i (i < arcStarts()), aimed at its gate; where it
   /// ends unsafe, a graded round goes on from there. None, and false, when
