@@ -75,6 +75,12 @@ TEST(CanopyModel, SinkRateIsVSinGamma) {
   EXPECT_DOUBLE_EQ(model.sinkRate(degToRad(20)), model.sinkRate(degToRad(-20)));
 }
 
+TEST(CanopyModel, BankForTurnRateInvertsTurnRate) {
+  CanopyModel model(paperCanopy());
+  for (const double deg : {-60.0, -30.0, -2.5, 0.0, 1.0, 30.0, 75.0})
+    EXPECT_NEAR(model.bankForTurnRate(model.turnRate(degToRad(deg))), degToRad(deg), 1e-12) << deg;
+}
+
 TEST(CanopyModel, FullTurnClosesACircleOfTheTurnRadius) {
   CanopyModel model(paperCanopy());
   WindProfile still;

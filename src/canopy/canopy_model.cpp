@@ -49,6 +49,8 @@ double CanopyModel::horizontalAirspeed(double bank) const { return atBank(bank).
 
 double CanopyModel::turnRate(double bank) const { return atBank(bank).turn_rate; }
 
+double CanopyModel::bankForTurnRate(double rate) const { return std::atan(rate * params_.airspeed_ms / kGravity); }
+
 double CanopyModel::turnRadius(double bank) const {
   const BankTerms b = atBank(bank);
   return b.turn_rate == 0.0 ? std::numeric_limits<double>::infinity() : b.horizontal_ms / std::abs(b.turn_rate);

@@ -64,6 +64,9 @@ class CanopyModel {
   double horizontalAirspeed(double bank) const;
   /// Heading rate, rad/s, positive for a right turn.
   double turnRate(double bank) const;
+  /// The bank whose heading rate is `rate` (the inverse of turnRate), which
+  /// may exceed maxBank().
+  double bankForTurnRate(double rate) const;
   /// All three at once, with one cosine, one sine and a square root: the
   /// flight model's inner loop calls this four times per RK4 step.
   BankTerms atBank(double bank) const;

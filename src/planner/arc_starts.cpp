@@ -12,17 +12,11 @@ namespace dzbrief {
 
 namespace {
 
-/// The bank whose turn rate is `rate` (rad/s), by bisection (the model's
-/// turn rate has no closed-form inverse); none beyond the canopy's limit.
+/// The bank whose turn rate is `rate` (rad/s); none beyond the canopy's limit.
 std::optional<double> bankForTurnRate(const CanopyModel& canopy, double rate) {
-  const double limit = canopy.maxBank();
-  if (std::abs(rate) > std::abs(canopy.turnRate(limit))) return std::nullopt;
-  double lo = 0.0, hi = limit;
-  for (int i = 0; i < 50; ++i) {
-    const double mid = (lo + hi) / 2;
-    (std::abs(canopy.turnRate(mid)) < std::abs(rate) ? lo : hi) = mid;
-  }
-  return std::copysign((lo + hi) / 2, rate);
+  const double bank = canopy.bankForTurnRate(rate);
+  if (std::abs(bank) > canopy.maxBank()) return std::nullopt;
+  return bank;
 }
 
 /// The constant bank that turns `turn` rad (unwrapped) on the way down from
